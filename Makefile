@@ -1,0 +1,35 @@
+# quadlab — the two commands a new user needs: `make demo` and `make test`.
+# MuJoCo 3.17.0 is fetched from the official PyPI wheel into .mujoco/lib on first use.
+
+CARGO ?= cargo
+MUJOCO_LIB := .mujoco/lib/libmujoco.so.3.17.0
+DEMO_OUT ?= runs
+
+.PHONY: all mujoco build demo test bench lint clean
+
+all: build
+
+$(MUJOCO_LIB):
+	bash scripts/fetch-mujoco.sh
+
+mujoco: $(MUJOCO_LIB)
+
+build: $(MUJOCO_LIB)
+	$(CARGO) build --release
+
+demo: build
+	$(CARGO) run --release --quiet -- stand --duration 5
+
+test: $(MUJOCO_LIB)
+	$(CARGO) test --release
+
+bench: build
+	$(CARGO) run --release --quiet -- bench
+	$(CARGO) bench
+
+lint: $(MUJOCO_LIB)
+	$(CARGO) fmt --check
+	$(CARGO) clippy --release --all-targets -- -D warnings
+
+clean:
+	$(CARGO) clean

@@ -1,0 +1,1 @@
+//! Force planners: the SRB MPC (and RQL) and the QP layer they share.

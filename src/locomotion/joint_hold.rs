@@ -1,0 +1,42 @@
+//! A joint-space PD hold: `τ = K_p (q* − q) − K_d q̇`, clamped to the motor limit. It keeps
+//! the robot at a nominal pose without any model (used to check the plant and to settle).
+
+use crate::plant::{JointTorques, RobotState, NJOINTS};
+
+/// The A1's nominal standing joint angles per leg (hip, thigh, calf), rad.
+pub const STAND_POSE: [f64; 3] = [0.0, 0.9, -1.8];
+
+/// Joint-space PD hold gains and target.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointHold {
+    /// Target joint positions, leg-major (rad).
+    pub target: [f64; NJOINTS],
+    /// Proportional gain (N·m/rad).
+    pub kp: f64,
+    /// Derivative gain (N·m·s/rad).
+    pub kd: f64,
+    /// Torque limit (N·m).
+    pub torque_limit: f64,
+}
+
+impl Default for JointHold {
+    fn default() -> Self {
+        Self {
+            target: std::array::from_fn(|j| STAND_POSE[j % 3]),
+            kp: 80.0,
+            kd: 3.0,
+            torque_limit: 33.5,
+        }
+    }
+}
+
+impl JointHold {
+    /// Torques for `state`.
+    pub fn torques(&self, state: &RobotState) -> JointTorques {
+        std::array::from_fn(|j| {
+            let tau = self.kp * (self.target[j] - state.joint_positions[j])
+                - self.kd * state.joint_velocities[j];
+            tau.clamp(-self.torque_limit, self.torque_limit)
+        })
+    }
+}

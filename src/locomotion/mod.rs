@@ -1,0 +1,3 @@
+//! The leg stack around the force planner.
+
+pub mod joint_hold;

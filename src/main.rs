@@ -1,0 +1,145 @@
+//! The `quadlab` command line.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+use quadlab::locomotion::joint_hold::JointHold;
+use quadlab::plant::mujoco::MujocoPlant;
+
+const DEFAULT_SCENE: &str = "mjcf/scene_flat.xml";
+
+#[derive(Parser)]
+#[command(
+    name = "quadlab",
+    version,
+    about = "Quadruped locomotion control harness: SRB MPC and RQL against MuJoCo"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print a model's facts: bodies, masses, composite inertia, joints, actuators, feet.
+    Inspect {
+        /// The MJCF file (a scene or the robot alone).
+        mjcf: PathBuf,
+    },
+    /// Hold the stand pose with a joint-space PD controller and report how the robot settles.
+    Stand {
+        /// The MJCF scene.
+        #[arg(long, default_value = DEFAULT_SCENE)]
+        mjcf: PathBuf,
+        /// Simulated duration (s).
+        #[arg(long, default_value_t = 5.0)]
+        duration: f64,
+    },
+    /// Measure the raw MuJoCo step rate of a scene.
+    Bench {
+        /// The MJCF scene.
+        #[arg(long, default_value = DEFAULT_SCENE)]
+        mjcf: PathBuf,
+        /// Physics steps to time.
+        #[arg(long, default_value_t = 20_000)]
+        steps: usize,
+    },
+}
+
+fn main() {
+    if let Err(e) = run(Cli::parse()) {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Inspect { mjcf } => inspect(&mjcf),
+        Command::Stand { mjcf, duration } => stand(&mjcf, duration),
+        Command::Bench { mjcf, steps } => bench(&mjcf, steps),
+    }
+}
+
+fn inspect(path: &PathBuf) -> Result<()> {
+    let mut plant = MujocoPlant::load(path)?;
+    let info = plant.info()?;
+    println!("model      {}", info.path.display());
+    println!("timestep   {} s", info.timestep);
+    println!("bodies     {}", info.bodies.len());
+    for (name, mass) in &info.bodies {
+        println!("  {name:<12} {mass:>8.4} kg");
+    }
+    println!("total mass {:.4} kg", info.srb.mass);
+    println!("composite inertia about the CoM, trunk frame, stand pose (kg m^2):");
+    for r in 0..3 {
+        let row = info.srb.inertia.row(r);
+        println!("  [{:>9.5} {:>9.5} {:>9.5}]", row[0], row[1], row[2]);
+    }
+    println!("joints     {}", info.joints.len());
+    for (name, [lo, hi]) in &info.joints {
+        println!("  {name:<16} [{lo:>8.4}, {hi:>8.4}] rad");
+    }
+    println!("actuators  {}", info.actuators.len());
+    for (name, joint, [lo, hi]) in &info.actuators {
+        println!("  {name:<12} -> {joint:<16} [{lo:>6.1}, {hi:>6.1}] N m");
+    }
+    println!("feet (stand pose, world)");
+    for (name, p) in &info.feet {
+        println!("  {name:<8} ({:>7.4}, {:>7.4}, {:>7.4}) m", p.x, p.y, p.z);
+    }
+    println!("trunk height at stand: {:.4} m", info.stand_height);
+    Ok(())
+}
+
+fn stand(path: &PathBuf, duration: f64) -> Result<()> {
+    anyhow::ensure!(
+        duration > 0.0 && duration.is_finite(),
+        "--duration must be positive, got {duration}"
+    );
+    let mut plant = MujocoPlant::load(path)?;
+    let hold = JointHold::default();
+    let steps = (duration / plant.timestep()).round() as usize;
+    let start = Instant::now();
+    for _ in 0..steps {
+        let tau = hold.torques(plant.state());
+        plant
+            .step(&tau)
+            .context("standing with the joint PD hold")?;
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let s = plant.state();
+    let weight = plant.srb_params().mass * plant.srb_params().gravity;
+    let support: f64 = s.feet.iter().map(|f| f.force.z).sum();
+    println!("joint-space PD hold on {} for {duration} s", path.display());
+    println!("  trunk height      {:.4} m", s.trunk_position.z);
+    println!(
+        "  roll, pitch       {:.3}°, {:.3}°",
+        s.euler.x.to_degrees(),
+        s.euler.y.to_degrees()
+    );
+    println!(
+        "  feet in contact   {}",
+        s.feet.iter().filter(|f| f.contact).count()
+    );
+    println!("  Σ foot fz / m g   {:.4}", support / weight);
+    println!("  real-time factor  {:.1}x", duration / wall);
+    Ok(())
+}
+
+fn bench(path: &PathBuf, steps: usize) -> Result<()> {
+    let mut plant = MujocoPlant::load(path)?;
+    let hold = JointHold::default();
+    let start = Instant::now();
+    for _ in 0..steps {
+        let tau = hold.torques(plant.state());
+        plant.step(&tau)?;
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let rate = steps as f64 / wall;
+    println!("raw MuJoCo step (with state extraction, PD hold): {rate:.0} steps/s, {:.1} µs/step, {:.0}x real time",
+        1e6 / rate, rate * plant.timestep());
+    Ok(())
+}

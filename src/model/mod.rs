@@ -1,0 +1,5 @@
+//! The paper's single-rigid-body model: rotations, dynamics and parameters.
+
+pub mod params;
+pub mod rotation;
+pub mod srb;

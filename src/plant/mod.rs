@@ -1,0 +1,81 @@
+//! Plants: what the controllers act on. [`mujoco::MujocoPlant`] simulates the full-leg robot;
+//! [`rigid_body::RigidBodyPlant`] integrates the controllers' own SRB model.
+//!
+//! Both hand out the same plain [`RobotState`], so nothing downstream knows which one runs.
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::model::srb::{self, State};
+
+pub mod mujoco;
+pub mod rigid_body;
+
+/// Leg names in quadlab's order (Unitree convention).
+pub const LEG_NAMES: [&str; 4] = ["FR", "FL", "RR", "RL"];
+/// Joint suffixes per leg, in order (hip abduction, thigh, calf).
+pub const JOINT_SUFFIXES: [&str; 3] = ["hip_joint", "thigh_joint", "calf_joint"];
+/// Number of actuated joints.
+pub const NJOINTS: usize = 12;
+
+/// Joint torques, leg-major: `[FR hip, FR thigh, FR calf, FL hip, …]` (N·m).
+pub type JointTorques = [f64; NJOINTS];
+
+/// One foot's state.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FootState {
+    /// Foot centre (the `{leg}_foot` site) in the world frame (m).
+    pub position: Vector3<f64>,
+    /// Foot velocity in the world frame (m/s).
+    pub velocity: Vector3<f64>,
+    /// `∂position/∂q_leg`: the 3×3 Jacobian with respect to this leg's (hip, thigh, calf)
+    /// joints, world frame.
+    pub jacobian: Matrix3<f64>,
+    /// Whether the foot touches the ground.
+    pub contact: bool,
+    /// Ground reaction force on the foot, world frame (N); zero without contact.
+    pub force: Vector3<f64>,
+}
+
+/// Everything a controller may see of the robot, in plain data.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RobotState {
+    /// Simulation time (s).
+    pub time: f64,
+    /// Whole-robot centre of mass, world frame (m).
+    pub com_position: Vector3<f64>,
+    /// Whole-robot CoM velocity, world frame (m/s).
+    pub com_velocity: Vector3<f64>,
+    /// Trunk frame origin, world frame (m).
+    pub trunk_position: Vector3<f64>,
+    /// Trunk orientation as ZYX Euler angles `[roll φ, pitch θ, yaw ψ]` (rad).
+    pub euler: Vector3<f64>,
+    /// Trunk orientation, body to world.
+    pub rotation: Matrix3<f64>,
+    /// Trunk angular velocity in the body frame `ω_B` (rad/s).
+    pub omega_body: Vector3<f64>,
+    /// Joint positions, leg-major (rad).
+    pub joint_positions: [f64; NJOINTS],
+    /// Joint velocities, leg-major (rad/s).
+    pub joint_velocities: [f64; NJOINTS],
+    /// Bias forces `C(q, q̇)` (gravity, Coriolis) at the joints, leg-major (N·m).
+    pub joint_bias: [f64; NJOINTS],
+    /// Feet in [`LEG_NAMES`] order.
+    pub feet: [FootState; 4],
+}
+
+impl RobotState {
+    /// The SRB state `x = [p, Θ, v, ω_B]` with `p` the CoM.
+    pub fn srb_state(&self) -> State {
+        srb::state(
+            self.com_position,
+            self.euler,
+            self.com_velocity,
+            self.omega_body,
+        )
+    }
+
+    /// Levers `rᵢ = footᵢ − p` from the CoM to each foot (world frame).
+    pub fn levers(&self) -> srb::Levers {
+        std::array::from_fn(|i| self.feet[i].position - self.com_position)
+    }
+}

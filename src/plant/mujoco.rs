@@ -1,0 +1,614 @@
+//! The MuJoCo plant: a Unitree-named quadruped MJCF simulated with full leg dynamics.
+//!
+//! Every object is bound by name once at load (`trunk`, `{leg}_{hip,thigh,calf}_joint`, the
+//! motor driving each joint, the `{leg}_foot` site and the foot geom), so any MJCF that
+//! follows the Unitree naming with torque (motor) actuators can serve as the plant.
+//!
+//! A step runs MuJoCo's `mj_step2` (actuation, constraints, integration) then `mj_step1`
+//! (kinematics and velocities of the new state), so the state read after [`MujocoPlant::step`]
+//! is consistent with the positions it reports at no extra `mj_forward`.
+
+use std::path::{Path, PathBuf};
+
+use mujoco_rs::mujoco_c::{mjtBias, mjtJoint, mjtTrn, mjtWarning};
+use mujoco_rs::prelude::*;
+use nalgebra::{Matrix3, Vector3};
+use thiserror::Error;
+
+use super::{FootState, JointTorques, RobotState, JOINT_SUFFIXES, LEG_NAMES, NJOINTS};
+use crate::model::params::{BodyInertial, SrbParams};
+use crate::model::rotation::euler_zyx;
+
+/// Name of the trunk body.
+pub const TRUNK: &str = "trunk";
+/// Name of the nominal standing keyframe.
+pub const STAND_KEY: &str = "stand";
+
+/// Errors of the MuJoCo plant.
+#[derive(Debug, Error)]
+pub enum PlantError {
+    /// The MJCF file does not exist.
+    #[error("MJCF file {path} not found")]
+    FileNotFound {
+        /// The path as given.
+        path: PathBuf,
+    },
+    /// MuJoCo rejected the model.
+    #[error("cannot load MJCF {path}: {message}")]
+    Load {
+        /// The path as given.
+        path: PathBuf,
+        /// MuJoCo's message.
+        message: String,
+    },
+    /// A named object is missing.
+    #[error("MJCF {path}: no {kind} named `{name}`")]
+    MissingObject {
+        /// The model file.
+        path: PathBuf,
+        /// Object kind (`body`, `joint`, `site`, `keyframe`).
+        kind: &'static str,
+        /// The expected name.
+        name: String,
+    },
+    /// A joint has no motor actuator, or the wrong type.
+    #[error("MJCF {path}: {message}")]
+    BadObject {
+        /// The model file.
+        path: PathBuf,
+        /// What is wrong, naming the object.
+        message: String,
+    },
+    /// MuJoCo raised a warning (the simulation diverged or ran out of buffers).
+    #[error("simulation diverged at t = {time:.4} s: MuJoCo warning {warning} (info {info})")]
+    Diverged {
+        /// Simulation time of the last good step (s).
+        time: f64,
+        /// MuJoCo's warning name, e.g. `mjWARN_BADQACC`.
+        warning: &'static str,
+        /// MuJoCo's extra information (e.g. the offending DOF).
+        info: i32,
+    },
+    /// A command contains NaN or infinite values.
+    #[error("invalid {what}: {detail}")]
+    InvalidInput {
+        /// Which input.
+        what: &'static str,
+        /// What is wrong.
+        detail: String,
+    },
+}
+
+/// Indices of one leg's objects.
+#[derive(Clone, Debug)]
+struct LegBinding {
+    qpos: [usize; 3],
+    dof: [usize; 3],
+    actuator: [usize; 3],
+    site: usize,
+    foot_geom: usize,
+}
+
+/// A model fact sheet for `quadlab inspect`.
+#[derive(Clone, Debug)]
+pub struct ModelInfo {
+    /// The model file.
+    pub path: PathBuf,
+    /// Bodies of the robot: name and mass (kg).
+    pub bodies: Vec<(String, f64)>,
+    /// SRB parameters at the `stand` pose.
+    pub srb: SrbParams,
+    /// Joints: name and range (rad).
+    pub joints: Vec<(String, [f64; 2])>,
+    /// Actuators: name, joint, torque limits (N·m).
+    pub actuators: Vec<(String, String, [f64; 2])>,
+    /// Feet: site name and position at the `stand` pose (world, m).
+    pub feet: Vec<(String, Vector3<f64>)>,
+    /// Physics timestep (s).
+    pub timestep: f64,
+    /// Trunk height at the `stand` pose (m).
+    pub stand_height: f64,
+}
+
+/// The MuJoCo-simulated robot.
+pub struct MujocoPlant {
+    path: PathBuf,
+    data: MjData<Box<MjModel>>,
+    trunk: usize,
+    trunk_dof: usize,
+    legs: [LegBinding; 4],
+    torque_limits: [[f64; 2]; NJOINTS],
+    stand_key: usize,
+    warning_baseline: Vec<i32>,
+    jacp: Vec<f64>,
+    state: RobotState,
+    srb: SrbParams,
+}
+
+fn missing(path: &Path, kind: &'static str, name: &str) -> PlantError {
+    PlantError::MissingObject {
+        path: path.to_path_buf(),
+        kind,
+        name: name.to_string(),
+    }
+}
+
+const WARNING_NAMES: [&str; mjtWarning::mjNWARNING as usize] = [
+    "mjWARN_INERTIA",
+    "mjWARN_CONTACTFULL",
+    "mjWARN_CNSTRFULL",
+    "mjWARN_BADQPOS",
+    "mjWARN_BADQVEL",
+    "mjWARN_BADQACC",
+    "mjWARN_BADCTRL",
+];
+
+impl MujocoPlant {
+    /// Loads `path`, binds every object by name and resets to the `stand` keyframe.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, PlantError> {
+        let path = path.as_ref().to_path_buf();
+        if !path.is_file() {
+            return Err(PlantError::FileNotFound { path });
+        }
+        let model = MjModel::from_xml(&path).map_err(|e| PlantError::Load {
+            path: path.clone(),
+            message: one_line(&e.to_string()),
+        })?;
+        let trunk = model
+            .name_to_id(MjtObjBase::mjOBJ_BODY, TRUNK)
+            .ok_or_else(|| missing(&path, "body", TRUNK))?;
+        let trunk_joint = (0..model.ffi().njnt as usize)
+            .find(|&j| {
+                model.jnt_bodyid()[j] as usize == trunk
+                    && model.jnt_type()[j] == mjtJoint::mjJNT_FREE
+            })
+            .ok_or_else(|| PlantError::BadObject {
+                path: path.clone(),
+                message: format!("body `{TRUNK}` has no free joint"),
+            })?;
+        let trunk_dof = model.jnt_dofadr()[trunk_joint] as usize;
+        let stand_key = model
+            .name_to_id(MjtObjBase::mjOBJ_KEY, STAND_KEY)
+            .ok_or_else(|| missing(&path, "keyframe", STAND_KEY))?;
+
+        let mut torque_limits = [[0.0; 2]; NJOINTS];
+        let mut legs = Vec::with_capacity(4);
+        for (leg, leg_name) in LEG_NAMES.iter().enumerate() {
+            let mut qpos = [0; 3];
+            let mut dof = [0; 3];
+            let mut actuator = [0; 3];
+            for (k, suffix) in JOINT_SUFFIXES.iter().enumerate() {
+                let name = format!("{leg_name}_{suffix}");
+                let joint = model
+                    .name_to_id(MjtObjBase::mjOBJ_JOINT, &name)
+                    .ok_or_else(|| missing(&path, "joint", &name))?;
+                if model.jnt_type()[joint] != mjtJoint::mjJNT_HINGE {
+                    return Err(PlantError::BadObject {
+                        path: path.clone(),
+                        message: format!("joint `{name}` is not a hinge"),
+                    });
+                }
+                qpos[k] = model.jnt_qposadr()[joint] as usize;
+                dof[k] = model.jnt_dofadr()[joint] as usize;
+                let act = (0..model.ffi().nu as usize)
+                    .find(|&a| {
+                        model.actuator_trntype()[a] == mjtTrn::mjTRN_JOINT
+                            && model.actuator_trnid()[a][0] as usize == joint
+                    })
+                    .ok_or_else(|| PlantError::BadObject {
+                        path: path.clone(),
+                        message: format!("no actuator drives joint `{name}`"),
+                    })?;
+                if model.actuator_biastype()[act] != mjtBias::mjBIAS_NONE {
+                    return Err(PlantError::BadObject {
+                        path: path.clone(),
+                        message: format!(
+                            "the actuator of joint `{name}` is not a torque motor (it has a bias term, e.g. a position servo)"
+                        ),
+                    });
+                }
+                let gear = model.actuator_gear()[act][0];
+                let range = if model.actuator_ctrllimited()[act] {
+                    model.actuator_ctrlrange()[act]
+                } else {
+                    model.actuator_forcerange()[act]
+                };
+                torque_limits[3 * leg + k] = [range[0] * gear, range[1] * gear];
+                actuator[k] = act;
+            }
+            let site_name = format!("{leg_name}_foot");
+            let site = model
+                .name_to_id(MjtObjBase::mjOBJ_SITE, &site_name)
+                .ok_or_else(|| missing(&path, "site", &site_name))?;
+            // The foot geom: the colliding geom of the site's body closest to the site.
+            let site_body = model.site_bodyid()[site];
+            let site_pos = model.site_pos()[site];
+            let foot_geom = (0..model.ffi().ngeom as usize)
+                .filter(|&g| model.geom_bodyid()[g] == site_body && model.geom_contype()[g] != 0)
+                .min_by(|&a, &b| {
+                    let da = dist3(&model.geom_pos()[a], &site_pos);
+                    let db = dist3(&model.geom_pos()[b], &site_pos);
+                    da.total_cmp(&db)
+                })
+                .ok_or_else(|| PlantError::BadObject {
+                    path: path.clone(),
+                    message: format!("site `{site_name}` has no colliding foot geom on its body"),
+                })?;
+            legs.push(LegBinding {
+                qpos,
+                dof,
+                actuator,
+                site,
+                foot_geom,
+            });
+        }
+        let legs: [LegBinding; 4] = legs.try_into().expect("four legs were bound");
+        let nv = model.ffi().nv as usize;
+        let data = MjData::new(Box::new(model));
+        let mut plant = Self {
+            path,
+            data,
+            trunk,
+            trunk_dof,
+            legs,
+            torque_limits,
+            stand_key,
+            warning_baseline: vec![0; WARNING_NAMES.len()],
+            jacp: vec![0.0; 3 * nv],
+            state: RobotState::default(),
+            srb: SrbParams {
+                mass: 0.0,
+                inertia: Matrix3::zeros(),
+                gravity: 0.0,
+            },
+        };
+        plant.reset()?;
+        plant.srb = plant.composite_params();
+        Ok(plant)
+    }
+
+    /// The model file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Resets to the `stand` keyframe (time 0, no external forces).
+    pub fn reset(&mut self) -> Result<(), PlantError> {
+        self.data
+            .reset_keyframe(self.stand_key)
+            .map_err(|e| PlantError::BadObject {
+                path: self.path.clone(),
+                message: format!("cannot reset to keyframe `{STAND_KEY}`: {e}"),
+            })?;
+        self.data.forward();
+        self.warning_baseline = self.warning_counts();
+        self.refresh_state();
+        self.check_warnings()
+    }
+
+    /// The current state.
+    pub fn state(&self) -> &RobotState {
+        &self.state
+    }
+
+    /// SRB parameters of the loaded model at the `stand` pose: total mass and composite
+    /// inertia about the CoM in the trunk frame.
+    pub fn srb_params(&self) -> &SrbParams {
+        &self.srb
+    }
+
+    /// Physics timestep (s).
+    pub fn timestep(&self) -> f64 {
+        self.data.model().ffi().opt.timestep
+    }
+
+    /// Joint torque limits `[min, max]` per joint, leg-major (N·m).
+    pub fn torque_limits(&self) -> &[[f64; 2]; NJOINTS] {
+        &self.torque_limits
+    }
+
+    /// Applies `torques` (clamped to the actuator limits) for one physics step.
+    pub fn step(&mut self, torques: &JointTorques) -> Result<(), PlantError> {
+        if let Some(i) = torques.iter().position(|t| !t.is_finite()) {
+            return Err(PlantError::InvalidInput {
+                what: "joint torque",
+                detail: format!("torque {i} is {}", torques[i]),
+            });
+        }
+        let ctrl = self.data.ctrl_mut();
+        for (leg, binding) in self.legs.iter().enumerate() {
+            for k in 0..3 {
+                let j = 3 * leg + k;
+                let [lo, hi] = self.torque_limits[j];
+                ctrl[binding.actuator[k]] = torques[j].clamp(lo, hi);
+            }
+        }
+        let time = self.data.time();
+        self.data.step2();
+        self.check_warnings_at(time)?;
+        self.data.step1();
+        self.check_warnings_at(time)?;
+        self.refresh_state();
+        Ok(())
+    }
+
+    /// Sets an external force (world frame, N) on the trunk, applied at `point` given in the
+    /// trunk frame relative to the trunk origin; it stays until changed. Zero removes it.
+    pub fn set_trunk_force(&mut self, force: Vector3<f64>, point: Vector3<f64>) {
+        let trunk = self.trunk;
+        let com = Vector3::from(self.data.xipos()[trunk]);
+        let origin = Vector3::from(self.data.xpos()[trunk]);
+        let arm = origin + self.state.rotation * point - com;
+        let torque = arm.cross(&force);
+        let wrench = &mut self.data.xfrc_applied_mut()[trunk];
+        wrench[..3].copy_from_slice(force.as_slice());
+        wrench[3..].copy_from_slice(torque.as_slice());
+    }
+
+    /// Overwrites the joint positions (leg-major) and base pose, keeping velocities, and
+    /// recomputes the state without stepping time. For tests and tools.
+    pub fn set_configuration(
+        &mut self,
+        base_position: Vector3<f64>,
+        base_quaternion: [f64; 4],
+        joints: &[f64; NJOINTS],
+    ) {
+        let free = self.data.model().jnt_qposadr()[0] as usize;
+        let qpos = self.data.qpos_mut();
+        qpos[free..free + 3].copy_from_slice(base_position.as_slice());
+        qpos[free + 3..free + 7].copy_from_slice(&base_quaternion);
+        for (leg, binding) in self.legs.iter().enumerate() {
+            for k in 0..3 {
+                qpos[binding.qpos[k]] = joints[3 * leg + k];
+            }
+        }
+        self.data.forward();
+        self.refresh_state();
+    }
+
+    /// Pairs of geom names in contact, for checking what touches the floor.
+    pub fn contact_pairs(&self) -> Vec<(String, String)> {
+        let model = self.data.model();
+        let name = |g: i32| {
+            model
+                .id_to_name(MjtObjBase::mjOBJ_GEOM, g as usize)
+                .map(str::to_string)
+                .unwrap_or_else(|| format!("geom#{g}"))
+        };
+        self.data
+            .contact()
+            .iter()
+            .map(|c| (name(c.geom1), name(c.geom2)))
+            .collect()
+    }
+
+    /// Names of the foot geoms, in [`LEG_NAMES`] order.
+    pub fn foot_geom_names(&self) -> Vec<String> {
+        let model = self.data.model();
+        self.legs
+            .iter()
+            .map(|l| {
+                model
+                    .id_to_name(MjtObjBase::mjOBJ_GEOM, l.foot_geom)
+                    .map(str::to_string)
+                    .unwrap_or_else(|| format!("geom#{}", l.foot_geom))
+            })
+            .collect()
+    }
+
+    /// The model's facts, for `quadlab inspect`.
+    pub fn info(&mut self) -> Result<ModelInfo, PlantError> {
+        self.reset()?;
+        let model = self.data.model();
+        let name_of = |kind: MjtObjBase, id: usize| {
+            model
+                .id_to_name(kind, id)
+                .map(str::to_string)
+                .unwrap_or_else(|| format!("#{id}"))
+        };
+        let bodies = self
+            .robot_bodies()
+            .into_iter()
+            .map(|b| (name_of(MjtObjBase::mjOBJ_BODY, b), model.body_mass()[b]))
+            .collect();
+        let joints = (0..model.ffi().njnt as usize)
+            .filter(|&j| model.jnt_type()[j] == mjtJoint::mjJNT_HINGE)
+            .map(|j| (name_of(MjtObjBase::mjOBJ_JOINT, j), model.jnt_range()[j]))
+            .collect();
+        let actuators = self
+            .legs
+            .iter()
+            .enumerate()
+            .flat_map(|(leg, b)| (0..3).map(move |k| (leg, k, b.actuator[k])))
+            .map(|(leg, k, a)| {
+                (
+                    name_of(MjtObjBase::mjOBJ_ACTUATOR, a),
+                    format!("{}_{}", LEG_NAMES[leg], JOINT_SUFFIXES[k]),
+                    self.torque_limits[3 * leg + k],
+                )
+            })
+            .collect();
+        let feet = self
+            .legs
+            .iter()
+            .enumerate()
+            .map(|(leg, b)| {
+                (
+                    name_of(MjtObjBase::mjOBJ_SITE, b.site),
+                    self.state.feet[leg].position,
+                )
+            })
+            .collect();
+        Ok(ModelInfo {
+            path: self.path.clone(),
+            bodies,
+            srb: self.srb.clone(),
+            joints,
+            actuators,
+            feet,
+            timestep: self.timestep(),
+            stand_height: self.state.trunk_position.z,
+        })
+    }
+
+    /// Bodies of the robot: the trunk's subtree.
+    fn robot_bodies(&self) -> Vec<usize> {
+        let model = self.data.model();
+        let root = model.body_rootid()[self.trunk];
+        (1..model.ffi().nbody as usize)
+            .filter(|&b| model.body_rootid()[b] == root)
+            .collect()
+    }
+
+    /// Composite SRB parameters at the current (stand) pose.
+    fn composite_params(&self) -> SrbParams {
+        let model = self.data.model();
+        let bodies: Vec<BodyInertial> = self
+            .robot_bodies()
+            .into_iter()
+            .map(|b| {
+                let frame = mat3(&self.data.ximat()[b]);
+                let principal = Matrix3::from_diagonal(&Vector3::from(model.body_inertia()[b]));
+                BodyInertial {
+                    name: model
+                        .id_to_name(MjtObjBase::mjOBJ_BODY, b)
+                        .unwrap_or_default()
+                        .to_string(),
+                    mass: model.body_mass()[b],
+                    com: Vector3::from(self.data.xipos()[b]),
+                    inertia: frame * principal * frame.transpose(),
+                }
+            })
+            .collect();
+        let mut params = SrbParams::composite(&bodies, &self.state.rotation);
+        params.gravity = -model.ffi().opt.gravity[2];
+        params
+    }
+
+    fn warning_counts(&self) -> Vec<i32> {
+        self.data.warning()[..WARNING_NAMES.len()]
+            .iter()
+            .map(|w| w.number)
+            .collect()
+    }
+
+    fn check_warnings(&self) -> Result<(), PlantError> {
+        self.check_warnings_at(self.data.time())
+    }
+
+    fn check_warnings_at(&self, time: f64) -> Result<(), PlantError> {
+        let warnings = self.data.warning();
+        for (i, name) in WARNING_NAMES.iter().enumerate() {
+            if warnings[i].number > self.warning_baseline[i] {
+                return Err(PlantError::Diverged {
+                    time,
+                    warning: name,
+                    info: warnings[i].lastinfo,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Re-reads the plain state from `mjData` (positions and velocities must be current).
+    fn refresh_state(&mut self) {
+        self.data.subtree_vel();
+        let trunk = self.trunk;
+        let d = &self.data;
+        let rotation = mat3(&d.xmat()[trunk]);
+        let qpos = d.qpos();
+        let qvel = d.qvel();
+        let bias = d.qfrc_bias();
+        let mut state = RobotState {
+            time: d.time(),
+            com_position: Vector3::from(d.subtree_com()[trunk]),
+            com_velocity: Vector3::from(d.subtree_linvel()[trunk]),
+            trunk_position: Vector3::from(d.xpos()[trunk]),
+            euler: euler_zyx(&rotation),
+            rotation,
+            omega_body: Vector3::new(
+                qvel[self.trunk_dof + 3],
+                qvel[self.trunk_dof + 4],
+                qvel[self.trunk_dof + 5],
+            ),
+            ..RobotState::default()
+        };
+        for (leg, b) in self.legs.iter().enumerate() {
+            for k in 0..3 {
+                state.joint_positions[3 * leg + k] = qpos[b.qpos[k]];
+                state.joint_velocities[3 * leg + k] = qvel[b.dof[k]];
+                state.joint_bias[3 * leg + k] = bias[b.dof[k]];
+            }
+        }
+        let nv = qvel.len();
+        for (leg, b) in self.legs.iter().enumerate() {
+            site_jacobian(d, b.site, &mut self.jacp);
+            let jacp = &self.jacp;
+            let mut velocity = Vector3::zeros();
+            for r in 0..3 {
+                velocity[r] = (0..nv).map(|c| jacp[r * nv + c] * qvel[c]).sum();
+            }
+            let mut jacobian = Matrix3::zeros();
+            for r in 0..3 {
+                for k in 0..3 {
+                    jacobian[(r, k)] = jacp[r * nv + b.dof[k]];
+                }
+            }
+            state.feet[leg] = FootState {
+                position: Vector3::from(d.site_xpos()[b.site]),
+                velocity,
+                jacobian,
+                contact: false,
+                force: Vector3::zeros(),
+            };
+        }
+        for (i, c) in d.contact().iter().enumerate() {
+            let leg = self
+                .legs
+                .iter()
+                .position(|b| b.foot_geom as i32 == c.geom1 || b.foot_geom as i32 == c.geom2);
+            let Some(leg) = leg else { continue };
+            let local = d.contact_force(i);
+            let frame = &c.frame;
+            let mut world = Vector3::zeros();
+            for axis in 0..3 {
+                world += Vector3::new(frame[3 * axis], frame[3 * axis + 1], frame[3 * axis + 2])
+                    * local[axis];
+            }
+            // mj_contactForce gives the force geom1 exerts on geom2 along the normal
+            // (which points from geom1 to geom2).
+            let on_foot = if c.geom2 == self.legs[leg].foot_geom as i32 {
+                world
+            } else {
+                -world
+            };
+            state.feet[leg].contact = true;
+            state.feet[leg].force += on_foot;
+        }
+        self.state = state;
+    }
+}
+
+/// Translational Jacobian of `site` (3 × nv, row-major) into `out`.
+fn site_jacobian(d: &MjData<Box<MjModel>>, site: usize, out: &mut [f64]) {
+    let (jacp, _) = d.jac_site(true, false, site);
+    out.copy_from_slice(&jacp);
+}
+
+fn mat3(m: &[f64; 9]) -> Matrix3<f64> {
+    Matrix3::from_row_slice(m)
+}
+
+fn dist3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+/// MuJoCo's multi-line messages folded onto one line.
+fn one_line(message: &str) -> String {
+    message
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join("; ")
+}

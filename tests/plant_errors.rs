@@ -1,0 +1,142 @@
+//! Bad models and diverging simulations are errors that name the file or the object.
+
+use nalgebra::Vector3;
+use quadlab::plant::mujoco::{MujocoPlant, PlantError};
+
+const MJCF: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf");
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("quadlab-test-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn a_missing_file_names_the_path() {
+    let err = MujocoPlant::load("/nonexistent/robot.xml").err().unwrap();
+    assert_eq!(
+        err.to_string(),
+        "MJCF file /nonexistent/robot.xml not found"
+    );
+}
+
+#[test]
+fn malformed_xml_names_the_file() {
+    let dir = temp_dir("malformed");
+    let path = dir.join("broken.xml");
+    std::fs::write(
+        &path,
+        "<mujoco><worldbody><body name=\"trunk\"></worldbody></mujoco>",
+    )
+    .unwrap();
+    let err = MujocoPlant::load(&path).err().unwrap();
+    let msg = err.to_string();
+    assert!(matches!(err, PlantError::Load { .. }), "{msg}");
+    assert!(
+        msg.starts_with(&format!("cannot load MJCF {}: ", path.display())),
+        "{msg}"
+    );
+    assert!(
+        msg.len() > format!("cannot load MJCF {}: ", path.display()).len() + 5,
+        "MuJoCo's reason is included: {msg}"
+    );
+}
+
+#[test]
+fn a_model_without_fr_calf_joint_names_the_joint() {
+    let dir = temp_dir("nocalf");
+    let robot = std::fs::read_to_string(format!("{MJCF}/a1.xml")).unwrap();
+    let renamed = robot.replace("FR_calf_joint", "FR_knee");
+    assert_ne!(robot, renamed);
+    std::fs::write(dir.join("a1.xml"), renamed).unwrap();
+    std::fs::copy(format!("{MJCF}/scene_flat.xml"), dir.join("scene_flat.xml")).unwrap();
+    let path = dir.join("scene_flat.xml");
+    let err = MujocoPlant::load(&path).err().unwrap();
+    assert_eq!(
+        err.to_string(),
+        format!("MJCF {}: no joint named `FR_calf_joint`", path.display())
+    );
+}
+
+#[test]
+fn a_missing_foot_site_and_keyframe_are_named() {
+    let dir = temp_dir("nosite");
+    let robot = std::fs::read_to_string(format!("{MJCF}/a1.xml")).unwrap();
+    std::fs::write(
+        dir.join("nosite.xml"),
+        robot.replace("<site name=\"RL_foot\"", "<site name=\"RL_toe\""),
+    )
+    .unwrap();
+    let err = MujocoPlant::load(dir.join("nosite.xml")).err().unwrap();
+    assert!(
+        err.to_string().ends_with("no site named `RL_foot`"),
+        "{err}"
+    );
+    std::fs::write(
+        dir.join("nokey.xml"),
+        robot.replace("<key name=\"stand\"", "<key name=\"crouch\""),
+    )
+    .unwrap();
+    let err = MujocoPlant::load(dir.join("nokey.xml")).err().unwrap();
+    assert!(
+        err.to_string().ends_with("no keyframe named `stand`"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_position_servo_is_rejected() {
+    let dir = temp_dir("servo");
+    let robot = std::fs::read_to_string(format!("{MJCF}/a1.xml")).unwrap();
+    let servo = robot.replace(
+        "<motor name=\"FL_thigh\" joint=\"FL_thigh_joint\" class=\"a1_motor\"/>",
+        "<position name=\"FL_thigh\" joint=\"FL_thigh_joint\" kp=\"50\"/>",
+    );
+    assert_ne!(robot, servo);
+    std::fs::write(dir.join("a1.xml"), servo).unwrap();
+    let err = MujocoPlant::load(dir.join("a1.xml")).err().unwrap();
+    assert!(
+        err.to_string()
+            .contains("the actuator of joint `FL_thigh_joint` is not a torque motor"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_diverging_simulation_is_an_error_not_a_silent_reset() {
+    let mut plant = MujocoPlant::load(format!("{MJCF}/scene_flat.xml")).unwrap();
+    let tau = [0.0; 12];
+    for _ in 0..10 {
+        plant.step(&tau).unwrap();
+    }
+    plant.set_trunk_force(Vector3::new(1e300, 0.0, 1e300), Vector3::zeros());
+    let mut result = Ok(());
+    for _ in 0..10 {
+        result = plant.step(&tau);
+        if result.is_err() {
+            break;
+        }
+    }
+    let err = result.expect_err("the blow-up is reported");
+    match &err {
+        PlantError::Diverged { time, warning, .. } => {
+            assert!((*time - 0.02).abs() < 1e-9, "reported at t = {time}");
+            assert!(warning.starts_with("mjWARN_BAD"), "{warning}");
+        }
+        other => panic!("unexpected error {other}"),
+    }
+    assert!(
+        err.to_string()
+            .starts_with("simulation diverged at t = 0.0200 s: MuJoCo warning mjWARN_BAD"),
+        "{err}"
+    );
+}
+
+#[test]
+fn nan_torques_are_an_error() {
+    let mut plant = MujocoPlant::load(format!("{MJCF}/scene_flat.xml")).unwrap();
+    let mut tau = [0.0; 12];
+    tau[7] = f64::NAN;
+    let err = plant.step(&tau).err().unwrap();
+    assert_eq!(err.to_string(), "invalid joint torque: torque 7 is NaN");
+}
