@@ -189,6 +189,23 @@ impl SrbModel {
         }
     }
 
+    /// The state derivative caused by an external force `force` (world, N) acting at
+    /// `lever` from the CoM: `v̇ = F / m`, `ω̇_B = I_B⁻¹ Rᵀ (r × F)`.
+    pub fn external_acceleration(
+        &self,
+        x: &State,
+        force: &Vector3<f64>,
+        lever: &Vector3<f64>,
+    ) -> State {
+        let r = rotation_zyx(&block(x, THETA));
+        state(
+            Vector3::zeros(),
+            Vector3::zeros(),
+            force / self.params.mass,
+            self.inertia_inv * r.transpose() * lever.cross(force),
+        )
+    }
+
     /// One classical Runge–Kutta 4 step of `f` with the levers and forces held constant.
     pub fn step_rk4(&self, dt: f64, x: &State, levers: &Levers, u: &Forces) -> State {
         let k1 = self.dynamics(x, levers, u);

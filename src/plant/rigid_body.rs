@@ -1,1 +1,202 @@
-//! placeholder
+//! The rigid-body plant: the controllers' own SRB model `ẋ = f(x, ϑ, u)` integrated at the
+//! physics rate with RK4 — the "no legs" side of a model-mismatch study.
+//!
+//! Stance feet stay pinned where they touched down; swing feet follow the targets they are
+//! given. Commanded forces are applied after projecting each stance force onto the plant's
+//! friction cone `‖(f_x, f_y)‖ ≤ μ f_z`, `f_z ≥ 0` (a foot can push, never pull); swing
+//! feet apply nothing.
+
+use nalgebra::{Matrix3, Vector3};
+use thiserror::Error;
+
+use super::{FootState, RobotState};
+use crate::model::params::SrbParams;
+use crate::model::rotation::rotation_zyx;
+use crate::model::srb::{self, leg_force, Forces, SrbModel, State, NLEGS, NX};
+
+/// Errors of the rigid-body plant.
+#[derive(Debug, Error)]
+pub enum RigidBodyError {
+    /// The state left the finite numbers.
+    #[error("rigid-body simulation diverged at t = {time:.4} s")]
+    Diverged {
+        /// Time of the last good step (s).
+        time: f64,
+    },
+    /// A command contains NaN or infinite values.
+    #[error("invalid {what}: not finite")]
+    InvalidInput {
+        /// Which input.
+        what: &'static str,
+    },
+    /// The parameters are unusable.
+    #[error("rigid-body plant: SRB inertia is not invertible")]
+    SingularInertia,
+}
+
+/// The SRB simulated with its own model.
+#[derive(Clone, Debug)]
+pub struct RigidBodyPlant {
+    model: SrbModel,
+    x: State,
+    time: f64,
+    dt: f64,
+    mu: f64,
+    feet: [Vector3<f64>; NLEGS],
+    contact: [bool; NLEGS],
+    applied: Forces,
+    external: (Vector3<f64>, Vector3<f64>),
+    previous_feet: [Vector3<f64>; NLEGS],
+}
+
+impl RigidBodyPlant {
+    /// A plant at state `x0` with feet at `feet` (all in stance), timestep `dt` and ground
+    /// friction `mu`.
+    pub fn new(
+        params: SrbParams,
+        x0: State,
+        feet: [Vector3<f64>; NLEGS],
+        dt: f64,
+        mu: f64,
+    ) -> Result<Self, RigidBodyError> {
+        let model = SrbModel::new(params).ok_or(RigidBodyError::SingularInertia)?;
+        Ok(Self {
+            model,
+            x: x0,
+            time: 0.0,
+            dt,
+            mu,
+            feet,
+            contact: [true; NLEGS],
+            applied: Forces::zeros(),
+            external: (Vector3::zeros(), Vector3::zeros()),
+            previous_feet: feet,
+        })
+    }
+
+    /// Physics timestep (s).
+    pub fn timestep(&self) -> f64 {
+        self.dt
+    }
+
+    /// The SRB state.
+    pub fn srb_state(&self) -> &State {
+        &self.x
+    }
+
+    /// The SRB parameters simulated.
+    pub fn params(&self) -> &SrbParams {
+        self.model.params()
+    }
+
+    /// Sets an external force (world, N) at `point` in the body frame relative to the CoM;
+    /// it stays until changed.
+    pub fn set_external_force(&mut self, force: Vector3<f64>, point: Vector3<f64>) {
+        self.external = (force, point);
+    }
+
+    /// Projects a force onto the plant's friction cone (and `f_z ≥ 0`).
+    pub fn project(&self, f: Vector3<f64>) -> Vector3<f64> {
+        let fz = f.z.max(0.0);
+        let t = (f.x * f.x + f.y * f.y).sqrt();
+        let limit = self.mu * fz;
+        let scale = if t > limit {
+            if t > 0.0 {
+                limit / t
+            } else {
+                0.0
+            }
+        } else {
+            1.0
+        };
+        Vector3::new(f.x * scale, f.y * scale, fz)
+    }
+
+    /// One physics step: `stance[i]` says whether foot i is on the ground, `swing_targets`
+    /// give the swing feet's positions at the end of the step; `forces` are the commanded
+    /// GRFs (world).
+    pub fn step(
+        &mut self,
+        forces: &Forces,
+        stance: &[bool; NLEGS],
+        swing_targets: &[Vector3<f64>; NLEGS],
+    ) -> Result<(), RigidBodyError> {
+        if forces.iter().any(|v| !v.is_finite()) {
+            return Err(RigidBodyError::InvalidInput { what: "forces" });
+        }
+        if swing_targets
+            .iter()
+            .any(|p| p.iter().any(|v| !v.is_finite()))
+        {
+            return Err(RigidBodyError::InvalidInput {
+                what: "swing targets",
+            });
+        }
+        let mut u = Forces::zeros();
+        for leg in 0..NLEGS {
+            if stance[leg] {
+                let f = self.project(leg_force(forces, leg));
+                u.fixed_rows_mut::<3>(3 * leg).copy_from(&f);
+            }
+        }
+        self.previous_feet = self.feet;
+        let (ext_force, ext_point) = self.external;
+        let model = &self.model;
+        let feet = self.feet;
+        let deriv = |x: &State| {
+            let p = srb::block(x, srb::P);
+            let levers: srb::Levers = std::array::from_fn(|i| feet[i] - p);
+            let lever_ext = rotation_zyx(&srb::block(x, srb::THETA)) * ext_point;
+            model.dynamics(x, &levers, &u) + model.external_acceleration(x, &ext_force, &lever_ext)
+        };
+        let dt = self.dt;
+        let x = self.x;
+        let k1 = deriv(&x);
+        let k2 = deriv(&(x + k1 * (dt / 2.0)));
+        let k3 = deriv(&(x + k2 * (dt / 2.0)));
+        let k4 = deriv(&(x + k3 * dt));
+        let next = x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
+        if next.iter().any(|v| !v.is_finite()) || next.norm() > 1e6 {
+            return Err(RigidBodyError::Diverged { time: self.time });
+        }
+        self.x = next;
+        self.time += dt;
+        for leg in 0..NLEGS {
+            if !stance[leg] {
+                self.feet[leg] = swing_targets[leg];
+            }
+        }
+        self.contact = *stance;
+        self.applied = u;
+        Ok(())
+    }
+
+    /// The plain state (no joints: joint fields are zero, foot Jacobians identity).
+    pub fn state(&self) -> RobotState {
+        let euler = srb::block(&self.x, srb::THETA);
+        let feet = std::array::from_fn(|i| FootState {
+            position: self.feet[i],
+            velocity: (self.feet[i] - self.previous_feet[i]) / self.dt,
+            jacobian: Matrix3::identity(),
+            contact: self.contact[i],
+            force: leg_force(&self.applied, i),
+        });
+        RobotState {
+            time: self.time,
+            com_position: srb::block(&self.x, srb::P),
+            com_velocity: srb::block(&self.x, srb::V),
+            trunk_position: srb::block(&self.x, srb::P),
+            euler,
+            rotation: rotation_zyx(&euler),
+            omega_body: srb::block(&self.x, srb::OMEGA),
+            feet,
+            ..RobotState::default()
+        }
+    }
+
+    /// Overwrites the state (for tests that start from a disturbance).
+    pub fn set_srb_state(&mut self, x: State) {
+        debug_assert_eq!(x.len(), NX);
+        self.x = x;
+    }
+}

@@ -1,0 +1,516 @@
+//! Algorithm 1 of the paper: the SRB model-predictive force planner.
+//!
+//! ```text
+//! min_{u₁…u_N}  Σᵢ₌₁ᴺ γ^(i−1) r(x̂ᵢ, x_des,ᵢ, uᵢ)          (MPC)
+//!   s.t.  x̂₀ = x_k,   x̂ᵢ = Φ(δ, x̂ᵢ₋₁, ϑᵢ, uᵢ)               (dynamics)
+//!         C(i) uᵢ = 0                                      (swing feet carry no force)
+//!         |f_x|, |f_y| ≤ μ f_z,  0 ≤ f_z ≤ f_max            (friction pyramid, bounds)
+//! ```
+//!
+//! `uᵢ` acts over step i and `x̂ᵢ` is the state at its end. The nonlinear dynamics are
+//! linearised along the current guess of the trajectory and the resulting QP is solved in
+//! sparse form with states and stance forces as variables (swing-foot forces are not
+//! variables at all). One SQP iteration per tick (real-time iteration), warm-started from the
+//! shifted previous plan, is the default; more iterations with a step-norm test converge to
+//! the nonlinear optimum.
+//!
+//! With a [`Terminal::Q`] cost the last running cost is replaced by
+//! `Q(x̂_N, x_des,N, u_N; w) = zᵀ diag(w) z`, `z = [x̂_N − x_des,N; Σ f_N − m g]` — the RQL
+//! actor (Algorithm 2), the same QP with the same constraints.
+
+mod assembly;
+mod settings;
+
+use std::collections::HashMap;
+use std::time::Instant;
+
+use nalgebra::Vector3;
+use serde::Serialize;
+use thiserror::Error;
+
+use self::assembly::{project_force, structure, walk_a, walk_p, Layout};
+pub use self::settings::{FrictionModel, MpcSettings};
+use super::cost::RunningCost;
+use super::qp::{QpError, QpSettings, QpSolver, QpStatus};
+use crate::model::params::SrbParams;
+use crate::model::srb::{leg_force, Forces, Levers, Linearization, SrbModel, State, NLEGS, NX};
+
+/// The cost on the last step.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Terminal {
+    /// The running cost, as on every other step (plain MPC).
+    Running,
+    /// A diagonal quadratic Q-function: 12 state weights then 3 weights on `Σ f − m g`.
+    Q([f64; NX + 3]),
+}
+
+/// MPC errors: bad settings or inputs (never a solver failure, which is an outcome).
+#[derive(Debug, Error)]
+pub enum MpcError {
+    /// A setting is out of range.
+    #[error("controller setting `{field}` = {value} is out of range (allowed: {range})")]
+    Setting {
+        /// Field name.
+        field: &'static str,
+        /// Allowed range.
+        range: &'static str,
+        /// The value given.
+        value: String,
+    },
+    /// An input contains NaN or infinity.
+    #[error("MPC input `{what}` is not finite")]
+    NonFinite {
+        /// Which input, e.g. `x0` or `x_des[3]`.
+        what: String,
+    },
+    /// The per-step inputs do not cover the horizon.
+    #[error("MPC input `{what}` has {got} steps, the horizon is {horizon}")]
+    Horizon {
+        /// Which input.
+        what: &'static str,
+        /// Its length.
+        got: usize,
+        /// The horizon.
+        horizon: usize,
+    },
+    /// The SRB inertia is singular.
+    #[error("SRB inertia is not invertible")]
+    SingularInertia,
+    /// A QP set-up bug.
+    #[error(transparent)]
+    Qp(#[from] QpError),
+}
+
+/// One tick's inputs over the horizon (index i = 0..N−1 is the paper's step i+1).
+#[derive(Clone, Copy, Debug)]
+pub struct MpcInput<'a> {
+    /// Current state `x_k`.
+    pub x0: &'a State,
+    /// Desired states `x_des(i)`.
+    pub x_des: &'a [State],
+    /// Levers `ϑ(i)`.
+    pub levers: &'a [Levers],
+    /// Contact schedule `C(i)`: true = stance.
+    pub contacts: &'a [[bool; NLEGS]],
+}
+
+/// How the returned plan was obtained.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    /// The QP was solved.
+    Optimal,
+    /// The QP failed; the previous plan, shifted by one step, is returned.
+    FallbackShifted,
+    /// The QP failed with no previous plan; m g is split among the stance feet.
+    FallbackStatic,
+    /// No foot is in stance anywhere in the horizon: zero forces, ballistic prediction.
+    NoStance,
+}
+
+/// A tick's result.
+#[derive(Clone, Debug)]
+pub struct MpcOutput {
+    /// Planned forces `u*(i)`, world frame; swing feet are exactly zero.
+    pub forces: Vec<Forces>,
+    /// Predicted states `x̂(i)`.
+    pub states: Vec<State>,
+    /// How the plan was obtained.
+    pub outcome: Outcome,
+    /// Status of the last QP solve.
+    pub status: QpStatus,
+    /// Interior-point iterations summed over SQP iterations.
+    pub qp_iterations: u32,
+    /// SQP iterations run.
+    pub sqp_iterations: usize,
+    /// Largest entry of each SQP step (states and forces).
+    pub step_norms: Vec<f64>,
+    /// Wall time of the whole tick (s).
+    pub solve_time: f64,
+}
+
+/// Forces that split `m g` equally among the stance feet.
+pub fn static_forces(contacts: &[bool; NLEGS], weight: f64) -> Forces {
+    let n = contacts.iter().filter(|c| **c).count();
+    let mut u = Forces::zeros();
+    if n > 0 {
+        for leg in 0..NLEGS {
+            if contacts[leg] {
+                u[3 * leg + 2] = weight / n as f64;
+            }
+        }
+    }
+    u
+}
+
+/// Rolls `Φ` forward from `x0` under `forces`.
+pub fn rollout(
+    model: &SrbModel,
+    delta: f64,
+    x0: &State,
+    levers: &[Levers],
+    forces: &[Forces],
+) -> Vec<State> {
+    let mut x = *x0;
+    forces
+        .iter()
+        .zip(levers)
+        .map(|(u, l)| {
+            x = model.step_euler(delta, &x, l, u);
+            x
+        })
+        .collect()
+}
+
+struct Cached {
+    layout: Layout,
+    solver: QpSolver,
+}
+
+/// The MPC force planner. Keeps one Clarabel solver per contact-schedule pattern.
+pub struct Mpc {
+    model: SrbModel,
+    settings: MpcSettings,
+    cost: RunningCost,
+    terminal: Terminal,
+    cache: HashMap<(Vec<[bool; NLEGS]>, bool), Cached>,
+    previous: Option<Vec<Forces>>,
+    fallbacks: usize,
+    p_values: Vec<f64>,
+    a_values: Vec<f64>,
+    q: Vec<f64>,
+    b: Vec<f64>,
+    lin: Vec<Linearization>,
+}
+
+/// At most this many solvers are cached; the cache is cleared when full.
+const CACHE_LIMIT: usize = 128;
+
+impl Mpc {
+    /// A planner for the SRB `params` with `settings`.
+    pub fn new(params: SrbParams, settings: MpcSettings) -> Result<Self, MpcError> {
+        settings.validate()?;
+        let cost = RunningCost::new(
+            settings.state_weights,
+            settings.force_weights,
+            params.mass,
+            params.gravity,
+        );
+        let model = SrbModel::new(params).ok_or(MpcError::SingularInertia)?;
+        Ok(Self {
+            model,
+            settings,
+            cost,
+            terminal: Terminal::Running,
+            cache: HashMap::new(),
+            previous: None,
+            fallbacks: 0,
+            p_values: Vec::new(),
+            a_values: Vec::new(),
+            q: Vec::new(),
+            b: Vec::new(),
+            lin: Vec::new(),
+        })
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &MpcSettings {
+        &self.settings
+    }
+
+    /// The SRB model planned with.
+    pub fn model(&self) -> &SrbModel {
+        &self.model
+    }
+
+    /// The running cost.
+    pub fn cost(&self) -> &RunningCost {
+        &self.cost
+    }
+
+    /// Sets the last step's cost (RQL's Q-function, or back to the running cost).
+    pub fn set_terminal(&mut self, terminal: Terminal) {
+        self.terminal = terminal;
+    }
+
+    /// Number of ticks that fell back because the QP did not solve.
+    pub fn fallbacks(&self) -> usize {
+        self.fallbacks
+    }
+
+    /// Forgets the previous plan (the next tick starts from static forces).
+    pub fn reset(&mut self) {
+        self.previous = None;
+    }
+
+    fn check_input(&self, input: &MpcInput) -> Result<(), MpcError> {
+        let n = self.settings.horizon;
+        for (what, got) in [
+            ("x_des", input.x_des.len()),
+            ("levers", input.levers.len()),
+            ("contacts", input.contacts.len()),
+        ] {
+            if got != n {
+                return Err(MpcError::Horizon {
+                    what,
+                    got,
+                    horizon: n,
+                });
+            }
+        }
+        let non_finite = |what: String| Err(MpcError::NonFinite { what });
+        if input.x0.iter().any(|v| !v.is_finite()) {
+            return non_finite("x0".into());
+        }
+        for (i, x) in input.x_des.iter().enumerate() {
+            if x.iter().any(|v| !v.is_finite()) {
+                return non_finite(format!("x_des[{i}]"));
+            }
+        }
+        for (i, l) in input.levers.iter().enumerate() {
+            if l.iter().any(|r| r.iter().any(|v| !v.is_finite())) {
+                return non_finite(format!("levers[{i}]"));
+            }
+        }
+        if let Terminal::Q(w) = &self.terminal {
+            if w.iter().any(|v| !v.is_finite() || *v < 0.0) {
+                return non_finite("terminal Q weights (must be finite and >= 0)".into());
+            }
+        }
+        Ok(())
+    }
+
+    /// The initial guess of the forces: the previous plan shifted by one step (its last
+    /// step repeated), else static forces; swing feet zeroed.
+    fn initial_forces(&self, contacts: &[[bool; NLEGS]]) -> Vec<Forces> {
+        let weight = self.model.params().mass * self.model.params().gravity;
+        let n = contacts.len();
+        (0..n)
+            .map(|i| {
+                let mut u = match &self.previous {
+                    Some(prev) if prev.len() == n => prev[(i + 1).min(n - 1)],
+                    _ => static_forces(&contacts[i], weight),
+                };
+                for leg in 0..NLEGS {
+                    if !contacts[i][leg] {
+                        u.fixed_rows_mut::<3>(3 * leg).fill(0.0);
+                    }
+                }
+                u
+            })
+            .collect()
+    }
+
+    /// One tick: plans forces over the horizon.
+    pub fn solve(&mut self, input: &MpcInput) -> Result<MpcOutput, MpcError> {
+        let start = Instant::now();
+        self.check_input(input)?;
+        let n = self.settings.horizon;
+        let delta = self.settings.delta;
+        if input.contacts.iter().all(|c| c.iter().all(|s| !s)) {
+            let forces = vec![Forces::zeros(); n];
+            let states = rollout(&self.model, delta, input.x0, input.levers, &forces);
+            self.previous = Some(forces.clone());
+            return Ok(MpcOutput {
+                forces,
+                states,
+                outcome: Outcome::NoStance,
+                status: QpStatus::Unsolved,
+                qp_iterations: 0,
+                sqp_iterations: 0,
+                step_norms: Vec::new(),
+                solve_time: start.elapsed().as_secs_f64(),
+            });
+        }
+
+        let mut forces = self.initial_forces(input.contacts);
+        let mut states = rollout(&self.model, delta, input.x0, input.levers, &forces);
+
+        let key = (
+            input.contacts.to_vec(),
+            matches!(self.terminal, Terminal::Q(_)),
+        );
+        if !self.cache.contains_key(&key) {
+            if self.cache.len() >= CACHE_LIMIT {
+                self.cache.clear();
+            }
+            let layout = Layout::new(input.contacts);
+            let structure = structure(&layout, &self.settings, &self.terminal);
+            let qp_settings = QpSettings {
+                max_iterations: self.settings.qp_max_iterations,
+                tolerance: self.settings.qp_tolerance,
+                ..QpSettings::default()
+            };
+            let solver = QpSolver::new(structure, &qp_settings)?;
+            self.cache.insert(key.clone(), Cached { layout, solver });
+        }
+
+        // Cost: P and q do not depend on the linearisation.
+        let Cached { layout, .. } = &self.cache[&key];
+        let layout = layout.clone();
+        self.p_values.clear();
+        walk_p(
+            &layout,
+            &self.cost,
+            self.settings.gamma,
+            &self.terminal,
+            |_, _, v| self.p_values.push(v),
+        );
+        self.fill_q(&layout, input);
+
+        let mut status = QpStatus::Unsolved;
+        let mut qp_iterations = 0;
+        let mut step_norms = Vec::new();
+        let mut solved_once = false;
+        for _ in 0..self.settings.sqp_iterations {
+            self.linearize(input, &states, &forces);
+            self.a_values.clear();
+            let a_values = &mut self.a_values;
+            walk_a(&layout, &self.settings, &self.lin, |_, _, v| {
+                a_values.push(v)
+            });
+            self.fill_b(&layout, &states, &forces);
+            let cached = self.cache.get_mut(&key).expect("solver cached above");
+            let solution = cached
+                .solver
+                .solve(&self.p_values, &self.q, &self.a_values, &self.b)?;
+            status = solution.status;
+            qp_iterations += solution.iterations;
+            if !status.is_usable() {
+                break;
+            }
+            solved_once = true;
+            let z = solution.z;
+            let mut step: f64 = 0.0;
+            for i in 0..n {
+                for k in 0..NX {
+                    let v = z[layout.x_col(i) + k];
+                    step = step.max((v - states[i][k]).abs());
+                    states[i][k] = v;
+                }
+                for leg in 0..NLEGS {
+                    if let Some(col) = layout.force_col[i][leg] {
+                        let f = project_force(
+                            Vector3::new(z[col], z[col + 1], z[col + 2]),
+                            &self.settings,
+                        );
+                        step = step.max((f - leg_force(&forces[i], leg)).abs().max());
+                        forces[i].fixed_rows_mut::<3>(3 * leg).copy_from(&f);
+                    }
+                }
+            }
+            step_norms.push(step);
+            if step < self.settings.sqp_tolerance {
+                break;
+            }
+        }
+
+        let outcome = if solved_once {
+            Outcome::Optimal
+        } else {
+            self.fallbacks += 1;
+            let weight = self.model.params().mass * self.model.params().gravity;
+            let (f, outcome) = match &self.previous {
+                Some(prev) if prev.len() == n => (
+                    self.initial_forces(input.contacts),
+                    Outcome::FallbackShifted,
+                ),
+                _ => (
+                    input
+                        .contacts
+                        .iter()
+                        .map(|c| static_forces(c, weight))
+                        .collect(),
+                    Outcome::FallbackStatic,
+                ),
+            };
+            forces = f;
+            states = rollout(&self.model, delta, input.x0, input.levers, &forces);
+            outcome
+        };
+        self.previous = Some(forces.clone());
+        Ok(MpcOutput {
+            forces,
+            states,
+            outcome,
+            status,
+            qp_iterations,
+            sqp_iterations: step_norms.len().max(1),
+            step_norms,
+            solve_time: start.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// Linearises `Φ` at `(x̂ᵢ₋₁, uᵢ)` for every step (`x̂₋₁ = x₀`).
+    fn linearize(&mut self, input: &MpcInput, states: &[State], forces: &[Forces]) {
+        let delta = self.settings.delta;
+        self.lin.clear();
+        for i in 0..states.len() {
+            let x_prev = if i == 0 { input.x0 } else { &states[i - 1] };
+            self.lin.push(self.model.step_euler_linearized(
+                delta,
+                x_prev,
+                &input.levers[i],
+                &forces[i],
+            ));
+        }
+    }
+
+    /// `q`: `−2 γ^i P_x x_des,i` on states, `−2 γ^i P_u u_des` on stance forces, or the
+    /// Q-function's linear terms on the last step.
+    fn fill_q(&mut self, layout: &Layout, input: &MpcInput) {
+        self.q.clear();
+        self.q.resize(layout.n, 0.0);
+        let last = layout.horizon - 1;
+        let mg = self.model.params().mass * self.model.params().gravity;
+        for i in 0..layout.horizon {
+            let discount = self.settings.gamma.powi(i as i32);
+            let q_weights = match &self.terminal {
+                Terminal::Q(w) if i == last => Some(w),
+                _ => None,
+            };
+            for k in 0..NX {
+                let w = q_weights.map_or(discount * self.cost.state_weights[k], |w| w[k]);
+                self.q[layout.x_col(i) + k] = -2.0 * w * input.x_des[i][k];
+            }
+            for col in layout.force_col[i].iter().flatten() {
+                for k in 0..3 {
+                    self.q[col + k] = match q_weights {
+                        Some(w) => -2.0 * w[NX + k] * if k == 2 { mg } else { 0.0 },
+                        None => {
+                            -2.0 * discount
+                                * self.cost.force_weights[k]
+                                * self.cost.force_reference[k]
+                        }
+                    };
+                }
+            }
+        }
+    }
+
+    /// `b`: `cᵢ = Φ(x̄ᵢ₋₁, ūᵢ) − Aᵢ x̄ᵢ₋₁ − Bᵢ ūᵢ` (plus `A₀ x₀` on the first step), then the
+    /// inequality right-hand sides.
+    fn fill_b(&mut self, layout: &Layout, states: &[State], forces: &[Forces]) {
+        self.b.clear();
+        for i in 0..layout.horizon {
+            let l = &self.lin[i];
+            let c = if i == 0 {
+                l.f - l.dfdu * forces[0]
+            } else {
+                l.f - l.dfdx * states[i - 1] - l.dfdu * forces[i]
+            };
+            self.b.extend(c.iter());
+        }
+        let per_foot: &[f64] = match self.settings.friction {
+            FrictionModel::Pyramid => &[0.0, 0.0, 0.0, 0.0],
+            FrictionModel::Cone => &[],
+        };
+        for _ in 0..layout.n_stance {
+            self.b.extend_from_slice(per_foot);
+            self.b.push(self.settings.f_max);
+        }
+        if self.settings.friction == FrictionModel::Cone {
+            self.b.extend(std::iter::repeat_n(0.0, 3 * layout.n_stance));
+        }
+    }
+}

@@ -1,0 +1,129 @@
+//! MPC settings and their validation.
+
+use serde::{Deserialize, Serialize};
+
+use super::MpcError;
+use crate::model::srb::NX;
+
+/// Which friction constraint bounds the tangential forces.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionModel {
+    /// `|f_x| ≤ μ f_z`, `|f_y| ≤ μ f_z` (the paper's).
+    #[default]
+    Pyramid,
+    /// `‖(f_x, f_y)‖ ≤ μ f_z`, a second-order cone.
+    Cone,
+}
+
+/// MPC settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MpcSettings {
+    /// Prediction horizon `N` (steps), at least 1.
+    pub horizon: usize,
+    /// Prediction step `δ` (s).
+    pub delta: f64,
+    /// Friction coefficient `μ` assumed by the planner (default 0.3, the paper's).
+    pub mu: f64,
+    /// Normal force bound `f_max` per foot (N).
+    pub f_max: f64,
+    /// Discount `γ` of the running costs, in (0, 1].
+    pub gamma: f64,
+    /// Friction pyramid or cone.
+    pub friction: FrictionModel,
+    /// `diag(P_x)` in state order `[p, Θ, v, ω_B]`.
+    pub state_weights: [f64; NX],
+    /// `diag(P_u)` per foot `(f_x, f_y, f_z)`.
+    pub force_weights: [f64; 3],
+    /// SQP iterations per tick (1 = real-time iteration).
+    pub sqp_iterations: usize,
+    /// SQP stops early when the step's largest entry is below this.
+    pub sqp_tolerance: f64,
+    /// Interior-point iteration limit of each QP.
+    pub qp_max_iterations: u32,
+    /// QP tolerance.
+    pub qp_tolerance: f64,
+}
+
+impl Default for MpcSettings {
+    fn default() -> Self {
+        Self {
+            horizon: 10,
+            delta: 0.03,
+            mu: 0.3,
+            f_max: 150.0,
+            gamma: 1.0,
+            friction: FrictionModel::Pyramid,
+            // p: x, y, z; Θ: roll, pitch, yaw; v; ω_B.
+            state_weights: [
+                20.0, 20.0, 500.0, 25.0, 25.0, 50.0, 1.0, 1.0, 2.0, 0.5, 0.5, 1.0,
+            ],
+            force_weights: [1e-5, 1e-5, 1e-5],
+            sqp_iterations: 1,
+            sqp_tolerance: 1e-4,
+            qp_max_iterations: 50,
+            qp_tolerance: 1e-6,
+        }
+    }
+}
+
+impl MpcSettings {
+    /// Checks ranges; the error names the field and the allowed range.
+    pub fn validate(&self) -> Result<(), MpcError> {
+        let bad = |field: &'static str, range: &'static str, value: String| {
+            Err(MpcError::Setting {
+                field,
+                range,
+                value,
+            })
+        };
+        if self.horizon == 0 || self.horizon > 200 {
+            return bad("horizon", "1..=200", self.horizon.to_string());
+        }
+        if !(self.delta > 0.0 && self.delta <= 1.0) {
+            return bad("delta", "(0, 1] s", self.delta.to_string());
+        }
+        if !(self.mu > 0.0 && self.mu.is_finite()) {
+            return bad("mu", "> 0", self.mu.to_string());
+        }
+        if !(self.f_max > 0.0 && self.f_max.is_finite()) {
+            return bad("f_max", "> 0 N", self.f_max.to_string());
+        }
+        if !(self.gamma > 0.0 && self.gamma <= 1.0) {
+            return bad("gamma", "(0, 1]", self.gamma.to_string());
+        }
+        if self
+            .state_weights
+            .iter()
+            .any(|w| !(*w >= 0.0 && w.is_finite()))
+        {
+            return bad(
+                "state_weights",
+                "finite, >= 0",
+                format!("{:?}", self.state_weights),
+            );
+        }
+        if self
+            .force_weights
+            .iter()
+            .any(|w| !(*w >= 0.0 && w.is_finite()))
+        {
+            return bad(
+                "force_weights",
+                "finite, >= 0",
+                format!("{:?}", self.force_weights),
+            );
+        }
+        if self.sqp_iterations == 0 {
+            return bad("sqp_iterations", ">= 1", "0".into());
+        }
+        if self.qp_max_iterations == 0 {
+            return bad("qp_max_iterations", ">= 1", "0".into());
+        }
+        if !(self.qp_tolerance > 0.0 && self.qp_tolerance < 1.0) {
+            return bad("qp_tolerance", "(0, 1)", self.qp_tolerance.to_string());
+        }
+        Ok(())
+    }
+}
