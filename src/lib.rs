@@ -15,3 +15,6 @@ pub mod control;
 pub mod locomotion;
 pub mod model;
 pub mod plant;
+pub mod scenario;
+pub mod sim;
+pub mod telemetry;

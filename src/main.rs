@@ -7,6 +7,9 @@ use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use quadlab::locomotion::joint_hold::JointHold;
 use quadlab::plant::mujoco::MujocoPlant;
+use quadlab::scenario::Scenario;
+use quadlab::sim::metrics::{Status, Summary};
+use quadlab::sim::runner;
 
 const DEFAULT_SCENE: &str = "mjcf/scene_flat.xml";
 
@@ -27,6 +30,23 @@ enum Command {
     Inspect {
         /// The MJCF file (a scene or the robot alone).
         mjcf: PathBuf,
+    },
+    /// Run a scenario and print its summary.
+    Run {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// Write DIR/summary.json.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Run on another MJCF model (Unitree naming, motor actuators).
+        #[arg(long)]
+        mjcf: Option<PathBuf>,
+        /// Override a scenario value, e.g. `--set controller.horizon=4` (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        overrides: Vec<String>,
+        /// Exit with an error when the robot falls or the simulation diverges.
+        #[arg(long)]
+        require_stable: bool,
     },
     /// Hold the stand pose with a joint-space PD controller and report how the robot settles.
     Stand {
@@ -58,6 +78,13 @@ fn main() {
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Inspect { mjcf } => inspect(&mjcf),
+        Command::Run {
+            scenario,
+            out,
+            mjcf,
+            overrides,
+            require_stable,
+        } => run_scenario(&scenario, out.as_deref(), mjcf.as_deref(), &overrides, require_stable),
         Command::Stand { mjcf, duration } => stand(&mjcf, duration),
         Command::Bench { mjcf, steps } => bench(&mjcf, steps),
     }
@@ -106,7 +133,7 @@ fn stand(path: &PathBuf, duration: f64) -> Result<()> {
     for _ in 0..steps {
         let tau = hold.torques(plant.state());
         plant
-            .step(&tau)
+            .step_torques(&tau)
             .context("standing with the joint PD hold")?;
     }
     let wall = start.elapsed().as_secs_f64();
@@ -135,11 +162,53 @@ fn bench(path: &PathBuf, steps: usize) -> Result<()> {
     let start = Instant::now();
     for _ in 0..steps {
         let tau = hold.torques(plant.state());
-        plant.step(&tau)?;
+        plant.step_torques(&tau)?;
     }
     let wall = start.elapsed().as_secs_f64();
     let rate = steps as f64 / wall;
     println!("raw MuJoCo step (with state extraction, PD hold): {rate:.0} steps/s, {:.1} µs/step, {:.0}x real time",
         1e6 / rate, rate * plant.timestep());
     Ok(())
+}
+
+fn run_scenario(
+    path: &std::path::Path,
+    out: Option<&std::path::Path>,
+    mjcf: Option<&std::path::Path>,
+    overrides: &[String],
+    require_stable: bool,
+) -> Result<()> {
+    let scenario = Scenario::load(path, overrides)?;
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create output directory {}", dir.display()))?;
+    }
+    let summary = runner::run(&scenario, mjcf, &mut ())?;
+    print_summary(&scenario, &summary);
+    if let Some(dir) = out {
+        let file = dir.join("summary.json");
+        let mut json = serde_json::to_value(&summary)?;
+        json["scenario"] = serde_json::to_value(&scenario)?;
+        json["quadlab_version"] = env!("CARGO_PKG_VERSION").into();
+        std::fs::write(&file, serde_json::to_string_pretty(&json)? + "\n")
+            .with_context(|| format!("cannot write {}", file.display()))?;
+        println!("summary written to {}", file.display());
+    }
+    if require_stable && summary.status != Status::Completed {
+        anyhow::bail!("run did not complete: {}", summary.reason.as_deref().unwrap_or("unstable"));
+    }
+    Ok(())
+}
+
+fn print_summary(scenario: &Scenario, s: &Summary) {
+    println!("scenario {} ({:?}, N = {}): {:?}", scenario.name, scenario.controller.kind, scenario.controller.mpc.horizon, s.status);
+    if let Some(r) = &s.reason {
+        println!("  {r}");
+    }
+    println!("  sim time          {:.2} s ({:.1}x real time)", s.sim_time_s, s.real_time_factor);
+    println!("  distance          {:.3} m", s.distance_m);
+    println!("  mean speed        forward {:.3} m/s, lateral {:.3} m/s, yaw {:.3} rad/s", s.mean_forward_speed_mps, s.mean_lateral_speed_mps, s.mean_yaw_rate_rps);
+    println!("  rms roll, pitch   {:.3}°, {:.3}°", s.rms_roll_deg, s.rms_pitch_deg);
+    println!("  rms height error  {:.4} m", s.rms_height_error_m);
+    println!("  running cost      accumulated {:.4}, mean {:.5}", s.accumulated_running_cost, s.mean_running_cost);
+    println!("  MPC solve         mean {:.3} ms, p99 {:.3} ms, max {:.3} ms, {:.1} QP iterations, {} fallbacks", s.mpc_solve_ms_mean, s.mpc_solve_ms_p99, s.mpc_solve_ms_max, s.qp_iterations_mean, s.solver_fallbacks);
 }

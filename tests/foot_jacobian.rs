@@ -61,10 +61,10 @@ fn foot_velocity_matches_the_motion_of_the_foot() {
     let mut tau = [0.0; 12];
     tau[4] = 10.0;
     for _ in 0..20 {
-        plant.step(&tau).unwrap();
+        plant.step_torques(&tau).unwrap();
     }
     let before = plant.state().feet[1].position;
-    plant.step(&tau).unwrap();
+    plant.step_torques(&tau).unwrap();
     let s = plant.state();
     assert!(!s.feet[1].contact);
     // MuJoCo's Euler step moves positions with the new velocity: Δp ≈ dt · v.

@@ -151,7 +151,7 @@ fn torques_are_clamped_to_the_motor_limits() {
     );
     let mut tau = [0.0; 12];
     tau[0] = 1e4;
-    plant.step(&tau).unwrap();
+    plant.step_torques(&tau).unwrap();
     let clamped = plant.state().joint_velocities[0];
     let mut reference = MujocoPlant::load(SCENE).unwrap();
     reference.set_configuration(
@@ -160,7 +160,7 @@ fn torques_are_clamped_to_the_motor_limits() {
         &reference.state().joint_positions.clone(),
     );
     tau[0] = 33.5;
-    reference.step(&tau).unwrap();
+    reference.step_torques(&tau).unwrap();
     assert_eq!(clamped, reference.state().joint_velocities[0]);
     assert!(clamped > 0.0);
 }

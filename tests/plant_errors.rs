@@ -1,7 +1,8 @@
 //! Bad models and diverging simulations are errors that name the file or the object.
 
 use nalgebra::Vector3;
-use quadlab::plant::mujoco::{MujocoPlant, PlantError};
+use quadlab::plant::mujoco::MujocoPlant;
+use quadlab::plant::PlantError;
 
 const MJCF: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf");
 
@@ -107,12 +108,12 @@ fn a_diverging_simulation_is_an_error_not_a_silent_reset() {
     let mut plant = MujocoPlant::load(format!("{MJCF}/scene_flat.xml")).unwrap();
     let tau = [0.0; 12];
     for _ in 0..10 {
-        plant.step(&tau).unwrap();
+        plant.step_torques(&tau).unwrap();
     }
     plant.set_trunk_force(Vector3::new(1e300, 0.0, 1e300), Vector3::zeros());
     let mut result = Ok(());
     for _ in 0..10 {
-        result = plant.step(&tau);
+        result = plant.step_torques(&tau);
         if result.is_err() {
             break;
         }
@@ -137,6 +138,6 @@ fn nan_torques_are_an_error() {
     let mut plant = MujocoPlant::load(format!("{MJCF}/scene_flat.xml")).unwrap();
     let mut tau = [0.0; 12];
     tau[7] = f64::NAN;
-    let err = plant.step(&tau).err().unwrap();
+    let err = plant.step_torques(&tau).err().unwrap();
     assert_eq!(err.to_string(), "invalid joint torque: torque 7 is NaN");
 }

@@ -14,7 +14,7 @@ fn pd_hold_stands_five_seconds_on_four_feet() {
     let mut heights = Vec::with_capacity(steps);
     for _ in 0..steps {
         let tau = hold.torques(plant.state());
-        plant.step(&tau).unwrap();
+        plant.step_torques(&tau).unwrap();
         heights.push(plant.state().trunk_position.z);
     }
     let s = plant.state();

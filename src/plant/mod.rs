@@ -5,10 +5,14 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::model::srb::{self, State};
+use crate::model::params::SrbParams;
+use crate::model::srb::{self, Forces, State};
 
+mod error;
 pub mod mujoco;
 pub mod rigid_body;
+
+pub use error::PlantError;
 
 /// Leg names in quadlab's order (Unitree convention).
 pub const LEG_NAMES: [&str; 4] = ["FR", "FL", "RR", "RL"];
@@ -78,4 +82,34 @@ impl RobotState {
     pub fn levers(&self) -> srb::Levers {
         std::array::from_fn(|i| self.feet[i].position - self.com_position)
     }
+}
+
+/// What the leg stack sends to a plant every physics step. The MuJoCo plant applies the
+/// joint torques; the rigid-body plant, which has no legs, applies the planned forces at
+/// the stance feet and moves the swing feet to their targets.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LegCommand {
+    /// Joint torques, leg-major (N·m).
+    pub torques: JointTorques,
+    /// Planned ground reaction forces on the feet, world frame (N).
+    pub forces: Forces,
+    /// Which feet are scheduled in stance.
+    pub stance: [bool; 4],
+    /// Where the swing feet should be at the end of the step, world frame (m).
+    pub swing_targets: [Vector3<f64>; 4],
+}
+
+/// A simulated robot the runner can drive.
+pub trait Plant {
+    /// The current state.
+    fn state(&self) -> &RobotState;
+    /// Physics timestep (s).
+    fn timestep(&self) -> f64;
+    /// The SRB parameters of the simulated robot (mass, composite inertia).
+    fn srb_params(&self) -> &SrbParams;
+    /// Advances one physics step under `command`.
+    fn step(&mut self, command: &LegCommand) -> Result<(), PlantError>;
+    /// Sets an external force on the trunk (world frame, N) at `point` (trunk frame, m);
+    /// it stays until changed.
+    fn set_external_force(&mut self, force: Vector3<f64>, point: Vector3<f64>);
 }

@@ -13,9 +13,10 @@ use std::path::{Path, PathBuf};
 use mujoco_rs::mujoco_c::{mjtBias, mjtJoint, mjtTrn, mjtWarning};
 use mujoco_rs::prelude::*;
 use nalgebra::{Matrix3, Vector3};
-use thiserror::Error;
 
-use super::{FootState, JointTorques, RobotState, JOINT_SUFFIXES, LEG_NAMES, NJOINTS};
+use super::{
+    FootState, JointTorques, LegCommand, Plant, PlantError, RobotState, JOINT_SUFFIXES, LEG_NAMES, NJOINTS,
+};
 use crate::model::params::{BodyInertial, SrbParams};
 use crate::model::rotation::euler_zyx;
 
@@ -23,61 +24,6 @@ use crate::model::rotation::euler_zyx;
 pub const TRUNK: &str = "trunk";
 /// Name of the nominal standing keyframe.
 pub const STAND_KEY: &str = "stand";
-
-/// Errors of the MuJoCo plant.
-#[derive(Debug, Error)]
-pub enum PlantError {
-    /// The MJCF file does not exist.
-    #[error("MJCF file {path} not found")]
-    FileNotFound {
-        /// The path as given.
-        path: PathBuf,
-    },
-    /// MuJoCo rejected the model.
-    #[error("cannot load MJCF {path}: {message}")]
-    Load {
-        /// The path as given.
-        path: PathBuf,
-        /// MuJoCo's message.
-        message: String,
-    },
-    /// A named object is missing.
-    #[error("MJCF {path}: no {kind} named `{name}`")]
-    MissingObject {
-        /// The model file.
-        path: PathBuf,
-        /// Object kind (`body`, `joint`, `site`, `keyframe`).
-        kind: &'static str,
-        /// The expected name.
-        name: String,
-    },
-    /// A joint has no motor actuator, or the wrong type.
-    #[error("MJCF {path}: {message}")]
-    BadObject {
-        /// The model file.
-        path: PathBuf,
-        /// What is wrong, naming the object.
-        message: String,
-    },
-    /// MuJoCo raised a warning (the simulation diverged or ran out of buffers).
-    #[error("simulation diverged at t = {time:.4} s: MuJoCo warning {warning} (info {info})")]
-    Diverged {
-        /// Simulation time of the last good step (s).
-        time: f64,
-        /// MuJoCo's warning name, e.g. `mjWARN_BADQACC`.
-        warning: &'static str,
-        /// MuJoCo's extra information (e.g. the offending DOF).
-        info: i32,
-    },
-    /// A command contains NaN or infinite values.
-    #[error("invalid {what}: {detail}")]
-    InvalidInput {
-        /// Which input.
-        what: &'static str,
-        /// What is wrong.
-        detail: String,
-    },
-}
 
 /// Indices of one leg's objects.
 #[derive(Clone, Debug)]
@@ -308,7 +254,7 @@ impl MujocoPlant {
     }
 
     /// Applies `torques` (clamped to the actuator limits) for one physics step.
-    pub fn step(&mut self, torques: &JointTorques) -> Result<(), PlantError> {
+    pub fn step_torques(&mut self, torques: &JointTorques) -> Result<(), PlantError> {
         if let Some(i) = torques.iter().position(|t| !t.is_finite()) {
             return Err(PlantError::InvalidInput {
                 what: "joint torque",
@@ -611,4 +557,26 @@ fn one_line(message: &str) -> String {
         .filter(|l| !l.is_empty())
         .collect::<Vec<_>>()
         .join("; ")
+}
+
+impl Plant for MujocoPlant {
+    fn state(&self) -> &RobotState {
+        &self.state
+    }
+
+    fn timestep(&self) -> f64 {
+        MujocoPlant::timestep(self)
+    }
+
+    fn srb_params(&self) -> &SrbParams {
+        &self.srb
+    }
+
+    fn step(&mut self, command: &LegCommand) -> Result<(), PlantError> {
+        self.step_torques(&command.torques)
+    }
+
+    fn set_external_force(&mut self, force: Vector3<f64>, point: Vector3<f64>) {
+        self.set_trunk_force(force, point);
+    }
 }

@@ -7,32 +7,10 @@
 //! feet apply nothing.
 
 use nalgebra::{Matrix3, Vector3};
-use thiserror::Error;
-
-use super::{FootState, RobotState};
+use super::{FootState, LegCommand, Plant, PlantError, RobotState};
 use crate::model::params::SrbParams;
 use crate::model::rotation::rotation_zyx;
-use crate::model::srb::{self, leg_force, Forces, SrbModel, State, NLEGS, NX};
-
-/// Errors of the rigid-body plant.
-#[derive(Debug, Error)]
-pub enum RigidBodyError {
-    /// The state left the finite numbers.
-    #[error("rigid-body simulation diverged at t = {time:.4} s")]
-    Diverged {
-        /// Time of the last good step (s).
-        time: f64,
-    },
-    /// A command contains NaN or infinite values.
-    #[error("invalid {what}: not finite")]
-    InvalidInput {
-        /// Which input.
-        what: &'static str,
-    },
-    /// The parameters are unusable.
-    #[error("rigid-body plant: SRB inertia is not invertible")]
-    SingularInertia,
-}
+use crate::model::srb::{self, leg_force, Forces, SrbModel, State, NLEGS};
 
 /// The SRB simulated with its own model.
 #[derive(Clone, Debug)]
@@ -47,6 +25,7 @@ pub struct RigidBodyPlant {
     applied: Forces,
     external: (Vector3<f64>, Vector3<f64>),
     previous_feet: [Vector3<f64>; NLEGS],
+    state: RobotState,
 }
 
 impl RigidBodyPlant {
@@ -58,8 +37,8 @@ impl RigidBodyPlant {
         feet: [Vector3<f64>; NLEGS],
         dt: f64,
         mu: f64,
-    ) -> Result<Self, RigidBodyError> {
-        let model = SrbModel::new(params).ok_or(RigidBodyError::SingularInertia)?;
+    ) -> Result<Self, PlantError> {
+        let model = SrbModel::new(params).ok_or(PlantError::InvalidInput { what: "SRB inertia", detail: "not invertible".into() })?;
         Ok(Self {
             model,
             x: x0,
@@ -71,28 +50,17 @@ impl RigidBodyPlant {
             applied: Forces::zeros(),
             external: (Vector3::zeros(), Vector3::zeros()),
             previous_feet: feet,
+            state: RobotState::default(),
         })
-    }
-
-    /// Physics timestep (s).
-    pub fn timestep(&self) -> f64 {
-        self.dt
+        .map(|mut plant: Self| {
+            plant.state = plant.compute_state();
+            plant
+        })
     }
 
     /// The SRB state.
     pub fn srb_state(&self) -> &State {
         &self.x
-    }
-
-    /// The SRB parameters simulated.
-    pub fn params(&self) -> &SrbParams {
-        self.model.params()
-    }
-
-    /// Sets an external force (world, N) at `point` in the body frame relative to the CoM;
-    /// it stays until changed.
-    pub fn set_external_force(&mut self, force: Vector3<f64>, point: Vector3<f64>) {
-        self.external = (force, point);
     }
 
     /// Projects a force onto the plant's friction cone (and `f_z ≥ 0`).
@@ -115,22 +83,20 @@ impl RigidBodyPlant {
     /// One physics step: `stance[i]` says whether foot i is on the ground, `swing_targets`
     /// give the swing feet's positions at the end of the step; `forces` are the commanded
     /// GRFs (world).
-    pub fn step(
+    pub fn step_forces(
         &mut self,
         forces: &Forces,
         stance: &[bool; NLEGS],
         swing_targets: &[Vector3<f64>; NLEGS],
-    ) -> Result<(), RigidBodyError> {
+    ) -> Result<(), PlantError> {
         if forces.iter().any(|v| !v.is_finite()) {
-            return Err(RigidBodyError::InvalidInput { what: "forces" });
+            return Err(PlantError::InvalidInput { what: "force", detail: "not finite".into() });
         }
         if swing_targets
             .iter()
             .any(|p| p.iter().any(|v| !v.is_finite()))
         {
-            return Err(RigidBodyError::InvalidInput {
-                what: "swing targets",
-            });
+            return Err(PlantError::InvalidInput { what: "swing target", detail: "not finite".into() });
         }
         let mut u = Forces::zeros();
         for leg in 0..NLEGS {
@@ -157,7 +123,7 @@ impl RigidBodyPlant {
         let k4 = deriv(&(x + k3 * dt));
         let next = x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
         if next.iter().any(|v| !v.is_finite()) || next.norm() > 1e6 {
-            return Err(RigidBodyError::Diverged { time: self.time });
+            return Err(PlantError::Diverged { time: self.time, warning: "non-finite rigid-body state", info: 0 });
         }
         self.x = next;
         self.time += dt;
@@ -168,11 +134,12 @@ impl RigidBodyPlant {
         }
         self.contact = *stance;
         self.applied = u;
+        self.state = self.compute_state();
         Ok(())
     }
 
     /// The plain state (no joints: joint fields are zero, foot Jacobians identity).
-    pub fn state(&self) -> RobotState {
+    fn compute_state(&self) -> RobotState {
         let euler = srb::block(&self.x, srb::THETA);
         let feet = std::array::from_fn(|i| FootState {
             position: self.feet[i],
@@ -196,7 +163,29 @@ impl RigidBodyPlant {
 
     /// Overwrites the state (for tests that start from a disturbance).
     pub fn set_srb_state(&mut self, x: State) {
-        debug_assert_eq!(x.len(), NX);
         self.x = x;
+        self.state = self.compute_state();
+    }
+}
+
+impl Plant for RigidBodyPlant {
+    fn state(&self) -> &RobotState {
+        &self.state
+    }
+
+    fn timestep(&self) -> f64 {
+        self.dt
+    }
+
+    fn srb_params(&self) -> &SrbParams {
+        self.model.params()
+    }
+
+    fn step(&mut self, command: &LegCommand) -> Result<(), PlantError> {
+        self.step_forces(&command.forces, &command.stance, &command.swing_targets)
+    }
+
+    fn set_external_force(&mut self, force: Vector3<f64>, point: Vector3<f64>) {
+        self.external = (force, point);
     }
 }

@@ -1,0 +1,111 @@
+//! Footholds by the Raibert heuristic:
+//!
+//! ```text
+//! p_foot = p_hip(t_td) + v_hip T_stance / 2 + k (v − v_des),   |p_foot − p_hip|_xy ≤ reach
+//! ```
+//!
+//! with the hip's position predicted at touchdown from the reference (CoM moving with
+//! `v_des`, heading turning with `ω_z`), `v_hip = v + ω × r_hip` the hip's velocity, and the
+//! foot placed on the ground (`z = ground + foot radius`, the foot site being the sphere's
+//! centre).
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use crate::model::rotation::rot_z;
+
+/// Foothold settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FootholdSettings {
+    /// Velocity-error feedback gain `k` (s).
+    pub feedback_gain: f64,
+    /// Largest horizontal distance of a foothold from its hip (m).
+    pub max_reach: f64,
+    /// Ground height (m).
+    pub ground_height: f64,
+    /// Foot sphere radius (m): the foot site sits this high above the ground in contact.
+    pub foot_radius: f64,
+}
+
+impl Default for FootholdSettings {
+    fn default() -> Self {
+        Self {
+            feedback_gain: 0.03,
+            max_reach: 0.3,
+            ground_height: 0.0,
+            foot_radius: 0.02,
+        }
+    }
+}
+
+/// What the heuristic needs to know about the body.
+#[derive(Clone, Copy, Debug)]
+pub struct BodyMotion {
+    /// CoM position now (world).
+    pub com: Vector3<f64>,
+    /// CoM velocity now (world).
+    pub velocity: Vector3<f64>,
+    /// Desired CoM velocity (world).
+    pub velocity_des: Vector3<f64>,
+    /// Heading (yaw) now (rad).
+    pub yaw: f64,
+    /// Desired yaw rate (rad/s).
+    pub yaw_rate_des: f64,
+}
+
+/// The foothold for a leg whose hip sits at `hip_offset` (body frame, from the CoM, only x
+/// and y used), touching down `time_to_touchdown` from now and standing `stance_time`.
+pub fn raibert(
+    settings: &FootholdSettings,
+    body: &BodyMotion,
+    hip_offset: &Vector3<f64>,
+    time_to_touchdown: f64,
+    stance_time: f64,
+) -> Vector3<f64> {
+    let yaw_td = body.yaw + body.yaw_rate_des * time_to_touchdown;
+    let offset = rot_z(yaw_td) * Vector3::new(hip_offset.x, hip_offset.y, 0.0);
+    let hip = body.com + body.velocity_des * time_to_touchdown + offset;
+    let omega = Vector3::new(0.0, 0.0, body.yaw_rate_des);
+    let v_hip = body.velocity + omega.cross(&offset);
+    let mut step = v_hip * (stance_time / 2.0) + (body.velocity - body.velocity_des) * settings.feedback_gain;
+    step.z = 0.0;
+    if step.norm() > settings.max_reach {
+        step *= settings.max_reach / step.norm();
+    }
+    Vector3::new(hip.x + step.x, hip.y + step.y, settings.ground_height + settings.foot_radius)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn body(v: Vector3<f64>, v_des: Vector3<f64>) -> BodyMotion {
+        BodyMotion { com: Vector3::new(0.0, 0.0, 0.25), velocity: v, velocity_des: v_des, yaw: 0.0, yaw_rate_des: 0.0 }
+    }
+
+    #[test]
+    fn standing_still_puts_the_foot_under_the_hip() {
+        let s = FootholdSettings::default();
+        let p = raibert(&s, &body(Vector3::zeros(), Vector3::zeros()), &Vector3::new(0.18, -0.13, 0.0), 0.1, 0.15);
+        assert!((p - Vector3::new(0.18, -0.13, 0.02)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn moving_forward_steps_ahead_and_feedback_adds_to_it() {
+        let s = FootholdSettings::default();
+        let v = Vector3::new(0.5, 0.0, 0.0);
+        let p = raibert(&s, &body(v, v), &Vector3::new(0.18, -0.13, 0.0), 0.1, 0.15);
+        // Hip moves 0.05 m before touchdown, then + v T/2 = 0.0375 m.
+        assert!((p.x - (0.18 + 0.05 + 0.0375)).abs() < 1e-12);
+        let slow = raibert(&s, &body(Vector3::new(0.3, 0.0, 0.0), v), &Vector3::new(0.18, -0.13, 0.0), 0.1, 0.15);
+        assert!(slow.x < p.x, "a lagging body steps shorter");
+    }
+
+    #[test]
+    fn the_reach_is_clamped() {
+        let s = FootholdSettings::default();
+        let p = raibert(&s, &body(Vector3::new(10.0, 0.0, 0.0), Vector3::zeros()), &Vector3::new(0.18, 0.13, 0.0), 0.0, 0.15);
+        assert!(((p - Vector3::new(0.18, 0.13, 0.02)).norm() - 0.3).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,175 @@
+//! The leg planner: ties the gait, the footholds and the swing paths into the MPC's
+//! per-tick inputs (contact schedule `C(i)`, levers `ϑ(i)`) and, every physics step, into
+//! the legs' joint torques (stance `−Jᵀ f`, swing Cartesian PD).
+
+use nalgebra::Vector3;
+
+use super::foothold::{raibert, BodyMotion, FootholdSettings};
+use super::gait::Gait;
+use super::legs::{clamp_torques, stance_torques};
+use super::swing::{swing_point, swing_torques, SwingSettings};
+use crate::model::srb::{self, leg_force, Forces, Levers, State, NLEGS, P, V};
+use crate::plant::{LegCommand, RobotState};
+
+/// Per-leg planning state.
+#[derive(Clone, Debug)]
+pub struct LegPlanner {
+    gait: Gait,
+    gait_start: f64,
+    footholds: FootholdSettings,
+    swing: SwingSettings,
+    torque_limit: f64,
+    /// Hip positions in the body frame relative to the CoM (x, y only).
+    hip_offsets: [Vector3<f64>; NLEGS],
+    liftoff: [Vector3<f64>; NLEGS],
+    touchdown: [Vector3<f64>; NLEGS],
+    was_stance: [bool; NLEGS],
+}
+
+/// The body motion the footholds are planned for.
+fn body_motion(state: &RobotState, x_des_now: &State) -> BodyMotion {
+    BodyMotion {
+        com: state.com_position,
+        velocity: state.com_velocity,
+        velocity_des: srb::block(x_des_now, V),
+        yaw: state.euler.z,
+        yaw_rate_des: x_des_now[srb::OMEGA + 2],
+    }
+}
+
+impl LegPlanner {
+    /// A planner for `gait` starting at time `gait_start`; the hips' offsets are taken from
+    /// the robot's nominal stance `state` (feet under the hips).
+    pub fn new(
+        gait: Gait,
+        gait_start: f64,
+        footholds: FootholdSettings,
+        swing: SwingSettings,
+        torque_limit: f64,
+        state: &RobotState,
+    ) -> Self {
+        let hip_offsets = std::array::from_fn(|leg| {
+            let d = state.rotation.transpose() * (state.feet[leg].position - state.com_position);
+            Vector3::new(d.x, d.y, 0.0)
+        });
+        let feet = std::array::from_fn(|leg| state.feet[leg].position);
+        Self {
+            gait,
+            gait_start,
+            footholds,
+            swing,
+            torque_limit,
+            hip_offsets,
+            liftoff: feet,
+            touchdown: feet,
+            was_stance: [true; NLEGS],
+        }
+    }
+
+    /// The gait.
+    pub fn gait(&self) -> &Gait {
+        &self.gait
+    }
+
+    /// Scheduled stance of every leg at time `t`.
+    pub fn stance(&self, t: f64) -> [bool; NLEGS] {
+        std::array::from_fn(|leg| self.gait.in_stance(leg, t - self.gait_start))
+    }
+
+    /// Current touchdown targets of the feet (world).
+    pub fn touchdown_targets(&self) -> &[Vector3<f64>; NLEGS] {
+        &self.touchdown
+    }
+
+    /// Lift-off positions of the feet's last swing (world).
+    pub fn liftoff_positions(&self) -> &[Vector3<f64>; NLEGS] {
+        &self.liftoff
+    }
+
+    /// The MPC's contact schedule and levers over `n` steps of `delta` from time `t`, for the
+    /// desired states `x_des` (i = 1..n) and the desired state now `x_des_now`. Also
+    /// re-plans the touchdown targets of the swinging legs.
+    pub fn horizon(
+        &mut self,
+        state: &RobotState,
+        x_des_now: &State,
+        x_des: &[State],
+        t: f64,
+        delta: f64,
+    ) -> (Vec<[bool; NLEGS]>, Vec<Levers>) {
+        let n = x_des.len();
+        let tg = t - self.gait_start;
+        let body = body_motion(state, x_des_now);
+        let stance_time = self.gait.stance_time();
+        for leg in 0..NLEGS {
+            if !self.gait.in_stance(leg, tg) {
+                let ttd = self.gait.time_to_touchdown(leg, tg);
+                self.touchdown[leg] = raibert(&self.footholds, &body, &self.hip_offsets[leg], ttd, stance_time);
+            }
+        }
+        let schedule = self.gait.schedule(tg, delta, n);
+        let current_stance_start: [f64; NLEGS] = std::array::from_fn(|leg| self.gait.stance_start(leg, tg));
+        let levers = (0..n)
+            .map(|i| {
+                let com = if i == 0 { state.com_position } else { srb::block(&x_des[i - 1], P) };
+                let t_mid = tg + (i as f64 + 0.5) * delta;
+                std::array::from_fn(|leg| {
+                    let foothold = if !schedule[i][leg] {
+                        self.touchdown[leg]
+                    } else {
+                        let start = self.gait.stance_start(leg, t_mid);
+                        let same_stance = self.gait.in_stance(leg, tg)
+                            && (start == current_stance_start[leg] || (start - current_stance_start[leg]).abs() < 1e-9);
+                        if same_stance {
+                            state.feet[leg].position
+                        } else {
+                            raibert(&self.footholds, &body, &self.hip_offsets[leg], (start - tg).max(0.0), stance_time)
+                        }
+                    };
+                    foothold - com
+                })
+            })
+            .collect();
+        (schedule, levers)
+    }
+
+    /// The legs' command for one physics step of length `dt` from time `t`: stance legs
+    /// exert `forces`, swing legs track their paths.
+    pub fn command(&mut self, state: &RobotState, forces: &Forces, t: f64, dt: f64) -> LegCommand {
+        let tg = t - self.gait_start;
+        let stance = self.stance(t);
+        let mut command = LegCommand {
+            stance,
+            ..LegCommand::default()
+        };
+        let swing_time = self.gait.swing_time();
+        for leg in 0..NLEGS {
+            let foot = &state.feet[leg];
+            if self.was_stance[leg] && !stance[leg] {
+                self.liftoff[leg] = foot.position;
+            }
+            self.was_stance[leg] = stance[leg];
+            let tau = if stance[leg] {
+                let f = leg_force(forces, leg);
+                command.forces.fixed_rows_mut::<3>(3 * leg).copy_from(&f);
+                command.swing_targets[leg] = foot.position;
+                stance_torques(&foot.jacobian, &f)
+            } else {
+                let s = self.gait.swing_progress(leg, tg).unwrap_or(1.0);
+                let target = swing_point(&self.liftoff[leg], &self.touchdown[leg], self.swing.height, s, swing_time);
+                let s_next = (s + dt / swing_time.max(1e-9)).min(1.0);
+                command.swing_targets[leg] =
+                    swing_point(&self.liftoff[leg], &self.touchdown[leg], self.swing.height, s_next, swing_time).position;
+                let bias = Vector3::new(
+                    state.joint_bias[3 * leg],
+                    state.joint_bias[3 * leg + 1],
+                    state.joint_bias[3 * leg + 2],
+                );
+                swing_torques(&self.swing, &foot.jacobian, &foot.position, &foot.velocity, &target, &bias)
+            };
+            let tau = clamp_torques(tau, self.torque_limit);
+            command.torques[3 * leg..3 * leg + 3].copy_from_slice(tau.as_slice());
+        }
+        command
+    }
+}

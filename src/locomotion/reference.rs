@@ -1,0 +1,197 @@
+//! The body reference: desired SRB states `x_des(i)` over the horizon from a velocity
+//! command.
+//!
+//! The command (forward `v_x` and lateral `v_y` speed in the heading frame, yaw rate `ω_z`,
+//! CoM height `h`) is first rate-limited (`|Δv| ≤ a_max δ`, `|Δω_z| ≤ α_max δ`) so a step in
+//! the command does not jolt the plan. A reference pose `(p_ref, ψ_ref)` starts at the
+//! robot's state and is integrated with the filtered command; it is kept on a leash (within
+//! `max_lead` of the CoM and `max_yaw_lead` of the yaw) so a robot that lags is not pulled
+//! by a runaway target. Then, for i = 1..N,
+//!
+//! ```text
+//! ψ_des,i = ψ_ref + ω_z i δ,     p_des,i = p_ref + Σ_{j≤i} Rz(ψ_des,j) (v_x, v_y, 0) δ,  z = h
+//! Θ_des,i = (0, 0, ψ_des,i),    v_des,i = Rz(ψ_des,i) (v_x, v_y, 0),   ω_des = (0, 0, ω_z)
+//! ```
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use crate::model::rotation::rot_z;
+use crate::model::srb::{self, State, P, THETA};
+
+/// A velocity command.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Command {
+    /// Forward speed in the heading frame (m/s).
+    pub vx: f64,
+    /// Lateral speed in the heading frame, left positive (m/s).
+    pub vy: f64,
+    /// Yaw rate, counter-clockwise positive (rad/s).
+    pub yaw_rate: f64,
+    /// CoM height above the ground (m).
+    pub height: f64,
+}
+
+/// Reference settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ReferenceSettings {
+    /// Linear acceleration limit of the command filter (m/s²).
+    pub max_acceleration: f64,
+    /// Yaw acceleration limit of the command filter (rad/s²).
+    pub max_yaw_acceleration: f64,
+    /// Height rate limit (m/s).
+    pub max_height_rate: f64,
+    /// Largest horizontal distance of the reference pose from the CoM (m).
+    pub max_lead: f64,
+    /// Largest yaw difference of the reference pose from the trunk (rad).
+    pub max_yaw_lead: f64,
+}
+
+impl Default for ReferenceSettings {
+    fn default() -> Self {
+        Self {
+            max_acceleration: 2.0,
+            max_yaw_acceleration: 4.0,
+            max_height_rate: 0.2,
+            max_lead: 0.1,
+            max_yaw_lead: 0.2,
+        }
+    }
+}
+
+/// The rate-limited command and the integrated reference pose.
+#[derive(Clone, Debug)]
+pub struct Reference {
+    settings: ReferenceSettings,
+    filtered: Command,
+    position: Vector3<f64>,
+    yaw: f64,
+}
+
+fn step_toward(current: f64, target: f64, max_step: f64) -> f64 {
+    current + (target - current).clamp(-max_step, max_step)
+}
+
+impl Reference {
+    /// A reference starting at the robot's state `x` with the command `start` (normally
+    /// at rest, at the current height).
+    pub fn new(settings: ReferenceSettings, x: &State, start: Command) -> Self {
+        Self {
+            settings,
+            filtered: start,
+            position: srb::block(x, P),
+            yaw: x[THETA + 2],
+        }
+    }
+
+    /// The filtered command.
+    pub fn command(&self) -> &Command {
+        &self.filtered
+    }
+
+    /// Advances the filter and the reference pose by `delta` toward `target`, leashed to the
+    /// robot's current state `x`.
+    pub fn advance(&mut self, target: &Command, x: &State, delta: f64) {
+        let s = &self.settings;
+        let f = &mut self.filtered;
+        f.vx = step_toward(f.vx, target.vx, s.max_acceleration * delta);
+        f.vy = step_toward(f.vy, target.vy, s.max_acceleration * delta);
+        f.yaw_rate = step_toward(f.yaw_rate, target.yaw_rate, s.max_yaw_acceleration * delta);
+        f.height = step_toward(f.height, target.height, s.max_height_rate * delta);
+        self.yaw += f.yaw_rate * delta;
+        self.position += rot_z(self.yaw) * Vector3::new(f.vx, f.vy, 0.0) * delta;
+        // Leash.
+        let com = srb::block(x, P);
+        let mut lead = self.position - com;
+        lead.z = 0.0;
+        if lead.norm() > s.max_lead {
+            lead *= s.max_lead / lead.norm();
+            self.position = com + lead;
+        }
+        let yaw = x[THETA + 2];
+        self.yaw = yaw + (self.yaw - yaw).clamp(-s.max_yaw_lead, s.max_yaw_lead);
+        self.position.z = f.height;
+    }
+
+    /// The desired state now (i = 0).
+    pub fn current(&self) -> State {
+        self.state_at(0.0, self.position, self.yaw)
+    }
+
+    fn state_at(&self, _t: f64, p: Vector3<f64>, yaw: f64) -> State {
+        let c = &self.filtered;
+        let v = rot_z(yaw) * Vector3::new(c.vx, c.vy, 0.0);
+        srb::state(
+            Vector3::new(p.x, p.y, c.height),
+            Vector3::new(0.0, 0.0, yaw),
+            v,
+            Vector3::new(0.0, 0.0, c.yaw_rate),
+        )
+    }
+
+    /// `x_des(i)` for i = 1..=n at step `delta`.
+    pub fn horizon(&self, delta: f64, n: usize) -> Vec<State> {
+        let c = &self.filtered;
+        let mut p = self.position;
+        let mut yaw = self.yaw;
+        (1..=n)
+            .map(|i| {
+                yaw += c.yaw_rate * delta;
+                p += rot_z(yaw) * Vector3::new(c.vx, c.vy, 0.0) * delta;
+                self.state_at(i as f64 * delta, p, yaw)
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at_rest() -> State {
+        srb::state(Vector3::new(1.0, 2.0, 0.25), Vector3::new(0.0, 0.0, 0.5), Vector3::zeros(), Vector3::zeros())
+    }
+
+    #[test]
+    fn a_step_in_the_command_is_rate_limited() {
+        let x = at_rest();
+        let start = Command { vx: 0.0, vy: 0.0, yaw_rate: 0.0, height: 0.25 };
+        let mut r = Reference::new(ReferenceSettings::default(), &x, start);
+        let target = Command { vx: 1.0, ..start };
+        r.advance(&target, &x, 0.03);
+        assert!((r.command().vx - 0.06).abs() < 1e-12);
+        for _ in 0..100 {
+            r.advance(&target, &x, 0.03);
+        }
+        assert_eq!(r.command().vx, 1.0);
+    }
+
+    #[test]
+    fn the_horizon_follows_the_heading_and_yaw_rate() {
+        let x = at_rest();
+        let cmd = Command { vx: 0.5, vy: 0.0, yaw_rate: 0.4, height: 0.25 };
+        let r = Reference::new(ReferenceSettings::default(), &x, cmd);
+        let h = r.horizon(0.03, 10);
+        assert_eq!(h.len(), 10);
+        let last = h[9];
+        assert!((last[THETA + 2] - (0.5 + 0.4 * 0.3)).abs() < 1e-12);
+        // Moving along the heading (yaw ≈ 0.5–0.62 rad): both x and y grow.
+        assert!(last[0] > 1.0 && last[1] > 2.0);
+        let travelled = ((last[0] - 1.0).powi(2) + (last[1] - 2.0).powi(2)).sqrt();
+        assert!((travelled - 0.15).abs() < 1e-3, "{travelled}");
+        assert_eq!(last[2], 0.25);
+    }
+
+    #[test]
+    fn the_leash_keeps_the_reference_near_a_lagging_robot() {
+        let x = at_rest();
+        let cmd = Command { vx: 1.0, vy: 0.0, yaw_rate: 0.0, height: 0.25 };
+        let mut r = Reference::new(ReferenceSettings::default(), &x, cmd);
+        for _ in 0..100 {
+            r.advance(&cmd, &x, 0.03);
+        }
+        let lead = (srb::block(&r.current(), P) - srb::block(&x, P)).xy().norm();
+        assert!((lead - 0.1).abs() < 1e-9, "{lead}");
+    }
+}

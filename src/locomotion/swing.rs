@@ -1,0 +1,112 @@
+//! Swing legs: a smooth path from lift-off to the foothold, tracked in Cartesian space.
+//!
+//! Horizontal: `p(s) = p₀ + (p₁ − p₀) b(s)` with the minimum-jerk blend
+//! `b(s) = 10 s³ − 15 s⁴ + 6 s⁵` (zero velocity and acceleration at both ends). Vertical: the
+//! same blend between the end heights plus a bump `h · 64 s³ (1 − s)³` (peak h at s = ½,
+//! zero velocity at both ends). Tracking: `τ = Jᵀ (K_p (p_d − p) + K_d (v_d − v)) + C(q, q̇)`,
+//! the last term MuJoCo's bias forces (gravity, Coriolis) of the leg.
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// Swing settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SwingSettings {
+    /// Apex height above the straight line between lift-off and touchdown (m).
+    pub height: f64,
+    /// Cartesian stiffness (N/m).
+    pub kp: f64,
+    /// Cartesian damping (N·s/m).
+    pub kd: f64,
+}
+
+impl Default for SwingSettings {
+    fn default() -> Self {
+        Self {
+            height: 0.08,
+            kp: 600.0,
+            kd: 12.0,
+        }
+    }
+}
+
+/// A point on a swing path.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SwingPoint {
+    /// Position (world, m).
+    pub position: Vector3<f64>,
+    /// Velocity (world, m/s).
+    pub velocity: Vector3<f64>,
+}
+
+/// The blend `b(s)` and its derivative.
+fn blend(s: f64) -> (f64, f64) {
+    let s = s.clamp(0.0, 1.0);
+    let b = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+    let db = 30.0 * s * s * (1.0 - s) * (1.0 - s);
+    (b, db)
+}
+
+/// The bump `64 s³ (1 − s)³` and its derivative.
+fn bump(s: f64) -> (f64, f64) {
+    let s = s.clamp(0.0, 1.0);
+    let u = 1.0 - s;
+    (64.0 * s.powi(3) * u.powi(3), 64.0 * 3.0 * s * s * u * u * (u - s))
+}
+
+/// A point of the path from `start` to `end` at progress `s` ∈ [0, 1] of a swing lasting
+/// `duration` s, with apex `height`.
+pub fn swing_point(start: &Vector3<f64>, end: &Vector3<f64>, height: f64, s: f64, duration: f64) -> SwingPoint {
+    let (b, db) = blend(s);
+    let (h, dh) = bump(s);
+    let d = end - start;
+    let position = start + d * b + Vector3::new(0.0, 0.0, height * h);
+    let ds_dt = 1.0 / duration.max(1e-6);
+    let inside = if (0.0..=1.0).contains(&s) { 1.0 } else { 0.0 };
+    let velocity = (d * db + Vector3::new(0.0, 0.0, height * dh)) * ds_dt * inside;
+    SwingPoint { position, velocity }
+}
+
+/// Joint torques of a swing leg tracking `target`: `Jᵀ (K_p e + K_d ė) + bias`.
+pub fn swing_torques(
+    settings: &SwingSettings,
+    jacobian: &Matrix3<f64>,
+    position: &Vector3<f64>,
+    velocity: &Vector3<f64>,
+    target: &SwingPoint,
+    bias: &Vector3<f64>,
+) -> Vector3<f64> {
+    let force = (target.position - position) * settings.kp + (target.velocity - velocity) * settings.kd;
+    jacobian.transpose() * force + bias
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_path_starts_and_ends_at_rest_and_peaks_midway() {
+        let a = Vector3::new(0.0, 0.0, 0.02);
+        let b = Vector3::new(0.1, 0.02, 0.02);
+        let p0 = swing_point(&a, &b, 0.08, 0.0, 0.15);
+        let p1 = swing_point(&a, &b, 0.08, 1.0, 0.15);
+        let mid = swing_point(&a, &b, 0.08, 0.5, 0.15);
+        assert!((p0.position - a).norm() < 1e-12 && p0.velocity.norm() < 1e-12);
+        assert!((p1.position - b).norm() < 1e-12 && p1.velocity.norm() < 1e-12);
+        assert!((mid.position.z - (0.02 + 0.08)).abs() < 1e-12);
+        // The velocity is the path's time derivative.
+        let h = 1e-6;
+        let fd = (swing_point(&a, &b, 0.08, 0.3 + h, 0.15).position - swing_point(&a, &b, 0.08, 0.3 - h, 0.15).position)
+            / (2.0 * h * 0.15);
+        assert!((fd - swing_point(&a, &b, 0.08, 0.3, 0.15).velocity).norm() < 1e-6);
+    }
+
+    #[test]
+    fn tracking_pulls_toward_the_target() {
+        let s = SwingSettings::default();
+        let target = SwingPoint { position: Vector3::new(0.0, 0.0, 0.1), velocity: Vector3::zeros() };
+        let tau = swing_torques(&s, &Matrix3::identity(), &Vector3::zeros(), &Vector3::zeros(), &target, &Vector3::zeros());
+        assert!((tau - Vector3::new(0.0, 0.0, 60.0)).norm() < 1e-12);
+    }
+}

@@ -1,0 +1,165 @@
+//! Run metrics, accumulated per MPC tick, and the summary a run writes.
+
+use serde::Serialize;
+
+use crate::model::rotation::rot_z;
+use crate::model::srb::{self, State, THETA, V};
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Ran its full duration.
+    Completed,
+    /// Trunk height or tilt beyond the termination limits.
+    Fell,
+    /// The simulation diverged.
+    Diverged,
+}
+
+/// Accumulates per-tick quantities.
+#[derive(Clone, Debug, Default)]
+pub struct Metrics {
+    ticks: usize,
+    start: Option<State>,
+    last: Option<State>,
+    sum_forward: f64,
+    sum_lateral: f64,
+    sum_roll2: f64,
+    sum_pitch2: f64,
+    sum_height_err2: f64,
+    accumulated_cost: f64,
+    solve_ms: Vec<f64>,
+    qp_iterations: u64,
+    fallbacks: usize,
+}
+
+/// The numbers a run reports (keys fixed: scripts depend on them).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    /// `completed`, `fell` or `diverged`.
+    pub status: Status,
+    /// Why it ended early, if it did.
+    pub reason: Option<String>,
+    /// Simulated time (s).
+    pub sim_time_s: f64,
+    /// Wall time (s).
+    pub wall_time_s: f64,
+    /// Simulated over wall time.
+    pub real_time_factor: f64,
+    /// Horizontal distance between the first and last CoM positions (m).
+    pub distance_m: f64,
+    /// Mean forward speed in the heading frame (m/s).
+    pub mean_forward_speed_mps: f64,
+    /// Mean lateral speed in the heading frame (m/s).
+    pub mean_lateral_speed_mps: f64,
+    /// Mean yaw rate: yaw change over time (rad/s).
+    pub mean_yaw_rate_rps: f64,
+    /// RMS roll (degrees).
+    pub rms_roll_deg: f64,
+    /// RMS pitch (degrees).
+    pub rms_pitch_deg: f64,
+    /// RMS CoM height error against the reference (m).
+    pub rms_height_error_m: f64,
+    /// Σ r over MPC ticks.
+    pub accumulated_running_cost: f64,
+    /// Mean r over MPC ticks.
+    pub mean_running_cost: f64,
+    /// Mean planner time per tick (ms).
+    pub mpc_solve_ms_mean: f64,
+    /// 99th percentile planner time (ms).
+    pub mpc_solve_ms_p99: f64,
+    /// Largest planner time (ms).
+    pub mpc_solve_ms_max: f64,
+    /// Mean QP iterations per tick.
+    pub qp_iterations_mean: f64,
+    /// Ticks that fell back because the QP did not solve.
+    pub solver_fallbacks: usize,
+    /// MPC ticks run.
+    pub mpc_ticks: usize,
+    /// Final CoM position (m).
+    pub final_position: [f64; 3],
+    /// Final yaw, unwrapped (rad).
+    pub final_yaw_rad: f64,
+}
+
+impl Summary {
+    /// The summary without its wall-clock fields (those differ between identical runs).
+    pub fn deterministic(&self) -> Summary {
+        Summary {
+            wall_time_s: 0.0,
+            real_time_factor: 0.0,
+            mpc_solve_ms_mean: 0.0,
+            mpc_solve_ms_p99: 0.0,
+            mpc_solve_ms_max: 0.0,
+            ..self.clone()
+        }
+    }
+}
+
+impl Metrics {
+    /// Adds one tick: the state (yaw unwrapped), the desired state, its running cost, the
+    /// planner time and iterations, and whether it fell back.
+    pub fn tick(&mut self, x: &State, x_des: &State, cost: f64, solve_time: f64, qp_iterations: u32, fallback: bool) {
+        self.ticks += 1;
+        if self.start.is_none() {
+            self.start = Some(*x);
+        }
+        self.last = Some(*x);
+        let heading = rot_z(x[THETA + 2]).transpose() * srb::block(x, V);
+        self.sum_forward += heading.x;
+        self.sum_lateral += heading.y;
+        self.sum_roll2 += x[THETA].powi(2);
+        self.sum_pitch2 += x[THETA + 1].powi(2);
+        self.sum_height_err2 += (x[2] - x_des[2]).powi(2);
+        self.accumulated_cost += cost;
+        self.solve_ms.push(solve_time * 1e3);
+        self.qp_iterations += qp_iterations as u64;
+        self.fallbacks += fallback as usize;
+    }
+
+    /// Σ r so far.
+    pub fn accumulated_cost(&self) -> f64 {
+        self.accumulated_cost
+    }
+
+    /// The summary of a run that ended with `status` at `sim_time` after `wall_time` s.
+    pub fn summary(&self, status: Status, reason: Option<String>, sim_time: f64, wall_time: f64) -> Summary {
+        let n = self.ticks.max(1) as f64;
+        let mut ms = self.solve_ms.clone();
+        ms.sort_by(f64::total_cmp);
+        let pct = |q: f64| {
+            if ms.is_empty() {
+                0.0
+            } else {
+                ms[((ms.len() - 1) as f64 * q).round() as usize]
+            }
+        };
+        let (start, last) = (self.start.unwrap_or_default(), self.last.unwrap_or_default());
+        let span = sim_time.max(1e-9);
+        Summary {
+            status,
+            reason,
+            sim_time_s: sim_time,
+            wall_time_s: wall_time,
+            real_time_factor: sim_time / wall_time.max(1e-9),
+            distance_m: (srb::block(&last, 0) - srb::block(&start, 0)).xy().norm(),
+            mean_forward_speed_mps: self.sum_forward / n,
+            mean_lateral_speed_mps: self.sum_lateral / n,
+            mean_yaw_rate_rps: (last[THETA + 2] - start[THETA + 2]) / span,
+            rms_roll_deg: (self.sum_roll2 / n).sqrt().to_degrees(),
+            rms_pitch_deg: (self.sum_pitch2 / n).sqrt().to_degrees(),
+            rms_height_error_m: (self.sum_height_err2 / n).sqrt(),
+            accumulated_running_cost: self.accumulated_cost,
+            mean_running_cost: self.accumulated_cost / n,
+            mpc_solve_ms_mean: ms.iter().sum::<f64>() / n,
+            mpc_solve_ms_p99: pct(0.99),
+            mpc_solve_ms_max: ms.last().copied().unwrap_or(0.0),
+            qp_iterations_mean: self.qp_iterations as f64 / n,
+            solver_fallbacks: self.fallbacks,
+            mpc_ticks: self.ticks,
+            final_position: [last[0], last[1], last[2]],
+            final_yaw_rad: last[THETA + 2],
+        }
+    }
+}

@@ -1,0 +1,4 @@
+//! Running a scenario: the lockstep loop and its metrics.
+
+pub mod metrics;
+pub mod runner;

@@ -1,0 +1,56 @@
+//! An in-memory sink: keeps scalar series and events.
+
+use super::{Sink, TickRecord};
+use crate::model::srb::State;
+
+/// One tick's scalars.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TickScalars {
+    /// Time (s).
+    pub time: f64,
+    /// SRB state.
+    pub x: State,
+    /// Desired state.
+    pub x_des: State,
+    /// Running cost.
+    pub running_cost: f64,
+    /// Accumulated cost.
+    pub accumulated_cost: f64,
+    /// Planner wall time (s).
+    pub solve_time: f64,
+    /// QP iterations.
+    pub qp_iterations: u32,
+}
+
+/// Keeps every tick's scalars and every event.
+#[derive(Clone, Debug, Default)]
+pub struct MemorySink {
+    /// Ticks in order.
+    pub ticks: Vec<TickScalars>,
+    /// Events `(time, text)` in order.
+    pub events: Vec<(f64, String)>,
+    /// Whether `finish` ran.
+    pub finished: bool,
+}
+
+impl Sink for MemorySink {
+    fn tick(&mut self, r: &TickRecord) {
+        self.ticks.push(TickScalars {
+            time: r.time,
+            x: r.state.srb_state(),
+            x_des: *r.x_des,
+            running_cost: r.running_cost,
+            accumulated_cost: r.accumulated_cost,
+            solve_time: r.plan.solve_time,
+            qp_iterations: r.plan.qp_iterations,
+        });
+    }
+
+    fn event(&mut self, time: f64, text: &str) {
+        self.events.push((time, text.to_string()));
+    }
+
+    fn finish(&mut self) {
+        self.finished = true;
+    }
+}
