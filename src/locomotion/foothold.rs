@@ -31,7 +31,8 @@ pub struct FootholdSettings {
 impl Default for FootholdSettings {
     fn default() -> Self {
         Self {
-            feedback_gain: 0.03,
+            // √(h/g) at h ≈ 0.25 m: the capture-point gain.
+            feedback_gain: 0.16,
             max_reach: 0.3,
             ground_height: 0.0,
             foot_radius: 0.02,

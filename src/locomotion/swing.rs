@@ -25,8 +25,8 @@ impl Default for SwingSettings {
     fn default() -> Self {
         Self {
             height: 0.08,
-            kp: 600.0,
-            kd: 12.0,
+            kp: 300.0,
+            kd: 8.0,
         }
     }
 }
@@ -107,6 +107,6 @@ mod tests {
         let s = SwingSettings::default();
         let target = SwingPoint { position: Vector3::new(0.0, 0.0, 0.1), velocity: Vector3::zeros() };
         let tau = swing_torques(&s, &Matrix3::identity(), &Vector3::zeros(), &Vector3::zeros(), &target, &Vector3::zeros());
-        assert!((tau - Vector3::new(0.0, 0.0, 60.0)).norm() < 1e-12);
+        assert!((tau - Vector3::new(0.0, 0.0, 30.0)).norm() < 1e-12);
     }
 }

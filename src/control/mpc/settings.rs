@@ -59,7 +59,7 @@ impl Default for MpcSettings {
             state_weights: [
                 20.0, 20.0, 500.0, 25.0, 25.0, 50.0, 1.0, 1.0, 2.0, 0.5, 0.5, 1.0,
             ],
-            force_weights: [1e-5, 1e-5, 1e-5],
+            force_weights: [1e-6, 1e-6, 1e-6],
             sqp_iterations: 1,
             sqp_tolerance: 1e-4,
             qp_max_iterations: 50,
