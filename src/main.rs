@@ -84,7 +84,13 @@ fn run(cli: Cli) -> Result<()> {
             mjcf,
             overrides,
             require_stable,
-        } => run_scenario(&scenario, out.as_deref(), mjcf.as_deref(), &overrides, require_stable),
+        } => run_scenario(
+            &scenario,
+            out.as_deref(),
+            mjcf.as_deref(),
+            &overrides,
+            require_stable,
+        ),
         Command::Stand { mjcf, duration } => stand(&mjcf, duration),
         Command::Bench { mjcf, steps } => bench(&mjcf, steps),
     }
@@ -180,7 +186,8 @@ fn run_scenario(
 ) -> Result<()> {
     let scenario = Scenario::load(path, overrides)?;
     if let Some(dir) = out {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create output directory {}", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("cannot create output directory {}", dir.display()))?;
     }
     let summary = runner::run(&scenario, mjcf, &mut ())?;
     print_summary(&scenario, &summary);
@@ -194,21 +201,39 @@ fn run_scenario(
         println!("summary written to {}", file.display());
     }
     if require_stable && summary.status != Status::Completed {
-        anyhow::bail!("run did not complete: {}", summary.reason.as_deref().unwrap_or("unstable"));
+        anyhow::bail!(
+            "run did not complete: {}",
+            summary.reason.as_deref().unwrap_or("unstable")
+        );
     }
     Ok(())
 }
 
 fn print_summary(scenario: &Scenario, s: &Summary) {
-    println!("scenario {} ({:?}, N = {}): {:?}", scenario.name, scenario.controller.kind, scenario.controller.mpc.horizon, s.status);
+    println!(
+        "scenario {} ({:?}, N = {}): {:?}",
+        scenario.name, scenario.controller.kind, scenario.controller.mpc.horizon, s.status
+    );
     if let Some(r) = &s.reason {
         println!("  {r}");
     }
-    println!("  sim time          {:.2} s ({:.1}x real time)", s.sim_time_s, s.real_time_factor);
+    println!(
+        "  sim time          {:.2} s ({:.1}x real time)",
+        s.sim_time_s, s.real_time_factor
+    );
     println!("  distance          {:.3} m", s.distance_m);
-    println!("  mean speed        forward {:.3} m/s, lateral {:.3} m/s, yaw {:.3} rad/s", s.mean_forward_speed_mps, s.mean_lateral_speed_mps, s.mean_yaw_rate_rps);
-    println!("  rms roll, pitch   {:.3}°, {:.3}°", s.rms_roll_deg, s.rms_pitch_deg);
+    println!(
+        "  mean speed        forward {:.3} m/s, lateral {:.3} m/s, yaw {:.3} rad/s",
+        s.mean_forward_speed_mps, s.mean_lateral_speed_mps, s.mean_yaw_rate_rps
+    );
+    println!(
+        "  rms roll, pitch   {:.3}°, {:.3}°",
+        s.rms_roll_deg, s.rms_pitch_deg
+    );
     println!("  rms height error  {:.4} m", s.rms_height_error_m);
-    println!("  running cost      accumulated {:.4}, mean {:.5}", s.accumulated_running_cost, s.mean_running_cost);
+    println!(
+        "  running cost      accumulated {:.4}, mean {:.5}",
+        s.accumulated_running_cost, s.mean_running_cost
+    );
     println!("  MPC solve         mean {:.3} ms, p99 {:.3} ms, max {:.3} ms, {:.1} QP iterations, {} fallbacks", s.mpc_solve_ms_mean, s.mpc_solve_ms_p99, s.mpc_solve_ms_max, s.qp_iterations_mean, s.solver_fallbacks);
 }

@@ -46,7 +46,8 @@ fn run_with(settings: MpcSettings, x0: State, duration: f64) -> Vec<State> {
             .unwrap();
         assert_eq!(out.outcome, Outcome::Optimal);
         for _ in 0..substeps {
-            plant.step_forces(&out.forces[0], &[true; 4], &stand_feet())
+            plant
+                .step_forces(&out.forces[0], &[true; 4], &stand_feet())
                 .unwrap();
         }
     }

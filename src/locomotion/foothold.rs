@@ -69,12 +69,17 @@ pub fn raibert(
     let hip = body.com + body.velocity_des * time_to_touchdown + offset;
     let omega = Vector3::new(0.0, 0.0, body.yaw_rate_des);
     let v_hip = body.velocity + omega.cross(&offset);
-    let mut step = v_hip * (stance_time / 2.0) + (body.velocity - body.velocity_des) * settings.feedback_gain;
+    let mut step =
+        v_hip * (stance_time / 2.0) + (body.velocity - body.velocity_des) * settings.feedback_gain;
     step.z = 0.0;
     if step.norm() > settings.max_reach {
         step *= settings.max_reach / step.norm();
     }
-    Vector3::new(hip.x + step.x, hip.y + step.y, settings.ground_height + settings.foot_radius)
+    Vector3::new(
+        hip.x + step.x,
+        hip.y + step.y,
+        settings.ground_height + settings.foot_radius,
+    )
 }
 
 #[cfg(test)]
@@ -82,13 +87,25 @@ mod tests {
     use super::*;
 
     fn body(v: Vector3<f64>, v_des: Vector3<f64>) -> BodyMotion {
-        BodyMotion { com: Vector3::new(0.0, 0.0, 0.25), velocity: v, velocity_des: v_des, yaw: 0.0, yaw_rate_des: 0.0 }
+        BodyMotion {
+            com: Vector3::new(0.0, 0.0, 0.25),
+            velocity: v,
+            velocity_des: v_des,
+            yaw: 0.0,
+            yaw_rate_des: 0.0,
+        }
     }
 
     #[test]
     fn standing_still_puts_the_foot_under_the_hip() {
         let s = FootholdSettings::default();
-        let p = raibert(&s, &body(Vector3::zeros(), Vector3::zeros()), &Vector3::new(0.18, -0.13, 0.0), 0.1, 0.15);
+        let p = raibert(
+            &s,
+            &body(Vector3::zeros(), Vector3::zeros()),
+            &Vector3::new(0.18, -0.13, 0.0),
+            0.1,
+            0.15,
+        );
         assert!((p - Vector3::new(0.18, -0.13, 0.02)).norm() < 1e-12);
     }
 
@@ -99,14 +116,26 @@ mod tests {
         let p = raibert(&s, &body(v, v), &Vector3::new(0.18, -0.13, 0.0), 0.1, 0.15);
         // Hip moves 0.05 m before touchdown, then + v T/2 = 0.0375 m.
         assert!((p.x - (0.18 + 0.05 + 0.0375)).abs() < 1e-12);
-        let slow = raibert(&s, &body(Vector3::new(0.3, 0.0, 0.0), v), &Vector3::new(0.18, -0.13, 0.0), 0.1, 0.15);
+        let slow = raibert(
+            &s,
+            &body(Vector3::new(0.3, 0.0, 0.0), v),
+            &Vector3::new(0.18, -0.13, 0.0),
+            0.1,
+            0.15,
+        );
         assert!(slow.x < p.x, "a lagging body steps shorter");
     }
 
     #[test]
     fn the_reach_is_clamped() {
         let s = FootholdSettings::default();
-        let p = raibert(&s, &body(Vector3::new(10.0, 0.0, 0.0), Vector3::zeros()), &Vector3::new(0.18, 0.13, 0.0), 0.0, 0.15);
+        let p = raibert(
+            &s,
+            &body(Vector3::new(10.0, 0.0, 0.0), Vector3::zeros()),
+            &Vector3::new(0.18, 0.13, 0.0),
+            0.0,
+            0.15,
+        );
         assert!(((p - Vector3::new(0.18, 0.13, 0.02)).norm() - 0.3).abs() < 1e-12);
     }
 }

@@ -85,7 +85,11 @@ impl Gait {
             return Err(range("duty", self.duty.to_string(), "(0, 1]"));
         }
         if self.offsets.iter().any(|o| !(*o >= 0.0 && *o < 1.0)) {
-            return Err(range("offsets", format!("{:?}", self.offsets), "each in [0, 1)"));
+            return Err(range(
+                "offsets",
+                format!("{:?}", self.offsets),
+                "each in [0, 1)",
+            ));
         }
         Ok(())
     }
@@ -177,9 +181,15 @@ mod tests {
     #[test]
     fn pronk_has_a_flight_phase_and_stand_never_lifts() {
         let g = Gait::built_in("pronk").unwrap();
-        assert!(g.schedule(0.0, 0.01, 30).iter().any(|c| c.iter().all(|s| !s)));
+        assert!(g
+            .schedule(0.0, 0.01, 30)
+            .iter()
+            .any(|c| c.iter().all(|s| !s)));
         let g = Gait::built_in("stand").unwrap();
-        assert!(g.schedule(0.3, 0.03, 50).iter().all(|c| c.iter().all(|s| *s)));
+        assert!(g
+            .schedule(0.3, 0.03, 50)
+            .iter()
+            .all(|c| c.iter().all(|s| *s)));
     }
 
     #[test]
@@ -202,6 +212,9 @@ mod tests {
         );
         let mut g = Gait::built_in("trot").unwrap();
         g.duty = 1.5;
-        assert_eq!(g.validate().unwrap_err().to_string(), "gait `trot`: `duty` = 1.5 is out of range (allowed: (0, 1])");
+        assert_eq!(
+            g.validate().unwrap_err().to_string(),
+            "gait `trot`: `duty` = 1.5 is out of range (allowed: (0, 1])"
+        );
     }
 }

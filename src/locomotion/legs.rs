@@ -26,6 +26,9 @@ mod tests {
         // The force the foot exerts on the ground through τ is J^{-T} τ = −f.
         let back = j.transpose().try_inverse().unwrap() * tau;
         assert!((back + f).norm() < 1e-12);
-        assert_eq!(clamp_torques(Vector3::new(50.0, -40.0, 1.0), 33.5), Vector3::new(33.5, -33.5, 1.0));
+        assert_eq!(
+            clamp_torques(Vector3::new(50.0, -40.0, 1.0), 33.5),
+            Vector3::new(33.5, -33.5, 1.0)
+        );
     }
 }

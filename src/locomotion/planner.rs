@@ -104,14 +104,25 @@ impl LegPlanner {
         for leg in 0..NLEGS {
             if !self.gait.in_stance(leg, tg) {
                 let ttd = self.gait.time_to_touchdown(leg, tg);
-                self.touchdown[leg] = raibert(&self.footholds, &body, &self.hip_offsets[leg], ttd, stance_time);
+                self.touchdown[leg] = raibert(
+                    &self.footholds,
+                    &body,
+                    &self.hip_offsets[leg],
+                    ttd,
+                    stance_time,
+                );
             }
         }
         let schedule = self.gait.schedule(tg, delta, n);
-        let current_stance_start: [f64; NLEGS] = std::array::from_fn(|leg| self.gait.stance_start(leg, tg));
+        let current_stance_start: [f64; NLEGS] =
+            std::array::from_fn(|leg| self.gait.stance_start(leg, tg));
         let levers = (0..n)
             .map(|i| {
-                let com = if i == 0 { state.com_position } else { srb::block(&x_des[i - 1], P) };
+                let com = if i == 0 {
+                    state.com_position
+                } else {
+                    srb::block(&x_des[i - 1], P)
+                };
                 let t_mid = tg + (i as f64 + 0.5) * delta;
                 std::array::from_fn(|leg| {
                     let foothold = if !schedule[i][leg] {
@@ -119,11 +130,18 @@ impl LegPlanner {
                     } else {
                         let start = self.gait.stance_start(leg, t_mid);
                         let same_stance = self.gait.in_stance(leg, tg)
-                            && (start == current_stance_start[leg] || (start - current_stance_start[leg]).abs() < 1e-9);
+                            && (start == current_stance_start[leg]
+                                || (start - current_stance_start[leg]).abs() < 1e-9);
                         if same_stance {
                             state.feet[leg].position
                         } else {
-                            raibert(&self.footholds, &body, &self.hip_offsets[leg], (start - tg).max(0.0), stance_time)
+                            raibert(
+                                &self.footholds,
+                                &body,
+                                &self.hip_offsets[leg],
+                                (start - tg).max(0.0),
+                                stance_time,
+                            )
                         }
                     };
                     foothold - com
@@ -156,16 +174,32 @@ impl LegPlanner {
                 stance_torques(&foot.jacobian, &f)
             } else {
                 let s = self.gait.swing_progress(leg, tg).unwrap_or(1.0);
-                let target = swing_point(&self.liftoff[leg], &self.touchdown[leg], self.swing.height, s, swing_time);
+                let mut end = self.touchdown[leg];
+                end.z -= self.swing.touchdown_depth;
+                let target =
+                    swing_point(&self.liftoff[leg], &end, self.swing.height, s, swing_time);
                 let s_next = (s + dt / swing_time.max(1e-9)).min(1.0);
-                command.swing_targets[leg] =
-                    swing_point(&self.liftoff[leg], &self.touchdown[leg], self.swing.height, s_next, swing_time).position;
+                command.swing_targets[leg] = swing_point(
+                    &self.liftoff[leg],
+                    &end,
+                    self.swing.height,
+                    s_next,
+                    swing_time,
+                )
+                .position;
                 let bias = Vector3::new(
                     state.joint_bias[3 * leg],
                     state.joint_bias[3 * leg + 1],
                     state.joint_bias[3 * leg + 2],
                 );
-                swing_torques(&self.swing, &foot.jacobian, &foot.position, &foot.velocity, &target, &bias)
+                swing_torques(
+                    &self.swing,
+                    &foot.jacobian,
+                    &foot.position,
+                    &foot.velocity,
+                    &target,
+                    &bias,
+                )
             };
             let tau = clamp_torques(tau, self.torque_limit);
             command.torques[3 * leg..3 * leg + 3].copy_from_slice(tau.as_slice());

@@ -42,8 +42,10 @@ pub struct ReferenceSettings {
     pub max_yaw_acceleration: f64,
     /// Height rate limit (m/s).
     pub max_height_rate: f64,
-    /// Largest horizontal distance of the reference pose from the CoM (m).
+    /// Largest distance of the reference pose from the CoM along the heading (m).
     pub max_lead: f64,
+    /// Largest distance of the reference pose from the CoM across the heading (m).
+    pub max_lateral_lead: f64,
     /// Largest yaw difference of the reference pose from the trunk (rad).
     pub max_yaw_lead: f64,
 }
@@ -55,6 +57,7 @@ impl Default for ReferenceSettings {
             max_yaw_acceleration: 4.0,
             max_height_rate: 0.2,
             max_lead: 0.1,
+            max_lateral_lead: 0.3,
             max_yaw_lead: 0.2,
         }
     }
@@ -101,14 +104,15 @@ impl Reference {
         f.height = step_toward(f.height, target.height, s.max_height_rate * delta);
         self.yaw += f.yaw_rate * delta;
         self.position += rot_z(self.yaw) * Vector3::new(f.vx, f.vy, 0.0) * delta;
-        // Leash.
+        // Leash, per axis of the heading frame, so a lag along the path does not drag the
+        // reference sideways.
         let com = srb::block(x, P);
-        let mut lead = self.position - com;
+        let heading = rot_z(self.yaw);
+        let mut lead = heading.transpose() * (self.position - com);
+        lead.x = lead.x.clamp(-s.max_lead, s.max_lead);
+        lead.y = lead.y.clamp(-s.max_lateral_lead, s.max_lateral_lead);
         lead.z = 0.0;
-        if lead.norm() > s.max_lead {
-            lead *= s.max_lead / lead.norm();
-            self.position = com + lead;
-        }
+        self.position = com + heading * lead;
         let yaw = x[THETA + 2];
         self.yaw = yaw + (self.yaw - yaw).clamp(-s.max_yaw_lead, s.max_yaw_lead);
         self.position.z = f.height;
@@ -150,13 +154,23 @@ mod tests {
     use super::*;
 
     fn at_rest() -> State {
-        srb::state(Vector3::new(1.0, 2.0, 0.25), Vector3::new(0.0, 0.0, 0.5), Vector3::zeros(), Vector3::zeros())
+        srb::state(
+            Vector3::new(1.0, 2.0, 0.25),
+            Vector3::new(0.0, 0.0, 0.5),
+            Vector3::zeros(),
+            Vector3::zeros(),
+        )
     }
 
     #[test]
     fn a_step_in_the_command_is_rate_limited() {
         let x = at_rest();
-        let start = Command { vx: 0.0, vy: 0.0, yaw_rate: 0.0, height: 0.25 };
+        let start = Command {
+            vx: 0.0,
+            vy: 0.0,
+            yaw_rate: 0.0,
+            height: 0.25,
+        };
         let mut r = Reference::new(ReferenceSettings::default(), &x, start);
         let target = Command { vx: 1.0, ..start };
         r.advance(&target, &x, 0.03);
@@ -170,7 +184,12 @@ mod tests {
     #[test]
     fn the_horizon_follows_the_heading_and_yaw_rate() {
         let x = at_rest();
-        let cmd = Command { vx: 0.5, vy: 0.0, yaw_rate: 0.4, height: 0.25 };
+        let cmd = Command {
+            vx: 0.5,
+            vy: 0.0,
+            yaw_rate: 0.4,
+            height: 0.25,
+        };
         let r = Reference::new(ReferenceSettings::default(), &x, cmd);
         let h = r.horizon(0.03, 10);
         assert_eq!(h.len(), 10);
@@ -186,12 +205,19 @@ mod tests {
     #[test]
     fn the_leash_keeps_the_reference_near_a_lagging_robot() {
         let x = at_rest();
-        let cmd = Command { vx: 1.0, vy: 0.0, yaw_rate: 0.0, height: 0.25 };
+        let cmd = Command {
+            vx: 1.0,
+            vy: 0.0,
+            yaw_rate: 0.0,
+            height: 0.25,
+        };
         let mut r = Reference::new(ReferenceSettings::default(), &x, cmd);
         for _ in 0..100 {
             r.advance(&cmd, &x, 0.03);
         }
-        let lead = (srb::block(&r.current(), P) - srb::block(&x, P)).xy().norm();
-        assert!((lead - 0.1).abs() < 1e-9, "{lead}");
+        let lead = srb::block(&r.current(), P) - srb::block(&x, P);
+        // Heading 0.5 rad: the lead is along the heading, clamped to 0.1 m.
+        assert!((lead.xy().norm() - 0.1).abs() < 1e-9, "{lead}");
+        assert!((lead.y.atan2(lead.x) - 0.5).abs() < 1e-9);
     }
 }

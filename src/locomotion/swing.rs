@@ -19,6 +19,9 @@ pub struct SwingSettings {
     pub kp: f64,
     /// Cartesian damping (N·s/m).
     pub kd: f64,
+    /// How far below the foothold the path ends (m), so the foot reliably meets the ground
+    /// by the scheduled touchdown; a foot still in the air keeps pressing down this far.
+    pub touchdown_depth: f64,
 }
 
 impl Default for SwingSettings {
@@ -27,6 +30,7 @@ impl Default for SwingSettings {
             height: 0.08,
             kp: 300.0,
             kd: 8.0,
+            touchdown_depth: 0.01,
         }
     }
 }
@@ -52,12 +56,21 @@ fn blend(s: f64) -> (f64, f64) {
 fn bump(s: f64) -> (f64, f64) {
     let s = s.clamp(0.0, 1.0);
     let u = 1.0 - s;
-    (64.0 * s.powi(3) * u.powi(3), 64.0 * 3.0 * s * s * u * u * (u - s))
+    (
+        64.0 * s.powi(3) * u.powi(3),
+        64.0 * 3.0 * s * s * u * u * (u - s),
+    )
 }
 
 /// A point of the path from `start` to `end` at progress `s` ∈ [0, 1] of a swing lasting
 /// `duration` s, with apex `height`.
-pub fn swing_point(start: &Vector3<f64>, end: &Vector3<f64>, height: f64, s: f64, duration: f64) -> SwingPoint {
+pub fn swing_point(
+    start: &Vector3<f64>,
+    end: &Vector3<f64>,
+    height: f64,
+    s: f64,
+    duration: f64,
+) -> SwingPoint {
     let (b, db) = blend(s);
     let (h, dh) = bump(s);
     let d = end - start;
@@ -77,7 +90,8 @@ pub fn swing_torques(
     target: &SwingPoint,
     bias: &Vector3<f64>,
 ) -> Vector3<f64> {
-    let force = (target.position - position) * settings.kp + (target.velocity - velocity) * settings.kd;
+    let force =
+        (target.position - position) * settings.kp + (target.velocity - velocity) * settings.kd;
     jacobian.transpose() * force + bias
 }
 
@@ -97,7 +111,8 @@ mod tests {
         assert!((mid.position.z - (0.02 + 0.08)).abs() < 1e-12);
         // The velocity is the path's time derivative.
         let h = 1e-6;
-        let fd = (swing_point(&a, &b, 0.08, 0.3 + h, 0.15).position - swing_point(&a, &b, 0.08, 0.3 - h, 0.15).position)
+        let fd = (swing_point(&a, &b, 0.08, 0.3 + h, 0.15).position
+            - swing_point(&a, &b, 0.08, 0.3 - h, 0.15).position)
             / (2.0 * h * 0.15);
         assert!((fd - swing_point(&a, &b, 0.08, 0.3, 0.15).velocity).norm() < 1e-6);
     }
@@ -105,8 +120,18 @@ mod tests {
     #[test]
     fn tracking_pulls_toward_the_target() {
         let s = SwingSettings::default();
-        let target = SwingPoint { position: Vector3::new(0.0, 0.0, 0.1), velocity: Vector3::zeros() };
-        let tau = swing_torques(&s, &Matrix3::identity(), &Vector3::zeros(), &Vector3::zeros(), &target, &Vector3::zeros());
+        let target = SwingPoint {
+            position: Vector3::new(0.0, 0.0, 0.1),
+            velocity: Vector3::zeros(),
+        };
+        let tau = swing_torques(
+            &s,
+            &Matrix3::identity(),
+            &Vector3::zeros(),
+            &Vector3::zeros(),
+            &target,
+            &Vector3::zeros(),
+        );
         assert!((tau - Vector3::new(0.0, 0.0, 30.0)).norm() < 1e-12);
     }
 }

@@ -58,4 +58,3 @@ pub enum PlantError {
         detail: String,
     },
 }
-

@@ -15,7 +15,8 @@ use mujoco_rs::prelude::*;
 use nalgebra::{Matrix3, Vector3};
 
 use super::{
-    FootState, JointTorques, LegCommand, Plant, PlantError, RobotState, JOINT_SUFFIXES, LEG_NAMES, NJOINTS,
+    FootState, JointTorques, LegCommand, Plant, PlantError, RobotState, JOINT_SUFFIXES, LEG_NAMES,
+    NJOINTS,
 };
 use crate::model::params::{BodyInertial, SrbParams};
 use crate::model::rotation::euler_zyx;

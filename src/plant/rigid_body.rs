@@ -6,11 +6,11 @@
 //! friction cone `‖(f_x, f_y)‖ ≤ μ f_z`, `f_z ≥ 0` (a foot can push, never pull); swing
 //! feet apply nothing.
 
-use nalgebra::{Matrix3, Vector3};
 use super::{FootState, LegCommand, Plant, PlantError, RobotState};
 use crate::model::params::SrbParams;
 use crate::model::rotation::rotation_zyx;
 use crate::model::srb::{self, leg_force, Forces, SrbModel, State, NLEGS};
+use nalgebra::{Matrix3, Vector3};
 
 /// The SRB simulated with its own model.
 #[derive(Clone, Debug)]
@@ -38,7 +38,10 @@ impl RigidBodyPlant {
         dt: f64,
         mu: f64,
     ) -> Result<Self, PlantError> {
-        let model = SrbModel::new(params).ok_or(PlantError::InvalidInput { what: "SRB inertia", detail: "not invertible".into() })?;
+        let model = SrbModel::new(params).ok_or(PlantError::InvalidInput {
+            what: "SRB inertia",
+            detail: "not invertible".into(),
+        })?;
         Ok(Self {
             model,
             x: x0,
@@ -90,13 +93,19 @@ impl RigidBodyPlant {
         swing_targets: &[Vector3<f64>; NLEGS],
     ) -> Result<(), PlantError> {
         if forces.iter().any(|v| !v.is_finite()) {
-            return Err(PlantError::InvalidInput { what: "force", detail: "not finite".into() });
+            return Err(PlantError::InvalidInput {
+                what: "force",
+                detail: "not finite".into(),
+            });
         }
         if swing_targets
             .iter()
             .any(|p| p.iter().any(|v| !v.is_finite()))
         {
-            return Err(PlantError::InvalidInput { what: "swing target", detail: "not finite".into() });
+            return Err(PlantError::InvalidInput {
+                what: "swing target",
+                detail: "not finite".into(),
+            });
         }
         let mut u = Forces::zeros();
         for leg in 0..NLEGS {
@@ -123,7 +132,11 @@ impl RigidBodyPlant {
         let k4 = deriv(&(x + k3 * dt));
         let next = x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
         if next.iter().any(|v| !v.is_finite()) || next.norm() > 1e6 {
-            return Err(PlantError::Diverged { time: self.time, warning: "non-finite rigid-body state", info: 0 });
+            return Err(PlantError::Diverged {
+                time: self.time,
+                warning: "non-finite rigid-body state",
+                info: 0,
+            });
         }
         self.x = next;
         self.time += dt;

@@ -115,10 +115,12 @@ impl TryFrom<toml::Table> for ControllerConfig {
 
     fn try_from(mut table: toml::Table) -> Result<Self, String> {
         let kind = match table.remove("kind") {
-            Some(v) => ControllerKind::deserialize(v).map_err(|e| format!("controller.kind: {}", e.message()))?,
+            Some(v) => ControllerKind::deserialize(v)
+                .map_err(|e| format!("controller.kind: {}", e.message()))?,
             None => ControllerKind::default(),
         };
-        let mpc = MpcSettings::deserialize(table).map_err(|e| format!("controller: {}", e.message()))?;
+        let mpc =
+            MpcSettings::deserialize(table).map_err(|e| format!("controller: {}", e.message()))?;
         Ok(Self { kind, mpc })
     }
 }
@@ -287,8 +289,14 @@ fn parse_override(text: &str) -> Result<(Vec<String>, toml::Value), ScenarioErro
         text: text.to_string(),
         message: message.to_string(),
     };
-    let (key, value) = text.split_once('=').ok_or_else(|| err("expected KEY=VALUE"))?;
-    let path: Vec<String> = key.trim().split('.').map(|s| s.trim().to_string()).collect();
+    let (key, value) = text
+        .split_once('=')
+        .ok_or_else(|| err("expected KEY=VALUE"))?;
+    let path: Vec<String> = key
+        .trim()
+        .split('.')
+        .map(|s| s.trim().to_string())
+        .collect();
     if path.iter().any(String::is_empty) {
         return Err(err("empty key segment"));
     }
@@ -300,7 +308,12 @@ fn parse_override(text: &str) -> Result<(Vec<String>, toml::Value), ScenarioErro
     Ok((path, parsed))
 }
 
-fn apply_override(table: &mut toml::Table, path: &[String], value: toml::Value, text: &str) -> Result<(), ScenarioError> {
+fn apply_override(
+    table: &mut toml::Table,
+    path: &[String],
+    value: toml::Value,
+    text: &str,
+) -> Result<(), ScenarioError> {
     let (last, parents) = path.split_last().expect("override paths are non-empty");
     let mut cursor = table;
     for p in parents {
@@ -336,18 +349,25 @@ impl Scenario {
     pub fn parse(text: &str, path: &Path, overrides: &[String]) -> Result<Self, ScenarioError> {
         let parse_err = |message: String| ScenarioError::Parse {
             path: path.to_path_buf(),
-            message: message.trim().replace('\n', " ").split_whitespace().collect::<Vec<_>>().join(" "),
+            message: message
+                .trim()
+                .replace('\n', " ")
+                .split_whitespace()
+                .collect::<Vec<_>>()
+                .join(" "),
         };
         let mut scenario: Scenario = if overrides.is_empty() {
             // Straight from the text, so errors carry line numbers.
             toml::from_str(text).map_err(|e| parse_err(e.to_string()))?
         } else {
-            let mut table: toml::Table = toml::from_str(text).map_err(|e| parse_err(e.to_string()))?;
+            let mut table: toml::Table =
+                toml::from_str(text).map_err(|e| parse_err(e.to_string()))?;
             for o in overrides {
                 let (key, value) = parse_override(o)?;
                 apply_override(&mut table, &key, value, o)?;
             }
-            Scenario::deserialize(table).map_err(|e| parse_err(format!("after overrides {overrides:?}: {}", e.message())))?
+            Scenario::deserialize(table)
+                .map_err(|e| parse_err(format!("after overrides {overrides:?}: {}", e.message())))?
         };
         scenario.source = path.to_path_buf();
         if scenario.name.is_empty() {
@@ -375,12 +395,16 @@ impl Scenario {
             return Err(self.range("duration", self.duration, "(0, 3600] s"));
         }
         self.controller.mpc.validate().map_err(|e| match e {
-            crate::control::mpc::MpcError::Setting { field, range, value } => {
-                self.range(&format!("controller.{field}"), value, range)
-            }
+            crate::control::mpc::MpcError::Setting {
+                field,
+                range,
+                value,
+            } => self.range(&format!("controller.{field}"), value, range),
             other => self.range("controller", other, "valid settings"),
         })?;
-        self.gait.resolve().map_err(|e| self.range("gait", e, "a valid gait"))?;
+        self.gait
+            .resolve()
+            .map_err(|e| self.range("gait", e, "a valid gait"))?;
         if !(self.gait.start >= 0.0) {
             return Err(self.range("gait.start", self.gait.start, ">= 0 s"));
         }
@@ -399,20 +423,36 @@ impl Scenario {
         }
         for (i, p) in self.pushes.iter().enumerate() {
             if !(p.t >= 0.0 && p.duration > 0.0) {
-                return Err(self.range(&format!("pushes[{i}]"), format!("t = {}, duration = {}", p.t, p.duration), "t >= 0, duration > 0"));
+                return Err(self.range(
+                    &format!("pushes[{i}]"),
+                    format!("t = {}, duration = {}", p.t, p.duration),
+                    "t >= 0, duration > 0",
+                ));
             }
         }
         if !(self.termination.min_height >= 0.0) {
-            return Err(self.range("termination.min_height", self.termination.min_height, ">= 0 m"));
+            return Err(self.range(
+                "termination.min_height",
+                self.termination.min_height,
+                ">= 0 m",
+            ));
         }
         if !(self.termination.max_tilt_deg > 0.0 && self.termination.max_tilt_deg <= 180.0) {
-            return Err(self.range("termination.max_tilt_deg", self.termination.max_tilt_deg, "(0, 180]"));
+            return Err(self.range(
+                "termination.max_tilt_deg",
+                self.termination.max_tilt_deg,
+                "(0, 180]",
+            ));
         }
         if !(self.swing.height >= 0.0 && self.swing.kp >= 0.0 && self.swing.kd >= 0.0) {
             return Err(self.range("swing", format!("{:?}", self.swing), "height, kp, kd >= 0"));
         }
         if !(self.plant.rigid_body_friction > 0.0) {
-            return Err(self.range("plant.rigid_body_friction", self.plant.rigid_body_friction, "> 0"));
+            return Err(self.range(
+                "plant.rigid_body_friction",
+                self.plant.rigid_body_friction,
+                "> 0",
+            ));
         }
         Ok(())
     }
@@ -425,7 +465,9 @@ impl Scenario {
 
     /// The total push force at time `t` and its point (the first active push's point).
     pub fn push_at(&self, t: f64) -> Option<&Push> {
-        self.pushes.iter().find(|p| t >= p.t - 1e-12 && t < p.t + p.duration - 1e-12)
+        self.pushes
+            .iter()
+            .find(|p| t >= p.t - 1e-12 && t < p.t + p.duration - 1e-12)
     }
 }
 
@@ -448,7 +490,11 @@ mod tests {
 
     #[test]
     fn overrides_reach_nested_keys() {
-        let s = parse("duration = 2.0\n[controller]\nhorizon = 10\n", &["controller.horizon=4", "gait.name=trot", "duration=3"]).unwrap();
+        let s = parse(
+            "duration = 2.0\n[controller]\nhorizon = 10\n",
+            &["controller.horizon=4", "gait.name=trot", "duration=3"],
+        )
+        .unwrap();
         assert_eq!(s.controller.mpc.horizon, 4);
         assert_eq!(s.gait.name, "trot");
         assert_eq!(s.duration, 3.0);
@@ -456,7 +502,12 @@ mod tests {
 
     #[test]
     fn unknown_controller_keys_are_errors() {
-        let err = parse("duration = 2.0\n[controller]\nhorizn = 4\n", &[]).unwrap_err().to_string();
-        assert!(err.contains("line 2") && err.contains("unknown field `horizn`"), "{err}");
+        let err = parse("duration = 2.0\n[controller]\nhorizn = 4\n", &[])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("line 2") && err.contains("unknown field `horizn`"),
+            "{err}"
+        );
     }
 }

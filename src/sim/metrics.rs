@@ -100,7 +100,15 @@ impl Summary {
 impl Metrics {
     /// Adds one tick: the state (yaw unwrapped), the desired state, its running cost, the
     /// planner time and iterations, and whether it fell back.
-    pub fn tick(&mut self, x: &State, x_des: &State, cost: f64, solve_time: f64, qp_iterations: u32, fallback: bool) {
+    pub fn tick(
+        &mut self,
+        x: &State,
+        x_des: &State,
+        cost: f64,
+        solve_time: f64,
+        qp_iterations: u32,
+        fallback: bool,
+    ) {
         self.ticks += 1;
         if self.start.is_none() {
             self.start = Some(*x);
@@ -124,7 +132,13 @@ impl Metrics {
     }
 
     /// The summary of a run that ended with `status` at `sim_time` after `wall_time` s.
-    pub fn summary(&self, status: Status, reason: Option<String>, sim_time: f64, wall_time: f64) -> Summary {
+    pub fn summary(
+        &self,
+        status: Status,
+        reason: Option<String>,
+        sim_time: f64,
+        wall_time: f64,
+    ) -> Summary {
         let n = self.ticks.max(1) as f64;
         let mut ms = self.solve_ms.clone();
         ms.sort_by(f64::total_cmp);
@@ -135,7 +149,10 @@ impl Metrics {
                 ms[((ms.len() - 1) as f64 * q).round() as usize]
             }
         };
-        let (start, last) = (self.start.unwrap_or_default(), self.last.unwrap_or_default());
+        let (start, last) = (
+            self.start.unwrap_or_default(),
+            self.last.unwrap_or_default(),
+        );
         let span = sim_time.max(1e-9);
         Summary {
             status,

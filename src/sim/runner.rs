@@ -42,7 +42,11 @@ pub enum RunError {
 
 /// Runs `scenario` on the plant it names (`mjcf` overrides its model file), reporting to
 /// `sink`. The sink is finished whatever happens.
-pub fn run(scenario: &Scenario, mjcf: Option<&Path>, sink: &mut dyn Sink) -> Result<Summary, RunError> {
+pub fn run(
+    scenario: &Scenario,
+    mjcf: Option<&Path>,
+    sink: &mut dyn Sink,
+) -> Result<Summary, RunError> {
     let result = build_and_run(scenario, mjcf, sink);
     if let Err(e) = &result {
         sink.event(0.0, &format!("error: {e}"));
@@ -51,7 +55,11 @@ pub fn run(scenario: &Scenario, mjcf: Option<&Path>, sink: &mut dyn Sink) -> Res
     result
 }
 
-fn build_and_run(scenario: &Scenario, mjcf: Option<&Path>, sink: &mut dyn Sink) -> Result<Summary, RunError> {
+fn build_and_run(
+    scenario: &Scenario,
+    mjcf: Option<&Path>,
+    sink: &mut dyn Sink,
+) -> Result<Summary, RunError> {
     let path = mjcf.unwrap_or(&scenario.plant.mjcf);
     let mut mujoco = MujocoPlant::load(path)?;
     match scenario.plant.kind {
@@ -72,7 +80,11 @@ fn build_and_run(scenario: &Scenario, mjcf: Option<&Path>, sink: &mut dyn Sink) 
 }
 
 /// The loop itself, for any plant.
-pub fn run_loop<P: Plant>(plant: &mut P, scenario: &Scenario, sink: &mut dyn Sink) -> Result<Summary, RunError> {
+pub fn run_loop<P: Plant>(
+    plant: &mut P,
+    scenario: &Scenario,
+    sink: &mut dyn Sink,
+) -> Result<Summary, RunError> {
     let wall = Instant::now();
     let dt = plant.timestep();
     let settings = scenario.controller.mpc.clone();
@@ -134,7 +146,10 @@ pub fn run_loop<P: Plant>(plant: &mut P, scenario: &Scenario, sink: &mut dyn Sin
         state.euler.z = yaw;
 
         let (roll, pitch) = (state.euler.x, state.euler.y);
-        if state.com_position.z < scenario.termination.min_height || roll.abs() > max_tilt || pitch.abs() > max_tilt {
+        if state.com_position.z < scenario.termination.min_height
+            || roll.abs() > max_tilt
+            || pitch.abs() > max_tilt
+        {
             status = Status::Fell;
             let why = format!(
                 "fell at t = {t:.3} s: CoM height {:.3} m, roll {:.1}°, pitch {:.1}°",
@@ -147,23 +162,38 @@ pub fn run_loop<P: Plant>(plant: &mut P, scenario: &Scenario, sink: &mut dyn Sin
             break;
         }
 
-        let push = scenario.pushes.iter().position(|p| t >= p.t - 1e-12 && t < p.t + p.duration - 1e-12);
+        let push = scenario
+            .pushes
+            .iter()
+            .position(|p| t >= p.t - 1e-12 && t < p.t + p.duration - 1e-12);
         if push != push_active {
             match push {
                 Some(i) => {
                     let p = &scenario.pushes[i];
                     plant.set_external_force(p.force.into(), p.point.into());
-                    sink.event(t, &format!("push: {:?} N at {:?} m for {} s", p.force, p.point, p.duration));
+                    sink.event(
+                        t,
+                        &format!(
+                            "push: {:?} N at {:?} m for {} s",
+                            p.force, p.point, p.duration
+                        ),
+                    );
                 }
                 None => {
-                    plant.set_external_force(nalgebra::Vector3::zeros(), nalgebra::Vector3::zeros());
+                    plant
+                        .set_external_force(nalgebra::Vector3::zeros(), nalgebra::Vector3::zeros());
                     sink.event(t, "push ends");
                 }
             }
             push_active = push;
         }
 
-        let mut tick: Option<(MpcOutput, Vec<crate::model::srb::State>, crate::model::srb::State, f64)> = None;
+        let mut tick: Option<(
+            MpcOutput,
+            Vec<crate::model::srb::State>,
+            crate::model::srb::State,
+            f64,
+        )> = None;
         if k % every == 0 {
             let index = scenario.commands.iter().rposition(|c| c.t <= t + 1e-12);
             let target = match index.map(|i| &scenario.commands[i]) {
@@ -197,10 +227,26 @@ pub fn run_loop<P: Plant>(plant: &mut P, scenario: &Scenario, sink: &mut dyn Sin
             })?;
             forces = plan.forces[0];
             let cost = mpc.cost().eval(&x, &x_des_now, &forces);
-            let fallback = matches!(plan.outcome, Outcome::FallbackShifted | Outcome::FallbackStatic);
-            metrics.tick(&x, &x_des_now, cost, plan.solve_time, plan.qp_iterations, fallback);
+            let fallback = matches!(
+                plan.outcome,
+                Outcome::FallbackShifted | Outcome::FallbackStatic
+            );
+            metrics.tick(
+                &x,
+                &x_des_now,
+                cost,
+                plan.solve_time,
+                plan.qp_iterations,
+                fallback,
+            );
             if fallback {
-                sink.event(t, &format!("solver fallback ({:?}): QP status {:?}", plan.outcome, plan.status));
+                sink.event(
+                    t,
+                    &format!(
+                        "solver fallback ({:?}): QP status {:?}",
+                        plan.outcome, plan.status
+                    ),
+                );
             }
             reference.advance(&target, &x, delta);
             tick = Some((plan, x_des, x_des_now, cost));
@@ -223,7 +269,11 @@ pub fn run_loop<P: Plant>(plant: &mut P, scenario: &Scenario, sink: &mut dyn Sin
         }
         match plant.step(&command) {
             Ok(()) => sim_time = t + dt,
-            Err(PlantError::Diverged { time, warning, info }) => {
+            Err(PlantError::Diverged {
+                time,
+                warning,
+                info,
+            }) => {
                 status = Status::Diverged;
                 let why = format!("diverged at t = {time:.4} s: {warning} (info {info})");
                 sink.event(t, &why);

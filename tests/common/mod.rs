@@ -1,5 +1,8 @@
-//! Shared test fixtures (no MuJoCo): A1-like SRB parameters and a standing pose.
+//! Shared test fixtures: A1-like SRB parameters and a standing pose (no MuJoCo), and
+//! helpers that run shipped scenarios.
 #![allow(dead_code)]
+
+pub mod run;
 
 use nalgebra::{Matrix3, Vector3};
 use quadlab::model::params::SrbParams;

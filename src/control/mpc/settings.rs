@@ -57,7 +57,7 @@ impl Default for MpcSettings {
             friction: FrictionModel::Pyramid,
             // p: x, y, z; Θ: roll, pitch, yaw; v; ω_B.
             state_weights: [
-                20.0, 20.0, 500.0, 25.0, 25.0, 50.0, 1.0, 1.0, 2.0, 0.5, 0.5, 1.0,
+                100.0, 100.0, 500.0, 25.0, 25.0, 50.0, 1.0, 1.0, 2.0, 0.5, 0.5, 1.0,
             ],
             force_weights: [1e-6, 1e-6, 1e-6],
             sqp_iterations: 1,

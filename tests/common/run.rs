@@ -1,0 +1,30 @@
+//! Running shipped scenarios in tests.
+
+use quadlab::scenario::Scenario;
+use quadlab::sim::metrics::{Status, Summary};
+use quadlab::sim::runner;
+use quadlab::telemetry::memory::MemorySink;
+
+/// Loads `scenarios/{name}.toml` with `overrides` and runs it, keeping every tick.
+pub fn run_scenario(name: &str, overrides: &[&str]) -> (Scenario, Summary, MemorySink) {
+    let path = format!("{}/scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let mut o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    o.push(format!(
+        "plant.mjcf={}/mjcf/scene_flat.xml",
+        env!("CARGO_MANIFEST_DIR")
+    ));
+    let scenario = Scenario::load(&path, &o).unwrap();
+    let mut sink = MemorySink::default();
+    let summary = runner::run(&scenario, None, &mut sink).unwrap();
+    (scenario, summary, sink)
+}
+
+/// Asserts the run completed, with its reason otherwise.
+pub fn assert_completed(summary: &Summary, what: &str) {
+    assert_eq!(
+        summary.status,
+        Status::Completed,
+        "{what}: {:?}",
+        summary.reason
+    );
+}
