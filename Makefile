@@ -18,7 +18,7 @@ build: $(MUJOCO_LIB)
 	$(CARGO) build --release
 
 demo: build
-	$(CARGO) run --release --quiet -- stand --duration 5
+	$(CARGO) run --release --quiet -- run scenarios/trot.toml --out $(DEMO_OUT)/trot
 
 test: $(MUJOCO_LIB)
 	$(CARGO) test --release

@@ -57,13 +57,19 @@ enum Command {
         #[arg(long, default_value_t = 5.0)]
         duration: f64,
     },
-    /// Measure the raw MuJoCo step rate of a scene.
+    /// Measure the raw MuJoCo step rate and the closed-loop rate with the MPC at N = 5, 10, 20.
     Bench {
         /// The MJCF scene.
         #[arg(long, default_value = DEFAULT_SCENE)]
         mjcf: PathBuf,
-        /// Physics steps to time.
-        #[arg(long, default_value_t = 20_000)]
+        /// The scenario run closed-loop (its horizon is overridden).
+        #[arg(long, default_value = "scenarios/trot.toml")]
+        scenario: PathBuf,
+        /// Simulated seconds per closed-loop measurement.
+        #[arg(long, default_value_t = 10.0)]
+        duration: f64,
+        /// Raw physics steps to time.
+        #[arg(long, default_value_t = 50_000)]
         steps: usize,
     },
 }
@@ -92,7 +98,12 @@ fn run(cli: Cli) -> Result<()> {
             require_stable,
         ),
         Command::Stand { mjcf, duration } => stand(&mjcf, duration),
-        Command::Bench { mjcf, steps } => bench(&mjcf, steps),
+        Command::Bench {
+            mjcf,
+            scenario,
+            duration,
+            steps,
+        } => bench(&mjcf, &scenario, duration, steps),
     }
 }
 
@@ -162,18 +173,37 @@ fn stand(path: &PathBuf, duration: f64) -> Result<()> {
     Ok(())
 }
 
-fn bench(path: &PathBuf, steps: usize) -> Result<()> {
-    let mut plant = MujocoPlant::load(path)?;
-    let hold = JointHold::default();
-    let start = Instant::now();
-    for _ in 0..steps {
-        let tau = hold.torques(plant.state());
-        plant.step_torques(&tau)?;
+fn bench(
+    mjcf: &std::path::Path,
+    scenario: &std::path::Path,
+    duration: f64,
+    steps: usize,
+) -> Result<()> {
+    let scenario = Scenario::load(scenario, &[format!("duration={duration}")])?;
+    let report = quadlab::sim::bench::bench(mjcf, steps, &scenario, &[5, 10, 20])?;
+    let raw = report.raw_steps_per_s;
+    println!("raw MuJoCo step ({}, PD hold, state extraction): {raw:.0} steps/s = {:.1} µs/step = {:.0}x real time",
+        mjcf.display(), 1e6 / raw, raw * report.timestep);
+    println!(
+        "closed loop, scenario `{}` ({} s simulated each):",
+        scenario.name, duration
+    );
+    println!(
+        "  {:>3}  {:>10}  {:>8}  {:>10}  {:>8}  {:>9}  {:>9}",
+        "N", "steps/s", "vs raw", "x realtime", "MPC ms", "MPC share", "plant µs"
+    );
+    for l in &report.loops {
+        println!(
+            "  {:>3}  {:>10.0}  {:>8.3}  {:>10.1}  {:>8.3}  {:>8.0}%  {:>9.1}",
+            l.horizon,
+            l.steps_per_s,
+            l.steps_per_s / raw,
+            l.real_time_factor,
+            l.mpc_ms,
+            l.mpc_share * 100.0,
+            1e6 / raw
+        );
     }
-    let wall = start.elapsed().as_secs_f64();
-    let rate = steps as f64 / wall;
-    println!("raw MuJoCo step (with state extraction, PD hold): {rate:.0} steps/s, {:.1} µs/step, {:.0}x real time",
-        1e6 / rate, rate * plant.timestep());
     Ok(())
 }
 

@@ -283,6 +283,16 @@ pub struct Scenario {
     pub source: PathBuf,
 }
 
+/// `v ≥ 0` and finite (NaN fails).
+fn non_negative(v: f64) -> bool {
+    v.is_finite() && v >= 0.0
+}
+
+/// `v > 0` and finite (NaN fails).
+fn positive(v: f64) -> bool {
+    v.is_finite() && v > 0.0
+}
+
 /// Splits `key.path=value` and parses the value as a TOML literal (a bare word is a string).
 fn parse_override(text: &str) -> Result<(Vec<String>, toml::Value), ScenarioError> {
     let err = |message: &str| ScenarioError::Override {
@@ -405,11 +415,11 @@ impl Scenario {
         self.gait
             .resolve()
             .map_err(|e| self.range("gait", e, "a valid gait"))?;
-        if !(self.gait.start >= 0.0) {
+        if !non_negative(self.gait.start) {
             return Err(self.range("gait.start", self.gait.start, ">= 0 s"));
         }
         for (i, c) in self.commands.iter().enumerate() {
-            if !(c.t >= 0.0) {
+            if !non_negative(c.t) {
                 return Err(self.range(&format!("commands[{i}].t"), c.t, ">= 0 s"));
             }
             if let Some(h) = c.height {
@@ -422,7 +432,7 @@ impl Scenario {
             }
         }
         for (i, p) in self.pushes.iter().enumerate() {
-            if !(p.t >= 0.0 && p.duration > 0.0) {
+            if !(non_negative(p.t) && positive(p.duration)) {
                 return Err(self.range(
                     &format!("pushes[{i}]"),
                     format!("t = {}, duration = {}", p.t, p.duration),
@@ -430,7 +440,7 @@ impl Scenario {
                 ));
             }
         }
-        if !(self.termination.min_height >= 0.0) {
+        if !non_negative(self.termination.min_height) {
             return Err(self.range(
                 "termination.min_height",
                 self.termination.min_height,
@@ -444,10 +454,22 @@ impl Scenario {
                 "(0, 180]",
             ));
         }
-        if !(self.swing.height >= 0.0 && self.swing.kp >= 0.0 && self.swing.kd >= 0.0) {
-            return Err(self.range("swing", format!("{:?}", self.swing), "height, kp, kd >= 0"));
+        if ![
+            self.swing.height,
+            self.swing.kp,
+            self.swing.kd,
+            self.swing.touchdown_depth,
+        ]
+        .into_iter()
+        .all(non_negative)
+        {
+            return Err(self.range(
+                "swing",
+                format!("{:?}", self.swing),
+                "height, kp, kd, touchdown_depth >= 0",
+            ));
         }
-        if !(self.plant.rigid_body_friction > 0.0) {
+        if !positive(self.plant.rigid_body_friction) {
             return Err(self.range(
                 "plant.rigid_body_friction",
                 self.plant.rigid_body_friction,

@@ -1,4 +1,5 @@
 //! Running a scenario: the lockstep loop and its metrics.
 
+pub mod bench;
 pub mod metrics;
 pub mod runner;
