@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use crate::control::critic::CriticSettings;
 use crate::control::mpc::MpcSettings;
 use crate::locomotion::foothold::FootholdSettings;
 use crate::locomotion::gait::{Gait, GaitError, BUILT_IN};
@@ -97,9 +98,12 @@ pub enum ControllerKind {
     /// The paper's MPC (Algorithm 1).
     #[default]
     Mpc,
+    /// Roll-out Q-learning (Algorithm 2): MPC with a learned terminal Q-function.
+    Rql,
 }
 
-/// `[controller]`: the planner kind and its settings (the keys of [`MpcSettings`]).
+/// `[controller]`: the planner kind, its settings (the keys of [`MpcSettings`]) and, for
+/// RQL, `[controller.critic]` ([`CriticSettings`]).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "toml::Table")]
 pub struct ControllerConfig {
@@ -108,6 +112,8 @@ pub struct ControllerConfig {
     /// Horizon, δ, weights, μ, f_max, γ, SQP iterations, QP settings.
     #[serde(flatten)]
     pub mpc: MpcSettings,
+    /// The RQL critic.
+    pub critic: CriticSettings,
 }
 
 impl TryFrom<toml::Table> for ControllerConfig {
@@ -119,9 +125,14 @@ impl TryFrom<toml::Table> for ControllerConfig {
                 .map_err(|e| format!("controller.kind: {}", e.message()))?,
             None => ControllerKind::default(),
         };
+        let critic = match table.remove("critic") {
+            Some(v) => CriticSettings::deserialize(v)
+                .map_err(|e| format!("controller.critic: {}", e.message()))?,
+            None => CriticSettings::default(),
+        };
         let mpc =
             MpcSettings::deserialize(table).map_err(|e| format!("controller: {}", e.message()))?;
-        Ok(Self { kind, mpc })
+        Ok(Self { kind, mpc, critic })
     }
 }
 

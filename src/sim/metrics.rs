@@ -81,6 +81,32 @@ pub struct Summary {
     pub final_position: [f64; 3],
     /// Final yaw, unwrapped (rad).
     pub final_yaw_rad: f64,
+    /// The RQL critic at the end of the run (absent for MPC).
+    pub critic: Option<CriticSummary>,
+}
+
+/// The critic's final state in a summary.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CriticSummary {
+    /// Final weights (12 state, 3 force).
+    pub weights: Vec<f64>,
+    /// RMS TD residual over the buffer after the last update.
+    pub td_residual: f64,
+    /// Transitions in the buffer.
+    pub buffer_fill: usize,
+    /// Updates run.
+    pub updates: usize,
+}
+
+impl From<crate::control::critic::CriticReport> for CriticSummary {
+    fn from(r: crate::control::critic::CriticReport) -> Self {
+        Self {
+            weights: r.weights.to_vec(),
+            td_residual: r.td_residual,
+            buffer_fill: r.buffer_fill,
+            updates: r.updates,
+        }
+    }
 }
 
 impl Summary {
@@ -177,6 +203,7 @@ impl Metrics {
             mpc_ticks: self.ticks,
             final_position: [last[0], last[1], last[2]],
             final_yaw_rad: last[THETA + 2],
+            critic: None,
         }
     }
 }

@@ -9,6 +9,8 @@ use thiserror::Error;
 
 use super::metrics::{Metrics, Status, Summary};
 use crate::control::mpc::{Mpc, MpcError, MpcInput, MpcOutput, Outcome};
+use crate::control::rql::Rql;
+use crate::control::ForcePlanner;
 use crate::locomotion::gait::GaitError;
 use crate::locomotion::planner::LegPlanner;
 use crate::locomotion::reference::{Command, Reference};
@@ -17,7 +19,7 @@ use crate::model::srb::Forces;
 use crate::plant::mujoco::MujocoPlant;
 use crate::plant::rigid_body::RigidBodyPlant;
 use crate::plant::{Plant, PlantError};
-use crate::scenario::{PlantKind, Scenario};
+use crate::scenario::{ControllerKind, PlantKind, Scenario};
 use crate::telemetry::{Sink, TickRecord};
 
 /// The A1's motor torque limit used by the leg stack (N·m); the plant clamps to its own.
@@ -97,7 +99,12 @@ pub fn run_loop<P: Plant>(
             "controller.delta = {delta} s must be a whole multiple of the plant timestep {dt} s"
         )));
     }
-    let mut mpc = Mpc::new(plant.srb_params().clone(), settings)?;
+    let params = plant.srb_params().clone();
+    let mut planner_box: Box<dyn ForcePlanner> = match scenario.controller.kind {
+        ControllerKind::Mpc => Box::new(Mpc::new(params, settings)?),
+        ControllerKind::Rql => Box::new(Rql::new(params, settings, scenario.controller.critic.clone())?),
+    };
+    let mpc = planner_box.as_mut();
     let gait = scenario.gait.resolve()?;
     let state0 = plant.state().clone();
     let start_height = state0.com_position.z;
@@ -219,7 +226,7 @@ pub fn run_loop<P: Plant>(
             let x_des_now = reference.current();
             let x_des = reference.horizon(delta, horizon);
             let (contacts, levers) = planner.horizon(&state, &x_des_now, &x_des, t, delta);
-            let plan = mpc.solve(&MpcInput {
+            let plan = mpc.plan(&MpcInput {
                 x0: &x,
                 x_des: &x_des,
                 levers: &levers,
@@ -227,6 +234,7 @@ pub fn run_loop<P: Plant>(
             })?;
             forces = plan.forces[0];
             let cost = mpc.cost().eval(&x, &x_des_now, &forces);
+            mpc.learn(&x, &x_des_now, &forces, cost);
             let fallback = matches!(
                 plan.outcome,
                 Outcome::FallbackShifted | Outcome::FallbackStatic
@@ -283,7 +291,9 @@ pub fn run_loop<P: Plant>(
             Err(e) => return Err(e.into()),
         }
     }
-    let summary = metrics.summary(status, reason, sim_time, wall.elapsed().as_secs_f64());
+    let mut summary = metrics.summary(status, reason, sim_time, wall.elapsed().as_secs_f64());
+    summary.critic = mpc.critic().map(|c| c.into());
+    mpc.finish()?;
     sink.event(
         sim_time,
         &format!(
