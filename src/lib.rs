@@ -8,8 +8,6 @@
 //! Data flows one way: [`plant`] → plain state structs → [`control`] → forces → torques →
 //! [`plant`]. Only [`plant::mujoco`] touches MuJoCo; only [`control::qp`] touches Clarabel.
 #![warn(missing_docs)]
-// Numerical code indexes several parallel arrays (legs, steps, blocks) with one index.
-#![allow(clippy::needless_range_loop)]
 
 pub mod control;
 pub mod locomotion;

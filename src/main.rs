@@ -48,6 +48,20 @@ enum Command {
         #[arg(long)]
         require_stable: bool,
     },
+    /// Run MPC and RQL on one scenario across horizons and print a Markdown table.
+    Compare {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// Horizons to compare.
+        #[arg(long, value_delimiter = ',', default_values_t = [2usize, 3, 4, 5, 15, 20])]
+        horizons: Vec<usize>,
+        /// Override a scenario value (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        overrides: Vec<String>,
+        /// Runs at a time (default: the number of cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
     /// Hold the stand pose with a joint-space PD controller and report how the robot settles.
     Stand {
         /// The MJCF scene.
@@ -97,6 +111,20 @@ fn run(cli: Cli) -> Result<()> {
             &overrides,
             require_stable,
         ),
+        Command::Compare {
+            scenario,
+            horizons,
+            overrides,
+            jobs,
+        } => {
+            let base = Scenario::load(&scenario, &overrides)?;
+            let jobs =
+                jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            let rows = quadlab::sim::compare::compare(&base, &horizons, jobs)?;
+            println!("MPC vs RQL on `{}` ({} s):\n", base.name, base.duration);
+            print!("{}", quadlab::sim::compare::markdown(&rows));
+            Ok(())
+        }
         Command::Stand { mjcf, duration } => stand(&mjcf, duration),
         Command::Bench {
             mjcf,

@@ -84,7 +84,9 @@ pub struct CriticSettings {
     pub buffer: usize,
     /// Discount γ of the TD target, in (0, 1].
     pub gamma: f64,
-    /// Transitions in the buffer before the first update.
+    /// Transitions in the buffer before the first update (100 = 3 s at δ = 0.03 s: fitting
+    /// on the first second of standing, when every error is ~0, gave weights that
+    /// destabilised the trot at N = 3 and N = 20).
     pub warmup: usize,
     /// Load initial weights from this JSON file (`{"weights": [...]}`).
     pub load: Option<std::path::PathBuf>,
@@ -104,7 +106,7 @@ impl Default for CriticSettings {
             lambda: 1e-3,
             buffer: 500,
             gamma: 0.95,
-            warmup: 20,
+            warmup: 100,
             load: None,
             save: None,
         }
@@ -115,7 +117,11 @@ impl CriticSettings {
     /// Checks ranges: `(field, allowed range, value)` of the first bad one.
     pub fn check(&self) -> Result<(), (&'static str, &'static str, String)> {
         if !(self.w_min >= 0.0 && self.w_max > self.w_min && self.w_max.is_finite()) {
-            return Err(("critic.w_min/w_max", "0 <= w_min < w_max, finite", format!("{} / {}", self.w_min, self.w_max)));
+            return Err((
+                "critic.w_min/w_max",
+                "0 <= w_min < w_max, finite",
+                format!("{} / {}", self.w_min, self.w_max),
+            ));
         }
         if !(self.lambda >= 0.0 && self.lambda.is_finite()) {
             return Err(("critic.lambda", ">= 0", self.lambda.to_string()));
@@ -127,11 +133,19 @@ impl CriticSettings {
             return Err(("critic.gamma", "(0, 1]", self.gamma.to_string()));
         }
         if !(self.initial_scale >= 0.0 && self.initial_scale.is_finite()) {
-            return Err(("critic.initial_scale", ">= 0", self.initial_scale.to_string()));
+            return Err((
+                "critic.initial_scale",
+                ">= 0",
+                self.initial_scale.to_string(),
+            ));
         }
         if let Some(w) = &self.initial_weights {
             if w.len() != NZ || w.iter().any(|v| !v.is_finite() || *v < 0.0) {
-                return Err(("critic.initial_weights", "15 finite values >= 0", format!("{w:?}")));
+                return Err((
+                    "critic.initial_weights",
+                    "15 finite values >= 0",
+                    format!("{w:?}"),
+                ));
             }
         }
         Ok(())
@@ -193,8 +207,15 @@ impl Critic {
     /// and per-weight lower bounds `max(w_min, floor)`.
     pub fn new(settings: CriticSettings, w0: [f64; NZ], floor: [f64; NZ]) -> Self {
         let n = settings.features.len();
-        let lower: [f64; NZ] = std::array::from_fn(|k| settings.w_min.max(floor[k]).min(settings.w_max));
-        let w = std::array::from_fn(|k| if k < n { w0[k].clamp(lower[k], settings.w_max) } else { 0.0 });
+        let lower: [f64; NZ] =
+            std::array::from_fn(|k| settings.w_min.max(floor[k]).min(settings.w_max));
+        let w = std::array::from_fn(|k| {
+            if k < n {
+                w0[k].clamp(lower[k], settings.w_max)
+            } else {
+                0.0
+            }
+        });
         Self {
             samples: VecDeque::with_capacity(settings.buffer + 1),
             settings,
@@ -324,8 +345,14 @@ impl Critic {
         // The solution is exact up to round-off; never accept a worse objective than the
         // previous weights (which are feasible).
         let objective = |v: &DVector<f64>| 0.5 * v.dot(&(&hs * v)) - bs.dot(v);
-        let ws = if objective(&ws) <= objective(&start) { ws } else { start };
-        let w = DVector::from_fn(n, |i, _| (ws[i] / s[i]).clamp(self.lower[i], self.settings.w_max));
+        let ws = if objective(&ws) <= objective(&start) {
+            ws
+        } else {
+            start
+        };
+        let w = DVector::from_fn(n, |i, _| {
+            (ws[i] / s[i]).clamp(self.lower[i], self.settings.w_max)
+        });
         for i in 0..n {
             self.w[i] = w[i];
         }
@@ -362,7 +389,10 @@ pub fn bounded_quadratic_min(
             let hff = DMatrix::from_fn(free.len(), free.len(), |r, c| h[(free[r], free[c])]);
             let rhs = DVector::from_fn(free.len(), |r, _| {
                 let i = free[r];
-                b[i] - (0..n).filter(|&j| fixed[j]).map(|j| h[(i, j)] * w[j]).sum::<f64>()
+                b[i] - (0..n)
+                    .filter(|&j| fixed[j])
+                    .map(|j| h[(i, j)] * w[j])
+                    .sum::<f64>()
             });
             let Some(chol) = hff.cholesky() else { return w };
             let sol = chol.solve(&rhs);
@@ -391,7 +421,11 @@ pub fn bounded_quadratic_min(
             w[i] += alpha * (target[i] - w[i]);
         }
         if let Some(i) = blocking {
-            w[i] = if (w[i] - lo[i]).abs() <= (hi[i] - w[i]).abs() { lo[i] } else { hi[i] };
+            w[i] = if (w[i] - lo[i]).abs() <= (hi[i] - w[i]).abs() {
+                lo[i]
+            } else {
+                hi[i]
+            };
             fixed[i] = true;
             continue;
         }
@@ -430,7 +464,31 @@ mod tests {
                 }
             }
         }
-        assert!((w[0] - best.1).abs() < 2e-3 && (w[1] - best.2).abs() < 2e-3, "{w} vs {best:?}");
+        assert!(
+            (w[0] - best.1).abs() < 2e-3 && (w[1] - best.2).abs() < 2e-3,
+            "{w} vs {best:?}"
+        );
         assert!(f(w[0], w[1]) <= best.0 + 1e-12);
+    }
+}
+
+#[cfg(test)]
+mod buffer_tests {
+    use super::*;
+
+    #[test]
+    fn the_buffer_keeps_the_last_m_transitions() {
+        let mut c = Critic::new(
+            CriticSettings {
+                buffer: 5,
+                ..CriticSettings::default()
+            },
+            [1.0; NZ],
+            [0.0; NZ],
+        );
+        for k in 0..20 {
+            c.observe(&[k as f64; NZ], k as f64);
+            assert_eq!(c.transitions(), k.min(5), "after {} samples", k + 1);
+        }
     }
 }

@@ -36,17 +36,35 @@ impl Rql {
     /// An RQL planner with horizon `settings.horizon` (N − 1 running steps plus the Q step).
     /// Initial weights: `critic.load` if set, else `critic.initial_weights`, else the running
     /// cost's weights scaled by `critic.initial_scale`.
-    pub fn new(params: SrbParams, settings: MpcSettings, critic: CriticSettings) -> Result<Self, MpcError> {
+    pub fn new(
+        params: SrbParams,
+        settings: MpcSettings,
+        critic: CriticSettings,
+    ) -> Result<Self, MpcError> {
         if let Err((field, range, value)) = critic.check() {
-            return Err(MpcError::Setting { field, range, value });
+            return Err(MpcError::Setting {
+                field,
+                range,
+                value,
+            });
         }
         let weight = params.mass * params.gravity;
         let mpc = Mpc::new(params, settings)?;
         let running: [f64; NZ] = {
             let c = mpc.cost();
-            std::array::from_fn(|k| if k < NX { c.state_weights[k] } else { c.force_weights[k - NX] / 4.0 })
+            std::array::from_fn(|k| {
+                if k < NX {
+                    c.state_weights[k]
+                } else {
+                    c.force_weights[k - NX] / 4.0
+                }
+            })
         };
-        let floor = if critic.floor_at_running_cost { running } else { [0.0; NZ] };
+        let floor = if critic.floor_at_running_cost {
+            running
+        } else {
+            [0.0; NZ]
+        };
         let w0 = match (&critic.load, &critic.initial_weights) {
             (Some(path), _) => load_weights(path)?,
             (None, Some(w)) => std::array::from_fn(|k| w[k]),

@@ -1,5 +1,6 @@
 //! Running a scenario: the lockstep loop and its metrics.
 
 pub mod bench;
+pub mod compare;
 pub mod metrics;
 pub mod runner;

@@ -102,7 +102,11 @@ pub fn run_loop<P: Plant>(
     let params = plant.srb_params().clone();
     let mut planner_box: Box<dyn ForcePlanner> = match scenario.controller.kind {
         ControllerKind::Mpc => Box::new(Mpc::new(params, settings)?),
-        ControllerKind::Rql => Box::new(Rql::new(params, settings, scenario.controller.critic.clone())?),
+        ControllerKind::Rql => Box::new(Rql::new(
+            params,
+            settings,
+            scenario.controller.critic.clone(),
+        )?),
     };
     let mpc = planner_box.as_mut();
     let gait = scenario.gait.resolve()?;

@@ -1,0 +1,36 @@
+//! RQL learns live, with no pre-training: on the rigid-body plant and on MuJoCo it stands
+//! 10 s and trots 15 s at 0.5 m/s without falling, at N = 4 and N = 10.
+
+mod common;
+
+use common::run::{assert_completed, run_scenario};
+
+#[test]
+fn rql_stands_and_trots_on_both_plants() {
+    for plant in ["mujoco", "rigid_body"] {
+        for n in [4, 10] {
+            let kind = "controller.kind=rql".to_string();
+            let horizon = format!("controller.horizon={n}");
+            let plant_kind = format!("plant.kind={plant}");
+            let (_, stand, _) = run_scenario("stand", &[&kind, &horizon, &plant_kind]);
+            assert_completed(&stand, &format!("RQL stand, {plant}, N = {n}"));
+            assert!((stand.sim_time_s - 10.0).abs() < 1e-6);
+            let (_, trot, sink) = run_scenario("trot", &[&kind, &horizon, &plant_kind]);
+            assert_completed(&trot, &format!("RQL trot, {plant}, N = {n}"));
+            assert!((trot.sim_time_s - 15.0).abs() < 1e-6);
+            let after: Vec<_> = sink.ticks.iter().filter(|t| t.time >= 2.0).collect();
+            let v = after.iter().map(|t| t.x[6]).sum::<f64>() / after.len() as f64;
+            assert!(
+                (v - 0.5).abs() < 0.15,
+                "{plant}, N = {n}: mean speed {v:.3}"
+            );
+            // The critic learned: it updated every tick after the warm-up.
+            let critic = trot.critic.as_ref().expect("RQL reports its critic");
+            // One update per tick once the buffer holds the warm-up of 100 transitions.
+            assert_eq!(critic.updates, trot.mpc_ticks - 100 - 1);
+            // One transition per pair of consecutive ticks, up to M = 500.
+            assert_eq!(critic.buffer_fill, (trot.mpc_ticks - 1).min(500));
+            assert!(critic.weights.iter().all(|w| w.is_finite() && *w >= 0.0));
+        }
+    }
+}
