@@ -120,10 +120,10 @@ impl Reference {
 
     /// The desired state now (i = 0).
     pub fn current(&self) -> State {
-        self.state_at(0.0, self.position, self.yaw)
+        self.state_at(self.position, self.yaw)
     }
 
-    fn state_at(&self, _t: f64, p: Vector3<f64>, yaw: f64) -> State {
+    fn state_at(&self, p: Vector3<f64>, yaw: f64) -> State {
         let c = &self.filtered;
         let v = rot_z(yaw) * Vector3::new(c.vx, c.vy, 0.0);
         srb::state(
@@ -140,10 +140,10 @@ impl Reference {
         let mut p = self.position;
         let mut yaw = self.yaw;
         (1..=n)
-            .map(|i| {
+            .map(|_| {
                 yaw += c.yaw_rate * delta;
                 p += rot_z(yaw) * Vector3::new(c.vx, c.vy, 0.0) * delta;
-                self.state_at(i as f64 * delta, p, yaw)
+                self.state_at(p, yaw)
             })
             .collect()
     }
