@@ -5,7 +5,6 @@ mod common;
 
 use common::run::{assert_completed, run_scenario};
 
-
 #[test]
 fn rql_stands_and_trots_on_both_plants() {
     for plant in ["mujoco", "rigid_body"] {
@@ -42,17 +41,37 @@ fn weights_are_saved_and_loaded_for_warm_starts() {
     std::fs::create_dir_all(&dir).unwrap();
     let saved = dir.join("weights.json");
     let save = format!("controller.critic.save=\"{}\"", saved.display());
-    let (_, cold, _) = run_scenario("trot", &["controller.kind=rql", "controller.horizon=4", "duration=6.0", &save]);
+    let (_, cold, _) = run_scenario(
+        "trot",
+        &[
+            "controller.kind=rql",
+            "controller.horizon=4",
+            "duration=6.0",
+            &save,
+        ],
+    );
     assert_completed(&cold, "cold start");
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&saved).unwrap()).unwrap();
-    let weights: Vec<f64> = json["weights"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&saved).unwrap()).unwrap();
+    let weights: Vec<f64> = json["weights"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
     assert_eq!(weights, cold.critic.as_ref().unwrap().weights);
     // A warm start from those weights runs, and its critic starts from them: with a warm-up
     // longer than the run the weights never change.
     let load = format!("controller.critic.load=\"{}\"", saved.display());
     let (_, warm, _) = run_scenario(
         "trot",
-        &["controller.kind=rql", "controller.horizon=4", "duration=3.0", &load, "controller.critic.warmup=400"],
+        &[
+            "controller.kind=rql",
+            "controller.horizon=4",
+            "duration=3.0",
+            &load,
+            "controller.critic.warmup=400",
+        ],
     );
     assert_completed(&warm, "warm start");
     assert_eq!(warm.critic.as_ref().unwrap().weights, weights);
@@ -60,7 +79,16 @@ fn weights_are_saved_and_loaded_for_warm_starts() {
     // A malformed file is a clear error naming it.
     std::fs::write(&saved, "{\"weights\": [1, 2]}").unwrap();
     let path = format!("{}/scenarios/trot.toml", env!("CARGO_MANIFEST_DIR"));
-    let scenario = quadlab::scenario::Scenario::load(&path, &["controller.kind=rql".into(), load.clone()]).unwrap();
-    let err = quadlab::sim::runner::run(&scenario, None, &mut ()).unwrap_err().to_string();
-    assert!(err.contains("critic.load") && err.contains(&saved.display().to_string()) && err.contains("2 weights"), "{err}");
+    let scenario =
+        quadlab::scenario::Scenario::load(&path, &["controller.kind=rql".into(), load.clone()])
+            .unwrap();
+    let err = quadlab::sim::runner::run(&scenario, None, &mut ())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("critic.load")
+            && err.contains(&saved.display().to_string())
+            && err.contains("2 weights"),
+        "{err}"
+    );
 }
