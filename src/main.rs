@@ -10,6 +10,7 @@ use quadlab::plant::mujoco::MujocoPlant;
 use quadlab::scenario::Scenario;
 use quadlab::sim::metrics::{Status, Summary};
 use quadlab::sim::runner;
+use quadlab::telemetry::rerun::{RerunOptions, RerunSink, Target};
 
 const DEFAULT_SCENE: &str = "mjcf/scene_flat.xml";
 
@@ -47,6 +48,15 @@ enum Command {
         /// Exit with an error when the robot falls or the simulation diverges.
         #[arg(long)]
         require_stable: bool,
+        /// Write a Rerun recording to this file.
+        #[arg(long, value_name = "FILE")]
+        rrd: Option<PathBuf>,
+        /// Spawn a Rerun viewer (needs `rerun` on the PATH) and stream the run to it.
+        #[arg(long, conflicts_with_all = ["rrd", "connect"])]
+        spawn: bool,
+        /// Stream the run to a running Rerun viewer (optionally at this gRPC URL).
+        #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = "", conflicts_with = "rrd")]
+        connect: Option<String>,
     },
     /// Run MPC and RQL on one scenario across horizons and print a Markdown table.
     Compare {
@@ -89,6 +99,8 @@ enum Command {
 }
 
 fn main() {
+    // Ctrl-C ends the run at its next step; summary and recording are still written.
+    let _ = ctrlc::set_handler(runner::request_stop);
     if let Err(e) = run(Cli::parse()) {
         eprintln!("error: {e:#}");
         std::process::exit(1);
@@ -104,13 +116,26 @@ fn run(cli: Cli) -> Result<()> {
             mjcf,
             overrides,
             require_stable,
-        } => run_scenario(
-            &scenario,
-            out.as_deref(),
-            mjcf.as_deref(),
-            &overrides,
-            require_stable,
-        ),
+            rrd,
+            spawn,
+            connect,
+        } => {
+            let target = if spawn {
+                Some(Target::Spawn)
+            } else if let Some(url) = connect {
+                Some(Target::Connect(Some(url).filter(|u| !u.is_empty())))
+            } else {
+                rrd.map(Target::File)
+            };
+            run_scenario(
+                &scenario,
+                out.as_deref(),
+                mjcf.as_deref(),
+                &overrides,
+                require_stable,
+                target,
+            )
+        }
         Command::Compare {
             scenario,
             horizons,
@@ -241,13 +266,43 @@ fn run_scenario(
     mjcf: Option<&std::path::Path>,
     overrides: &[String],
     require_stable: bool,
+    target: Option<Target>,
 ) -> Result<()> {
     let scenario = Scenario::load(path, overrides)?;
     if let Some(dir) = out {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("cannot create output directory {}", dir.display()))?;
     }
-    let summary = runner::run(&scenario, mjcf, &mut ())?;
+    let target = target
+        .or_else(|| scenario.output.rrd.clone().map(Target::File))
+        .or_else(|| {
+            out.filter(|_| scenario.output.record)
+                .map(|dir| Target::File(dir.join("recording.rrd")))
+        });
+    // Open the recording before simulating, so an unwritable path fails first.
+    let mut recorder = match &target {
+        Some(t) => Some(RerunSink::create(
+            t,
+            &RerunOptions {
+                frame_rate: scenario.output.frame_rate,
+                recording_id: format!("{}-seed{}", scenario.name, scenario.seed),
+                solve_times: scenario.output.solve_times,
+            },
+        )?),
+        None => None,
+    };
+    let summary = match recorder.as_mut() {
+        Some(sink) => runner::run(&scenario, mjcf, sink)?,
+        None => runner::run(&scenario, mjcf, &mut ())?,
+    };
+    if let Some(Target::File(file)) = &target {
+        let size = std::fs::metadata(file).map(|m| m.len()).unwrap_or(0);
+        println!(
+            "recording written to {} ({:.1} MB)",
+            file.display(),
+            size as f64 / 1e6
+        );
+    }
     print_summary(&scenario, &summary);
     if let Some(dir) = out {
         let file = dir.join("summary.json");

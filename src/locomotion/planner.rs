@@ -81,6 +81,16 @@ impl LegPlanner {
         &self.touchdown
     }
 
+    /// Progress of each leg through its swing at time `t` (`None` in stance).
+    pub fn swing_progress(&self, t: f64) -> [Option<f64>; NLEGS] {
+        std::array::from_fn(|leg| self.gait.swing_progress(leg, t - self.gait_start))
+    }
+
+    /// Swing settings.
+    pub fn swing_settings(&self) -> &SwingSettings {
+        &self.swing
+    }
+
     /// Lift-off positions of the feet's last swing (world).
     pub fn liftoff_positions(&self) -> &[Vector3<f64>; NLEGS] {
         &self.liftoff

@@ -11,6 +11,7 @@ use crate::model::srb::{self, Forces, State};
 mod error;
 pub mod mujoco;
 pub mod rigid_body;
+pub mod visual;
 
 pub use error::PlantError;
 
@@ -112,4 +113,8 @@ pub trait Plant {
     /// Sets an external force on the trunk (world frame, N) at `point` (trunk frame, m);
     /// it stays until changed.
     fn set_external_force(&mut self, force: Vector3<f64>, point: Vector3<f64>);
+    /// The plant's static geometry, for drawing.
+    fn visual(&self) -> visual::Visual;
+    /// The world pose of every body of [`Plant::visual`], now.
+    fn body_poses(&self) -> Vec<visual::BodyPose>;
 }

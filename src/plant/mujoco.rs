@@ -10,10 +10,11 @@
 
 use std::path::{Path, PathBuf};
 
-use mujoco_rs::mujoco_c::{mjtBias, mjtJoint, mjtTrn, mjtWarning};
+use mujoco_rs::mujoco_c::{mjtBias, mjtGeom, mjtJoint, mjtTrn, mjtWarning};
 use mujoco_rs::prelude::*;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
+use super::visual::{BodyPose, Geom, Shape, Visual};
 use super::{
     FootState, JointTorques, LegCommand, Plant, PlantError, RobotState, JOINT_SUFFIXES, LEG_NAMES,
     NJOINTS,
@@ -579,5 +580,67 @@ impl Plant for MujocoPlant {
 
     fn set_external_force(&mut self, force: Vector3<f64>, point: Vector3<f64>) {
         self.set_trunk_force(force, point);
+    }
+
+    fn visual(&self) -> Visual {
+        let model = self.data.model();
+        let bodies = self.robot_bodies();
+        let name = |kind, id: usize, prefix: &str| {
+            model
+                .id_to_name(kind, id)
+                .map(str::to_string)
+                .unwrap_or_else(|| format!("{prefix}#{id}"))
+        };
+        let geoms = (0..model.ffi().ngeom as usize)
+            .filter_map(|g| {
+                let body = model.geom_bodyid()[g] as usize;
+                let index = bodies.iter().position(|&b| b == body);
+                let size = model.geom_size()[g];
+                let shape = match model.geom_type()[g] as i32 {
+                    t if t == mjtGeom::mjGEOM_PLANE as i32 => Shape::Plane,
+                    t if t == mjtGeom::mjGEOM_SPHERE as i32 => Shape::Sphere(size[0]),
+                    t if t == mjtGeom::mjGEOM_CAPSULE as i32 => Shape::Capsule(size[0], size[1]),
+                    t if t == mjtGeom::mjGEOM_CYLINDER as i32 => Shape::Cylinder(size[0], size[1]),
+                    t if t == mjtGeom::mjGEOM_BOX as i32 => Shape::Box(Vector3::from(size)),
+                    _ => return None,
+                };
+                if index.is_none() && shape != Shape::Plane {
+                    return None;
+                }
+                let q = model.geom_quat()[g];
+                Some(Geom {
+                    name: name(MjtObjBase::mjOBJ_GEOM, g, "geom"),
+                    body: index,
+                    shape,
+                    position: Vector3::from(model.geom_pos()[g]),
+                    rotation: UnitQuaternion::from_quaternion(Quaternion::new(
+                        q[0], q[1], q[2], q[3],
+                    )),
+                    rgba: model.geom_rgba()[g],
+                })
+            })
+            .collect();
+        Visual {
+            bodies: bodies
+                .iter()
+                .map(|&b| name(MjtObjBase::mjOBJ_BODY, b, "body"))
+                .collect(),
+            geoms,
+        }
+    }
+
+    fn body_poses(&self) -> Vec<BodyPose> {
+        self.robot_bodies()
+            .into_iter()
+            .map(|b| {
+                let q = self.data.xquat()[b];
+                BodyPose {
+                    position: Vector3::from(self.data.xpos()[b]),
+                    rotation: UnitQuaternion::from_quaternion(Quaternion::new(
+                        q[0], q[1], q[2], q[3],
+                    )),
+                }
+            })
+            .collect()
     }
 }

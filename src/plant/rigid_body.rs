@@ -6,11 +6,12 @@
 //! friction cone `‖(f_x, f_y)‖ ≤ μ f_z`, `f_z ≥ 0` (a foot can push, never pull); swing
 //! feet apply nothing.
 
+use super::visual::{BodyPose, Geom, Shape, Visual};
 use super::{FootState, LegCommand, Plant, PlantError, RobotState};
 use crate::model::params::SrbParams;
 use crate::model::rotation::rotation_zyx;
 use crate::model::srb::{self, leg_force, Forces, SrbModel, State, NLEGS};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 /// The SRB simulated with its own model.
 #[derive(Clone, Debug)]
@@ -200,5 +201,53 @@ impl Plant for RigidBodyPlant {
 
     fn set_external_force(&mut self, force: Vector3<f64>, point: Vector3<f64>) {
         self.external = (force, point);
+    }
+
+    /// The SRB drawn as a box sized like the A1's trunk, four foot spheres, and the floor.
+    fn visual(&self) -> Visual {
+        let mut geoms = vec![
+            Geom {
+                name: "srb".into(),
+                body: Some(0),
+                shape: Shape::Box(Vector3::new(0.1335, 0.097, 0.057)),
+                position: Vector3::zeros(),
+                rotation: UnitQuaternion::identity(),
+                rgba: [0.6, 0.7, 0.9, 1.0],
+            },
+            Geom {
+                name: "floor".into(),
+                body: None,
+                shape: Shape::Plane,
+                position: Vector3::zeros(),
+                rotation: UnitQuaternion::identity(),
+                rgba: [0.3, 0.4, 0.5, 1.0],
+            },
+        ];
+        for (i, name) in super::LEG_NAMES.iter().enumerate() {
+            geoms.push(Geom {
+                name: format!("{name}_foot"),
+                body: Some(1 + i),
+                shape: Shape::Sphere(0.02),
+                position: Vector3::zeros(),
+                rotation: UnitQuaternion::identity(),
+                rgba: [0.1, 0.1, 0.1, 1.0],
+            });
+        }
+        let mut bodies = vec!["srb".to_string()];
+        bodies.extend(super::LEG_NAMES.iter().map(|n| format!("{n}_foot")));
+        Visual { bodies, geoms }
+    }
+
+    fn body_poses(&self) -> Vec<BodyPose> {
+        let r = self.state.rotation;
+        let mut poses = vec![BodyPose {
+            position: self.state.com_position,
+            rotation: UnitQuaternion::from_matrix(&r),
+        }];
+        poses.extend(self.feet.iter().map(|f| BodyPose {
+            position: *f,
+            rotation: UnitQuaternion::identity(),
+        }));
+        poses
     }
 }

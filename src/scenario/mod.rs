@@ -249,6 +249,32 @@ impl Default for Termination {
     }
 }
 
+/// `[output]`: what a run writes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputConfig {
+    /// Write a Rerun recording here (`--rrd` overrides; with `--out DIR` the default is
+    /// `DIR/recording.rrd`).
+    pub rrd: Option<PathBuf>,
+    /// Whether `--out DIR` also writes `DIR/recording.rrd`.
+    pub record: bool,
+    /// Rate of the 3D robot poses in the recording (Hz); scalars are logged every MPC tick.
+    pub frame_rate: f64,
+    /// Also record the planner's wall-clock solve times (makes the file irreproducible).
+    pub solve_times: bool,
+}
+
+impl Default for OutputConfig {
+    fn default() -> Self {
+        Self {
+            rrd: None,
+            record: true,
+            frame_rate: 50.0,
+            solve_times: false,
+        }
+    }
+}
+
 /// A scenario: everything one run needs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -288,6 +314,9 @@ pub struct Scenario {
     /// Swing legs.
     #[serde(default)]
     pub swing: SwingSettings,
+    /// Outputs.
+    #[serde(default)]
+    pub output: OutputConfig,
     /// Where the scenario was read from (relative paths inside resolve against the working
     /// directory).
     #[serde(skip)]
@@ -479,6 +508,9 @@ impl Scenario {
                 format!("{:?}", self.swing),
                 "height, kp, kd, touchdown_depth >= 0",
             ));
+        }
+        if !(positive(self.output.frame_rate) && self.output.frame_rate <= 1000.0) {
+            return Err(self.range("output.frame_rate", self.output.frame_rate, "(0, 1000] Hz"));
         }
         if !positive(self.plant.rigid_body_friction) {
             return Err(self.range(

@@ -9,6 +9,7 @@ use crate::locomotion::joint_hold::JointHold;
 use crate::plant::mujoco::MujocoPlant;
 use crate::plant::PlantError;
 use crate::scenario::Scenario;
+use crate::telemetry::rerun::{RerunOptions, RerunSink, Target};
 
 /// One closed-loop measurement.
 #[derive(Clone, Debug)]
@@ -25,6 +26,19 @@ pub struct LoopRate {
     pub mpc_share: f64,
 }
 
+/// Closed loop with the Rerun sink on beside off.
+#[derive(Clone, Debug)]
+pub struct RecordingCost {
+    /// Horizon N.
+    pub horizon: usize,
+    /// Wall time without telemetry (s).
+    pub off_s: f64,
+    /// Wall time with the Rerun sink writing a file at the default rates (s).
+    pub on_s: f64,
+    /// Size of the recording (bytes).
+    pub bytes: u64,
+}
+
 /// A bench report.
 #[derive(Clone, Debug)]
 pub struct BenchReport {
@@ -34,6 +48,8 @@ pub struct BenchReport {
     pub timestep: f64,
     /// Closed-loop rates.
     pub loops: Vec<LoopRate>,
+    /// Recording overhead at N = 10.
+    pub recording: Option<RecordingCost>,
 }
 
 /// Times `raw_steps` raw steps of `mjcf`, then `scenario` for each horizon.
@@ -69,9 +85,30 @@ pub fn bench(
                 / summary.wall_time_s,
         });
     }
+    let mut s = scenario.clone();
+    s.controller.mpc.horizon = 10;
+    let path = std::env::temp_dir().join(format!("quadlab-bench-{}.rrd", std::process::id()));
+    let options = RerunOptions {
+        frame_rate: s.output.frame_rate,
+        recording_id: "bench".into(),
+        solve_times: false,
+    };
+    let off = runner::run(&s, Some(mjcf), &mut ())?;
+    let start = Instant::now();
+    let mut sink = RerunSink::create(&Target::File(path.clone()), &options)?;
+    runner::run(&s, Some(mjcf), &mut sink)?;
+    let on_s = start.elapsed().as_secs_f64();
+    let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+    let _ = std::fs::remove_file(&path);
     Ok(BenchReport {
         raw_steps_per_s,
         timestep,
         loops,
+        recording: Some(RecordingCost {
+            horizon: 10,
+            off_s: off.wall_time_s,
+            on_s,
+            bytes,
+        }),
     })
 }

@@ -15,6 +15,8 @@ pub enum Status {
     Fell,
     /// The simulation diverged.
     Diverged,
+    /// Stopped on request (Ctrl-C).
+    Interrupted,
 }
 
 /// Accumulates per-tick quantities.

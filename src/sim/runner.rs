@@ -20,7 +20,19 @@ use crate::plant::mujoco::MujocoPlant;
 use crate::plant::rigid_body::RigidBodyPlant;
 use crate::plant::{Plant, PlantError};
 use crate::scenario::{ControllerKind, PlantKind, Scenario};
-use crate::telemetry::{Sink, TickRecord};
+use crate::telemetry::{FrameRecord, RunInfo, Sink, SwingInfo, TickRecord};
+
+static STOP: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Asks running loops to stop at their next physics step (e.g. from a Ctrl-C handler); the
+/// run ends with status `interrupted` and its sink is finished normally.
+pub fn request_stop() {
+    STOP.store(true, std::sync::atomic::Ordering::SeqCst);
+}
+
+fn stop_requested() -> bool {
+    STOP.load(std::sync::atomic::Ordering::SeqCst)
+}
 
 /// The A1's motor torque limit used by the leg stack (N·m); the plant clamps to its own.
 pub const TORQUE_LIMIT: f64 = 33.5;
@@ -40,6 +52,9 @@ pub enum RunError {
     /// The timing does not fit together.
     #[error("{0}")]
     Timing(String),
+    /// The recording could not be written.
+    #[error(transparent)]
+    Telemetry(#[from] crate::telemetry::rerun::TelemetryError),
 }
 
 /// Runs `scenario` on the plant it names (`mjcf` overrides its model file), reporting to
@@ -53,8 +68,10 @@ pub fn run(
     if let Err(e) = &result {
         sink.event(0.0, &format!("error: {e}"));
     }
-    sink.finish();
-    result
+    let finished = sink.finish();
+    let summary = result?;
+    finished?;
+    Ok(summary)
 }
 
 fn build_and_run(
@@ -136,6 +153,19 @@ pub fn run_loop<P: Plant>(
     let mut command_index: Option<usize> = None;
     let mut push_active: Option<usize> = None;
     let max_tilt = scenario.termination.max_tilt_deg.to_radians();
+    let visual = plant.visual();
+    sink.start(&RunInfo {
+        scenario: &scenario.name,
+        controller: match scenario.controller.kind {
+            ControllerKind::Mpc => "mpc",
+            ControllerKind::Rql => "rql",
+        },
+        horizon,
+        delta,
+        visual: &visual,
+    });
+    let frame_period = sink.frame_period();
+    let mut next_frame = 0.0;
     sink.event(
         0.0,
         &format!(
@@ -155,6 +185,24 @@ pub fn run_loop<P: Plant>(
         let mut state = plant.state().clone();
         yaw = unwrap_near(state.euler.z, yaw);
         state.euler.z = yaw;
+
+        if let Some(period) = frame_period {
+            if t >= next_frame - 1e-9 {
+                let bodies = plant.body_poses();
+                sink.frame(&FrameRecord {
+                    time: t,
+                    bodies: &bodies,
+                });
+                next_frame += period;
+            }
+        }
+        if stop_requested() {
+            status = Status::Interrupted;
+            let why = format!("interrupted at t = {t:.3} s");
+            sink.event(t, &why);
+            reason = Some(why);
+            break;
+        }
 
         let (roll, pitch) = (state.euler.x, state.euler.y);
         if state.com_position.z < scenario.termination.min_height
@@ -266,6 +314,12 @@ pub fn run_loop<P: Plant>(
 
         let command = planner.command(&state, &forces, t, dt);
         if let Some((plan, x_des, x_des_now, cost)) = &tick {
+            let progress = planner.swing_progress(t);
+            let swing = std::array::from_fn(|leg| SwingInfo {
+                liftoff: planner.liftoff_positions()[leg],
+                touchdown: planner.touchdown_targets()[leg],
+                progress: progress[leg],
+            });
             sink.tick(&TickRecord {
                 time: t,
                 state: &state,
@@ -277,6 +331,9 @@ pub fn run_loop<P: Plant>(
                 running_cost: *cost,
                 accumulated_cost: metrics.accumulated_cost(),
                 torques: &command.torques,
+                swing,
+                swing_height: planner.swing_settings().height,
+                critic: mpc.critic(),
             });
         }
         match plant.step(&command) {

@@ -50,7 +50,8 @@ impl Sink for MemorySink {
         self.events.push((time, text.to_string()));
     }
 
-    fn finish(&mut self) {
+    fn finish(&mut self) -> Result<(), super::rerun::TelemetryError> {
         self.finished = true;
+        Ok(())
     }
 }

@@ -3,10 +3,50 @@
 //! (for tests and metrics).
 
 pub mod memory;
+pub mod rerun;
 
+use nalgebra::Vector3;
+
+use crate::control::critic::CriticReport;
 use crate::control::mpc::MpcOutput;
 use crate::model::srb::State;
+use crate::plant::visual::{BodyPose, Visual};
 use crate::plant::{JointTorques, RobotState};
+
+/// What a sink learns when a run starts.
+#[derive(Clone, Debug)]
+pub struct RunInfo<'a> {
+    /// Scenario name.
+    pub scenario: &'a str,
+    /// `mpc` or `rql`.
+    pub controller: &'a str,
+    /// Horizon N.
+    pub horizon: usize,
+    /// Prediction step δ (s).
+    pub delta: f64,
+    /// The plant's geometry.
+    pub visual: &'a Visual,
+}
+
+/// The robot's pose at one instant, for drawing.
+#[derive(Clone, Debug)]
+pub struct FrameRecord<'a> {
+    /// Simulation time (s).
+    pub time: f64,
+    /// Body poses in [`Visual::bodies`] order.
+    pub bodies: &'a [BodyPose],
+}
+
+/// Swing-leg geometry at a tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SwingInfo {
+    /// Lift-off position (world).
+    pub liftoff: Vector3<f64>,
+    /// Touchdown target (world).
+    pub touchdown: Vector3<f64>,
+    /// Progress through the swing, or `None` in stance.
+    pub progress: Option<f64>,
+}
 
 /// One MPC tick as the runner saw it.
 #[derive(Clone, Debug)]
@@ -31,10 +71,28 @@ pub struct TickRecord<'a> {
     pub accumulated_cost: f64,
     /// Joint torques commanded at this tick's first physics step.
     pub torques: &'a JointTorques,
+    /// Swing legs' paths.
+    pub swing: [SwingInfo; 4],
+    /// Swing apex height (m).
+    pub swing_height: f64,
+    /// The RQL critic after this tick's update.
+    pub critic: Option<CriticReport>,
 }
 
 /// Receives a run's traces.
 pub trait Sink {
+    /// The run starts.
+    fn start(&mut self, info: &RunInfo) {
+        let _ = info;
+    }
+    /// How often the sink wants [`Sink::frame`] (s); `None` = never.
+    fn frame_period(&self) -> Option<f64> {
+        None
+    }
+    /// The robot's pose, at the frame period.
+    fn frame(&mut self, frame: &FrameRecord) {
+        let _ = frame;
+    }
     /// One MPC tick.
     fn tick(&mut self, record: &TickRecord) {
         let _ = record;
@@ -44,7 +102,9 @@ pub trait Sink {
         let _ = (time, text);
     }
     /// The run ended (normally or early); a sink flushes and closes here.
-    fn finish(&mut self) {}
+    fn finish(&mut self) -> Result<(), rerun::TelemetryError> {
+        Ok(())
+    }
 }
 
 impl Sink for () {}

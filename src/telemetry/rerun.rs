@@ -1,0 +1,958 @@
+//! The Rerun sink: every run can write a complete, viewable `.rrd` recording (or stream to a
+//! viewer). This is the only module that imports the `rerun` crate.
+//!
+//! **Determinism.** Rerun's own stream assigns time-based random ids (row ids, chunk ids,
+//! blueprint container ids) and a wall-clock `log_time`, so two identical runs would give
+//! different bytes. This sink builds every chunk itself with ids from a counter, uses only
+//! the `sim_time` timeline, builds the blueprint from the blueprint archetypes with ids
+//! derived from fixed names, and encodes the file with Rerun's encoder: the same run gives
+//! the same file, byte for byte. The file holds two concatenated RRD streams (the recording,
+//! then its default blueprint), each with its own footer; Rerun's decoder and viewer read
+//! concatenated streams.
+//!
+//! High-rate series (scalars at every MPC tick, body transforms at the frame rate) are
+//! buffered and written as columnar chunks (the `send_columns` path); 3D overlays (forces,
+//! footholds, plans, swing paths) are one row per tick.
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+use re_log_encoding::{DecoderApp, Encoder, EncodingOptions};
+use rerun::external::re_log_types::{
+    ApplicationId, BlueprintActivationCommand, LogMsg, SetStoreInfo, StoreId, StoreInfo, StoreKind,
+    StoreSource,
+};
+use rerun::log::{Chunk, ChunkId, RowId};
+use rerun::time::{TimeInt, TimePoint, Timeline};
+use rerun::{
+    archetypes, components, datatypes, AsComponents, RecordingStream, RecordingStreamBuilder,
+    TimeColumn,
+};
+use thiserror::Error;
+
+use super::{FrameRecord, RunInfo, Sink, TickRecord};
+use crate::locomotion::swing::swing_point;
+use crate::model::srb::{self, NX};
+use crate::plant::visual::Shape;
+use crate::plant::{JOINT_SUFFIXES, LEG_NAMES};
+
+/// The timeline every series is logged on.
+pub const TIMELINE: &str = "sim_time";
+/// The application id of recordings.
+pub const APP_ID: &str = "quadlab";
+/// Ticks between flushes of the buffered columns.
+const FLUSH_TICKS: usize = 100;
+/// Newtons per metre of GRF arrow.
+const ARROW_SCALE: f32 = 0.004;
+/// Fixed TUID time base (2026-01-01T00:00:00Z in ns): ids are `base << 64 | counter`.
+const ID_BASE_NANOS: u128 = 1_767_225_600_000_000_000;
+
+/// State-error plot names, in state order.
+const STATE_NAMES: [&str; NX] = [
+    "x", "y", "z", "roll", "pitch", "yaw", "vx", "vy", "vz", "wx", "wy", "wz",
+];
+
+/// Telemetry errors.
+#[derive(Debug, Error)]
+pub enum TelemetryError {
+    /// The recording file cannot be written.
+    #[error("cannot write recording {path}: {message}")]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The reason.
+        message: String,
+    },
+    /// Rerun refused data or a connection.
+    #[error("rerun: {0}")]
+    Rerun(String),
+    /// A recording cannot be read back.
+    #[error("cannot read recording {path}: {message}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The reason.
+        message: String,
+    },
+}
+
+/// Where the recording goes.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Target {
+    /// An `.rrd` file.
+    File(PathBuf),
+    /// Spawn a viewer (`rerun` on the PATH) and stream to it.
+    Spawn,
+    /// Stream to a running viewer at this gRPC URL (default `rerun+http://127.0.0.1:9876/proxy`).
+    Connect(Option<String>),
+}
+
+/// Recording options.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RerunOptions {
+    /// Rate of the 3D robot poses (Hz).
+    pub frame_rate: f64,
+    /// Recording id (the same scenario and seed give the same id).
+    pub recording_id: String,
+    /// Also log the planner's wall-clock solve time (`plots/solver/solve_ms`); off by
+    /// default, because wall time differs between runs and would make the file
+    /// irreproducible.
+    pub solve_times: bool,
+}
+
+enum Output {
+    /// Messages are kept until the end, then encoded (see [`write_stream`]).
+    File {
+        msgs: Vec<LogMsg>,
+        file: File,
+        path: PathBuf,
+    },
+    Stream(RecordingStream),
+}
+
+/// Deterministic ids.
+#[derive(Default)]
+struct Ids(u128);
+
+impl Ids {
+    fn next(&mut self) -> u128 {
+        self.0 += 1;
+        (ID_BASE_NANOS << 64) | self.0
+    }
+    fn row(&mut self) -> RowId {
+        RowId::from_u128(self.next())
+    }
+    fn chunk(&mut self) -> ChunkId {
+        ChunkId::from_u128(self.next())
+    }
+}
+
+/// A buffered scalar series.
+#[derive(Default)]
+struct Series {
+    times: Vec<f64>,
+    values: Vec<f64>,
+}
+
+/// A buffered body transform series.
+#[derive(Default)]
+struct Poses {
+    times: Vec<f64>,
+    translations: Vec<[f32; 3]>,
+    quaternions: Vec<[f32; 4]>,
+}
+
+/// Per-tick 3D overlays, buffered and written as columns.
+#[derive(Default)]
+struct Overlays {
+    times: Vec<f64>,
+    grf_vectors: [Vec<[f32; 3]>; 4],
+    grf_origins: [Vec<[f32; 3]>; 4],
+    swing: [Vec<Vec<[f32; 3]>>; 4],
+    footholds: Vec<[f32; 3]>,
+    contacts: Vec<[f32; 3]>,
+    contact_colors: Vec<components::Color>,
+    predicted: Vec<Vec<[f32; 3]>>,
+    desired: Vec<Vec<[f32; 3]>>,
+}
+
+/// The Rerun sink.
+pub struct RerunSink {
+    out: Option<Output>,
+    store: StoreId,
+    ids: Ids,
+    frame_period: f64,
+    bodies: Vec<String>,
+    poses: Vec<Poses>,
+    scalars: BTreeMap<String, Series>,
+    overlays: Overlays,
+    ticks: usize,
+    error: Option<TelemetryError>,
+    stats: RecordingStats,
+    critic_plots: bool,
+    solve_times: bool,
+}
+
+/// What was written, for reports.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RecordingStats {
+    /// Chunks written.
+    pub chunks: usize,
+    /// Scalar rows written.
+    pub scalar_rows: usize,
+}
+
+fn sim_time(t: f64) -> TimePoint {
+    TimePoint::default().with(Timeline::new_duration(TIMELINE), TimeInt::from_secs(t))
+}
+
+fn f32x3(v: &nalgebra::Vector3<f64>) -> [f32; 3] {
+    [v.x as f32, v.y as f32, v.z as f32]
+}
+
+fn color(rgba: [f32; 4]) -> components::Color {
+    let c = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
+    components::Color::from_unmultiplied_rgba(c(rgba[0]), c(rgba[1]), c(rgba[2]), c(rgba[3]))
+}
+
+impl RerunSink {
+    /// Opens the target. A file that cannot be created is an error here, before any
+    /// simulation runs.
+    pub fn create(target: &Target, options: &RerunOptions) -> Result<Self, TelemetryError> {
+        let store = StoreId::new(
+            StoreKind::Recording,
+            ApplicationId::from(APP_ID),
+            options.recording_id.as_str(),
+        );
+        let out = match target {
+            Target::File(path) => {
+                let write_err = |message: String| TelemetryError::Write {
+                    path: path.clone(),
+                    message,
+                };
+                if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    std::fs::create_dir_all(dir).map_err(|e| write_err(e.to_string()))?;
+                }
+                let file = File::create(path).map_err(|e| write_err(e.to_string()))?;
+                Output::File {
+                    msgs: Vec::new(),
+                    file,
+                    path: path.clone(),
+                }
+            }
+            Target::Spawn | Target::Connect(_) => {
+                let builder =
+                    RecordingStreamBuilder::new(APP_ID).recording_id(options.recording_id.as_str());
+                let rec = match target {
+                    Target::Spawn => builder.spawn(),
+                    Target::Connect(Some(url)) => builder.connect_grpc_opts(url.clone()),
+                    _ => builder.connect_grpc(),
+                }
+                .map_err(|e| TelemetryError::Rerun(e.to_string()))?;
+                Output::Stream(rec)
+            }
+        };
+        let mut sink = Self {
+            out: Some(out),
+            store: store.clone(),
+            ids: Ids::default(),
+            frame_period: 1.0 / options.frame_rate.max(1e-3),
+            bodies: Vec::new(),
+            poses: Vec::new(),
+            scalars: BTreeMap::new(),
+            overlays: Overlays::default(),
+            ticks: 0,
+            error: None,
+            stats: RecordingStats::default(),
+            critic_plots: false,
+            solve_times: options.solve_times,
+        };
+        if matches!(sink.out, Some(Output::File { .. })) {
+            let row_id = sink.ids.row().as_tuid();
+            let info = StoreInfo::new(store, StoreSource::Other(APP_ID.into()));
+            sink.write_msg(LogMsg::SetStoreInfo(SetStoreInfo { row_id, info }));
+        }
+        Ok(sink)
+    }
+
+    /// What was written so far.
+    pub fn stats(&self) -> &RecordingStats {
+        &self.stats
+    }
+
+    fn fail(&mut self, e: impl std::fmt::Display) {
+        if self.error.is_none() {
+            let path = match &self.out {
+                Some(Output::File { path, .. }) => path.clone(),
+                _ => PathBuf::from("<stream>"),
+            };
+            self.error = Some(TelemetryError::Write {
+                path,
+                message: e.to_string(),
+            });
+        }
+    }
+
+    fn write_msg(&mut self, msg: LogMsg) {
+        if let Some(Output::File { msgs, .. }) = &mut self.out {
+            msgs.push(msg);
+        }
+    }
+
+    fn send(&mut self, chunk: Result<Chunk, impl std::fmt::Display>) {
+        let chunk = match chunk {
+            Ok(c) => c,
+            Err(e) => return self.fail(e),
+        };
+        self.stats.chunks += 1;
+        match &self.out {
+            Some(Output::File { .. }) => match chunk.to_arrow_msg() {
+                Ok(msg) => {
+                    let msg = LogMsg::ArrowMsg(self.store.clone(), msg);
+                    self.write_msg(msg);
+                }
+                Err(e) => self.fail(e),
+            },
+            Some(Output::Stream(rec)) => rec.send_chunk(chunk),
+            None => {}
+        }
+    }
+
+    /// Logs one archetype at `time` (`None` = static).
+    fn log(&mut self, path: &str, time: Option<f64>, archetype: &dyn AsComponents) {
+        let timepoint = time.map(sim_time).unwrap_or_default();
+        let (chunk_id, row_id) = (self.ids.chunk(), self.ids.row());
+        let chunk = Chunk::builder_with_id(chunk_id, path)
+            .with_archetype(row_id, timepoint, archetype)
+            .build();
+        self.send(chunk);
+    }
+
+    fn scalar(&mut self, path: String, time: f64, value: f64) {
+        let s = self.scalars.entry(path).or_default();
+        s.times.push(time);
+        s.values.push(value);
+    }
+
+    /// Writes the buffered columns.
+    fn flush_columns(&mut self) {
+        let scalars = std::mem::take(&mut self.scalars);
+        for (path, series) in scalars {
+            if series.times.is_empty() {
+                continue;
+            }
+            self.stats.scalar_rows += series.times.len();
+            let columns =
+                archetypes::Scalars::new(series.values.iter().copied()).columns_of_unit_batches();
+            self.send_columns(&path, series.times, columns);
+        }
+        let o = std::mem::take(&mut self.overlays);
+        if !o.times.is_empty() {
+            let n = o.times.len();
+            for (leg, name) in LEG_NAMES.iter().enumerate() {
+                let arrows = archetypes::Arrows3D::from_vectors(o.grf_vectors[leg].iter().copied())
+                    .with_origins(o.grf_origins[leg].iter().copied())
+                    .columns_of_unit_batches();
+                self.send_columns(&format!("world/grf/{name}"), o.times.clone(), arrows);
+                let strips = archetypes::LineStrips3D::new(o.swing[leg].iter().cloned())
+                    .columns_of_unit_batches();
+                self.send_columns(&format!("world/swing/{name}"), o.times.clone(), strips);
+            }
+            let footholds =
+                archetypes::Points3D::new(o.footholds).columns(std::iter::repeat_n(4, n));
+            self.send_columns("world/footholds", o.times.clone(), footholds);
+            let contacts = archetypes::Points3D::new(o.contacts)
+                .with_colors(o.contact_colors)
+                .columns(std::iter::repeat_n(4, n));
+            self.send_columns("world/contacts", o.times.clone(), contacts);
+            let predicted = archetypes::LineStrips3D::new(o.predicted).columns_of_unit_batches();
+            self.send_columns("world/plan/predicted", o.times.clone(), predicted);
+            let desired = archetypes::LineStrips3D::new(o.desired).columns_of_unit_batches();
+            self.send_columns("world/plan/desired", o.times, desired);
+        }
+        for b in 0..self.poses.len() {
+            let poses = std::mem::take(&mut self.poses[b]);
+            if poses.times.is_empty() {
+                continue;
+            }
+            let columns = archetypes::Transform3D::new()
+                .with_many_translation(poses.translations)
+                .with_many_quaternion(
+                    poses
+                        .quaternions
+                        .into_iter()
+                        .map(datatypes::Quaternion::from_xyzw),
+                )
+                .columns_of_unit_batches();
+            let path = format!("world/robot/{}", self.bodies[b]);
+            self.send_columns(&path, poses.times, columns);
+        }
+    }
+
+    fn send_columns(
+        &mut self,
+        path: &str,
+        times: Vec<f64>,
+        columns: rerun::SerializationResult<impl Iterator<Item = rerun::SerializedComponentColumn>>,
+    ) {
+        let columns = match columns {
+            Ok(c) => c,
+            Err(e) => return self.fail(e),
+        };
+        let row_ids: Vec<RowId> = times.iter().map(|_| self.ids.row()).collect();
+        let time = TimeColumn::new_duration_secs(TIMELINE, times);
+        let timelines = std::iter::once((*time.timeline().name(), time)).collect();
+        let components = columns.map(|c| (c.descriptor, c.list_array)).collect();
+        let chunk = Chunk::from_native_row_ids(
+            self.ids.chunk(),
+            path.into(),
+            Some(true),
+            &row_ids,
+            timelines,
+            components,
+        );
+        self.send(chunk);
+    }
+
+    /// Static styles of the per-tick overlays (their data is logged as columns).
+    fn log_styles(&mut self) {
+        for name in LEG_NAMES {
+            self.log(
+                &format!("world/grf/{name}"),
+                None,
+                &archetypes::Arrows3D::update_fields()
+                    .with_colors([components::Color::from_rgb(230, 60, 40)]),
+            );
+            self.log(
+                &format!("world/swing/{name}"),
+                None,
+                &archetypes::LineStrips3D::update_fields()
+                    .with_colors([components::Color::from_rgb(250, 170, 40)]),
+            );
+        }
+        self.log(
+            "world/footholds",
+            None,
+            &archetypes::Points3D::update_fields().with_radii([0.012]),
+        );
+        self.log(
+            "world/contacts",
+            None,
+            &archetypes::Points3D::update_fields().with_radii([0.025]),
+        );
+        self.log(
+            "world/plan/predicted",
+            None,
+            &archetypes::LineStrips3D::update_fields()
+                .with_colors([components::Color::from_rgb(60, 120, 250)]),
+        );
+        self.log(
+            "world/plan/desired",
+            None,
+            &archetypes::LineStrips3D::update_fields()
+                .with_colors([components::Color::from_rgb(120, 220, 120)]),
+        );
+    }
+
+    fn log_geometry(&mut self, info: &RunInfo) {
+        self.log_styles();
+        self.bodies = info.visual.bodies.clone();
+        self.poses = info
+            .visual
+            .bodies
+            .iter()
+            .map(|_| Poses::default())
+            .collect();
+        self.log(
+            "world",
+            None,
+            &archetypes::ViewCoordinates::RIGHT_HAND_Z_UP(),
+        );
+        for g in &info.visual.geoms {
+            let path = match g.body {
+                Some(b) => format!("world/robot/{}/{}", info.visual.bodies[b], g.name),
+                None => format!("world/{}", g.name),
+            };
+            let q = g.rotation.quaternion();
+            let local = archetypes::Transform3D::from_translation(f32x3(&g.position))
+                .with_quaternion(datatypes::Quaternion::from_xyzw([
+                    q.i as f32, q.j as f32, q.k as f32, q.w as f32,
+                ]));
+            self.log(&path, None, &local);
+            let c = color(g.rgba);
+            match &g.shape {
+                Shape::Box(h) => self.log(
+                    &path,
+                    None,
+                    &archetypes::Boxes3D::from_half_sizes([f32x3(h)])
+                        .with_colors([c])
+                        .with_fill_mode(components::FillMode::Solid),
+                ),
+                Shape::Sphere(r) => self.log(
+                    &path,
+                    None,
+                    &archetypes::Ellipsoids3D::from_radii([*r as f32])
+                        .with_colors([c])
+                        .with_fill_mode(components::FillMode::Solid),
+                ),
+                Shape::Capsule(r, h) => self.log(
+                    &path,
+                    None,
+                    &archetypes::Capsules3D::from_lengths_and_radii([2.0 * *h as f32], [*r as f32])
+                        .with_translations([[0.0, 0.0, -*h as f32]])
+                        .with_colors([c]),
+                ),
+                Shape::Cylinder(r, h) => self.log(
+                    &path,
+                    None,
+                    &archetypes::Cylinders3D::from_lengths_and_radii(
+                        [2.0 * *h as f32],
+                        [*r as f32],
+                    )
+                    .with_colors([c]),
+                ),
+                Shape::Plane => self.log(
+                    &path,
+                    None,
+                    &archetypes::Boxes3D::from_centers_and_half_sizes(
+                        [[0.0, 0.0, -0.001]],
+                        [[10.0, 10.0, 0.001]],
+                    )
+                    .with_colors([c])
+                    .with_fill_mode(components::FillMode::Solid),
+                ),
+            }
+        }
+    }
+
+    /// The default blueprint: the 3D view beside tabs of plots grouped by kind, and the
+    /// event log.
+    fn blueprint_messages(&self, critic: bool) -> Vec<(String, Box<dyn AsComponents>)> {
+        use rerun::blueprint::components as bpc;
+        use rerun::external::re_sdk_types::blueprint::archetypes as bp;
+        let uuid = |name: &str| {
+            // A fixed, name-derived id (FNV-1a over the name), so the blueprint is the same
+            // for every run.
+            let mut h: u128 = 0x6c62272e07bb014262b821756295c58d;
+            for b in name.bytes() {
+                h ^= b as u128;
+                h = h.wrapping_mul(0x0000000001000000000000000000013B);
+            }
+            datatypes::Uuid {
+                bytes: h.to_be_bytes(),
+            }
+        };
+        let view_path = |name: &str| format!("view/{}", uuid_string(&uuid(name)));
+        let container_path = |name: &str| format!("container/{}", uuid_string(&uuid(name)));
+        let mut out: Vec<(String, Box<dyn AsComponents>)> = Vec::new();
+        let mut view = |name: &str, class: &str, origin: &str, contents: &[&str]| {
+            let path = view_path(name);
+            out.push((
+                format!("{path}/ViewContents"),
+                Box::new(bp::ViewContents::new(
+                    contents
+                        .iter()
+                        .map(|q| bpc::QueryExpression(q.to_string().into())),
+                )),
+            ));
+            out.push((
+                path.clone(),
+                Box::new(
+                    bp::ViewBlueprint::new(bpc::ViewClass(class.to_string().into()))
+                        .with_display_name(components::Name(name.to_string().into()))
+                        .with_space_origin(origin.to_string()),
+                ),
+            ));
+            path
+        };
+        let world = view("robot", "3D", "/world", &["/world/**"]);
+        let mut plot_groups = vec![
+            ("tracking errors", "/plots/tracking"),
+            ("running cost", "/plots/cost"),
+            ("solver", "/plots/solver"),
+            ("joint torques", "/plots/torques"),
+        ];
+        if critic {
+            plot_groups.push(("critic", "/plots/critic"));
+        }
+        let plots: Vec<String> = plot_groups
+            .iter()
+            .map(|(name, origin)| view(name, "TimeSeries", origin, &["$origin/**"]))
+            .collect();
+        let log = view("events", "TextLog", "/log", &["/log"]);
+        let mut container = |name: &str,
+                             kind: bpc::ContainerKind,
+                             children: &[String],
+                             shares: Option<[f32; 2]>| {
+            let mut c = bp::ContainerBlueprint::new(kind)
+                .with_display_name(components::Name(name.to_string().into()))
+                .with_contents(
+                    children
+                        .iter()
+                        .map(|p| bpc::IncludedContent(p.clone().into())),
+                );
+            if let Some(s) = shares {
+                c = match kind {
+                    bpc::ContainerKind::Horizontal => {
+                        c.with_col_shares(s.map(|v| bpc::ColumnShare(datatypes::Float32(v))))
+                    }
+                    _ => c.with_row_shares(s.map(|v| bpc::RowShare(datatypes::Float32(v)))),
+                };
+            }
+            out.push((container_path(name), Box::new(c)));
+            container_path(name)
+        };
+        let tabs = container("plots", bpc::ContainerKind::Tabs, &plots, None);
+        let left = container(
+            "left",
+            bpc::ContainerKind::Vertical,
+            &[world, log],
+            Some([3.0, 1.0]),
+        );
+        container(
+            "root",
+            bpc::ContainerKind::Horizontal,
+            &[left, tabs],
+            Some([1.0, 1.0]),
+        );
+        out.push((
+            "viewport".into(),
+            Box::new(
+                bp::ViewportBlueprint::new()
+                    .with_root_container(bpc::RootContainer(uuid("root")))
+                    .with_auto_layout(bpc::AutoLayout(datatypes::Bool(false)))
+                    .with_auto_views(bpc::AutoViews(datatypes::Bool(false))),
+            ),
+        ));
+        out
+    }
+
+    /// The blueprint store's messages: store info, blueprint chunks, activation.
+    fn blueprint_log_msgs(
+        &self,
+        critic: bool,
+    ) -> Result<(Vec<LogMsg>, BlueprintActivationCommand), String> {
+        let blueprint = StoreId::new(
+            StoreKind::Blueprint,
+            ApplicationId::from(APP_ID),
+            "quadlab-default-blueprint",
+        );
+        let mut ids = Ids(1 << 40);
+        let info = StoreInfo::new(blueprint.clone(), StoreSource::Other(APP_ID.into()));
+        let mut msgs = vec![LogMsg::SetStoreInfo(SetStoreInfo {
+            row_id: ids.row().as_tuid(),
+            info,
+        })];
+        let time = TimePoint::default().with(
+            Timeline::new_sequence("blueprint"),
+            TimeInt::new_temporal(0),
+        );
+        for (path, arch) in self.blueprint_messages(critic) {
+            let chunk = Chunk::builder_with_id(ids.chunk(), path.as_str())
+                .with_archetype(ids.row(), time.clone(), arch.as_ref())
+                .build()
+                .map_err(|e| e.to_string())?;
+            msgs.push(LogMsg::ArrowMsg(
+                blueprint.clone(),
+                chunk.to_arrow_msg().map_err(|e| e.to_string())?,
+            ));
+        }
+        Ok((msgs, BlueprintActivationCommand::make_default(blueprint)))
+    }
+
+    fn finish_file(&mut self, critic: bool) -> Result<(), TelemetryError> {
+        let Some(Output::File { msgs, file, path }) = self.out.take() else {
+            return Ok(());
+        };
+        let write_err = |e: &dyn std::fmt::Display| TelemetryError::Write {
+            path: path.clone(),
+            message: e.to_string(),
+        };
+        let (mut blueprint, activation) =
+            self.blueprint_log_msgs(critic).map_err(|e| write_err(&e))?;
+        blueprint.push(LogMsg::BlueprintActivationCommand(activation));
+        let mut out = BufWriter::new(file);
+        write_stream(&mut out, &msgs).map_err(|e| write_err(&e))?;
+        // The blueprint, as a second RRD stream appended to the same file.
+        write_stream(&mut out, &blueprint).map_err(|e| write_err(&e))?;
+        use std::io::Write as _;
+        out.flush().map_err(|e| write_err(&e))?;
+        Ok(())
+    }
+}
+
+/// Polls a future that never waits (in-memory reads) to completion.
+fn block_on<F: std::future::Future>(future: F) -> F::Output {
+    let mut future = std::pin::pin!(future);
+    let mut cx = std::task::Context::from_waker(std::task::Waker::noop());
+    loop {
+        if let std::task::Poll::Ready(v) = future.as_mut().poll(&mut cx) {
+            return v;
+        }
+    }
+}
+
+/// Encodes `msgs` as one RRD stream with its footer, deterministically.
+///
+/// Rerun's encoder builds the footer's Sorbet schema from a `HashMap`, so its field order
+/// changes from process to process. The stream is therefore encoded once in memory, its
+/// footer read back and its schema fields sorted by name (the schema's SHA-256 is defined
+/// over the sorted fields, so nothing else changes), and the same messages encoded again
+/// with that footer.
+fn write_stream(out: &mut impl std::io::Write, msgs: &[LogMsg]) -> Result<(), String> {
+    let version = rerun::external::re_build_info::CrateVersion::LOCAL;
+    let options = EncodingOptions::PROTOBUF_COMPRESSED;
+    let mut first = Encoder::new_eager(version, options, Vec::new()).map_err(|e| e.to_string())?;
+    for m in msgs {
+        first.append(m).map_err(|e| e.to_string())?;
+    }
+    first.finish().map_err(|e| e.to_string())?;
+    let bytes = first.into_inner().map_err(|e| e.to_string())?;
+    let footer = block_on(re_log_encoding::read_rrd_footer(&bytes::Bytes::from(bytes)))
+        .map_err(|e| e.to_string())?
+        .ok_or("the encoder wrote no footer")?;
+    let mut footer = footer;
+    for manifest in footer.manifests.values_mut() {
+        let schema = &manifest.sorbet_schema;
+        let mut fields: Vec<_> = schema.fields().iter().cloned().collect();
+        fields.sort_by(|a, b| a.name().cmp(b.name()));
+        manifest.sorbet_schema = rerun::external::arrow::datatypes::Schema::new_with_metadata(
+            fields,
+            schema.metadata().clone(),
+        );
+    }
+    let mut second = Encoder::new_eager(version, options, out).map_err(|e| e.to_string())?;
+    second.do_not_emit_footer();
+    for m in msgs {
+        second.append(m).map_err(|e| e.to_string())?;
+    }
+    // SAFETY (in the encoder's sense: the footer must describe the stream): this footer was
+    // computed by the encoder for exactly these messages, encoded identically; only the
+    // order of its schema fields changed.
+    #[allow(unsafe_code)]
+    unsafe {
+        second
+            .finish_with_custom_footer(&footer)
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+fn uuid_string(u: &datatypes::Uuid) -> String {
+    let b = u.bytes;
+    format!(
+        "{:02x}{:02x}{:02x}{:02x}-{:02x}{:02x}-{:02x}{:02x}-{:02x}{:02x}-{:02x}{:02x}{:02x}{:02x}{:02x}{:02x}",
+        b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7], b[8], b[9], b[10], b[11], b[12], b[13], b[14], b[15]
+    )
+}
+
+impl Sink for RerunSink {
+    fn start(&mut self, info: &RunInfo) {
+        self.log_geometry(info);
+        self.critic_plots = info.controller == "rql";
+    }
+
+    fn frame_period(&self) -> Option<f64> {
+        Some(self.frame_period)
+    }
+
+    fn frame(&mut self, frame: &FrameRecord) {
+        for (b, pose) in frame.bodies.iter().enumerate().take(self.poses.len()) {
+            let q = pose.rotation.quaternion();
+            let p = &mut self.poses[b];
+            p.times.push(frame.time);
+            p.translations.push(f32x3(&pose.position));
+            p.quaternions
+                .push([q.i as f32, q.j as f32, q.k as f32, q.w as f32]);
+        }
+    }
+
+    fn tick(&mut self, r: &TickRecord) {
+        let t = r.time;
+        let x = r.state.srb_state();
+        for k in 0..NX {
+            self.scalar(
+                format!("plots/tracking/{}", STATE_NAMES[k]),
+                t,
+                x[k] - r.x_des[k],
+            );
+        }
+        self.scalar("plots/cost/running".into(), t, r.running_cost);
+        self.scalar("plots/cost/accumulated".into(), t, r.accumulated_cost);
+        if self.solve_times {
+            self.scalar("plots/solver/solve_ms".into(), t, r.plan.solve_time * 1e3);
+        }
+        self.scalar(
+            "plots/solver/qp_iterations".into(),
+            t,
+            r.plan.qp_iterations as f64,
+        );
+        self.scalar(
+            "plots/solver/optimal".into(),
+            t,
+            (r.plan.outcome == crate::control::mpc::Outcome::Optimal) as u8 as f64,
+        );
+        for (leg, name) in LEG_NAMES.iter().enumerate() {
+            for (k, joint) in JOINT_SUFFIXES.iter().enumerate() {
+                self.scalar(
+                    format!("plots/torques/{name}_{joint}"),
+                    t,
+                    r.torques[3 * leg + k],
+                );
+            }
+        }
+        if let Some(c) = &r.critic {
+            for (k, w) in c.weights.iter().enumerate() {
+                self.scalar(format!("plots/critic/w{k:02}"), t, *w);
+            }
+            self.scalar("plots/critic/td_residual".into(), t, c.td_residual);
+            self.scalar("plots/critic/buffer_fill".into(), t, c.buffer_fill as f64);
+        }
+
+        // 3D overlays, buffered.
+        let forces = r.plan.forces.first().copied().unwrap_or_default();
+        let o = &mut self.overlays;
+        o.times.push(t);
+        for leg in 0..LEG_NAMES.len() {
+            let f = srb::leg_force(&forces, leg) * ARROW_SCALE as f64;
+            o.grf_vectors[leg].push(f32x3(&f));
+            o.grf_origins[leg].push(f32x3(&r.state.feet[leg].position));
+            let s = &r.swing[leg];
+            o.swing[leg].push(match s.progress {
+                Some(_) => (0..=16)
+                    .map(|i| {
+                        f32x3(
+                            &swing_point(
+                                &s.liftoff,
+                                &s.touchdown,
+                                r.swing_height,
+                                i as f64 / 16.0,
+                                1.0,
+                            )
+                            .position,
+                        )
+                    })
+                    .collect(),
+                None => Vec::new(),
+            });
+            o.footholds.push(f32x3(&r.footholds[leg]));
+            o.contacts.push(f32x3(&r.state.feet[leg].position));
+            o.contact_colors
+                .push(match (r.stance[leg], r.state.feet[leg].contact) {
+                    (_, true) => components::Color::from_rgb(40, 200, 80),
+                    (true, false) => components::Color::from_rgb(230, 60, 40),
+                    (false, false) => components::Color::from_rgb(120, 120, 120),
+                });
+        }
+        o.predicted.push(
+            std::iter::once(x)
+                .chain(r.plan.states.iter().copied())
+                .map(|s| f32x3(&srb::block(&s, srb::P)))
+                .collect(),
+        );
+        o.desired.push(
+            std::iter::once(*r.x_des)
+                .chain(r.x_des_horizon.iter().copied())
+                .map(|s| f32x3(&srb::block(&s, srb::P)))
+                .collect(),
+        );
+
+        self.ticks += 1;
+        if self.ticks.is_multiple_of(FLUSH_TICKS) {
+            self.flush_columns();
+        }
+    }
+
+    fn event(&mut self, time: f64, text: &str) {
+        let level = if text.starts_with("fell")
+            || text.starts_with("diverged")
+            || text.starts_with("error")
+            || text.starts_with("solver fallback")
+        {
+            components::TextLogLevel::WARN
+        } else {
+            components::TextLogLevel::INFO
+        };
+        self.log(
+            "log",
+            Some(time),
+            &archetypes::TextLog::new(text).with_level(level),
+        );
+    }
+
+    fn finish(&mut self) -> Result<(), TelemetryError> {
+        self.flush_columns();
+        let critic = self.critic_plots;
+        if let Some(e) = self.error.take() {
+            let _ = self.finish_file(critic);
+            return Err(e);
+        }
+        match self.out.take() {
+            Some(Output::Stream(rec)) => {
+                let (msgs, activation) = self
+                    .blueprint_log_msgs(critic)
+                    .map_err(TelemetryError::Rerun)?;
+                rec.send_blueprint(msgs, activation);
+                rec.flush_blocking()
+                    .map_err(|e| TelemetryError::Rerun(e.to_string()))?;
+                Ok(())
+            }
+            Some(out) => {
+                self.out = Some(out);
+                self.finish_file(critic)
+            }
+            None => Ok(()),
+        }
+    }
+}
+
+/// A recording read back: its messages, decoded by Rerun's own decoder.
+pub struct Recording {
+    /// `(entity path, rows)` per data chunk, in file order.
+    pub chunks: Vec<(String, usize)>,
+    /// Data stores found.
+    pub recordings: usize,
+    /// Blueprint stores found.
+    pub blueprints: usize,
+    /// Every logged scalar: entity path → `(time, value)` rows.
+    pub scalars: BTreeMap<String, Vec<(f64, f64)>>,
+    /// Text events `(time, text)` in order.
+    pub events: Vec<(f64, String)>,
+}
+
+/// Decodes `path` whole (both streams, footers included).
+pub fn read_recording(path: &Path) -> Result<Recording, TelemetryError> {
+    let read_err = |message: String| TelemetryError::Read {
+        path: path.to_path_buf(),
+        message,
+    };
+    let bytes = std::fs::read(path).map_err(|e| read_err(e.to_string()))?;
+    let mut rec = Recording {
+        chunks: Vec::new(),
+        recordings: 0,
+        blueprints: 0,
+        scalars: BTreeMap::new(),
+        events: Vec::new(),
+    };
+    for msg in DecoderApp::decode_lazy(bytes.as_slice()) {
+        let msg = msg.map_err(|e| read_err(e.to_string()))?;
+        match msg {
+            LogMsg::SetStoreInfo(info) => match info.info.store_id.kind() {
+                StoreKind::Recording => rec.recordings += 1,
+                StoreKind::Blueprint => rec.blueprints += 1,
+            },
+            LogMsg::ArrowMsg(store, arrow) => {
+                if store.kind() != StoreKind::Recording {
+                    continue;
+                }
+                let chunk = Chunk::from_arrow_msg(&arrow).map_err(|e| read_err(e.to_string()))?;
+                let entity = chunk.entity_path().to_string();
+                let entity = entity.trim_start_matches('/').to_string();
+                rec.chunks.push((entity.clone(), chunk.num_rows()));
+                let times: Vec<f64> = chunk
+                    .timelines()
+                    .get(&TIMELINE.into())
+                    .map(|tc| tc.times_raw().iter().map(|n| *n as f64 * 1e-9).collect())
+                    .unwrap_or_default();
+                if entity.starts_with("plots/") {
+                    let values: Vec<f64> = chunk
+                        .iter_slices::<f64>(archetypes::Scalars::descriptor_scalars().component)
+                        .map(|s| s.first().copied().unwrap_or(f64::NAN))
+                        .collect();
+                    let series = rec.scalars.entry(entity).or_default();
+                    series.extend(times.iter().copied().zip(values));
+                } else if entity == "log" {
+                    let texts: Vec<String> = chunk
+                        .iter_slices::<String>(archetypes::TextLog::descriptor_text().component)
+                        .map(|s| s.first().map(|t| t.to_string()).unwrap_or_default())
+                        .collect();
+                    rec.events.extend(times.iter().copied().zip(texts));
+                }
+            }
+            LogMsg::BlueprintActivationCommand(_) => {}
+        }
+    }
+    Ok(rec)
+}

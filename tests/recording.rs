@@ -1,0 +1,193 @@
+//! Rerun recordings: a run's .rrd decodes back (Rerun's own decoder) with the expected
+//! entities, one scalar row per MPC tick and values that match the summary; identical runs
+//! give identical bytes; a fall is the recording's last word; bad paths fail early.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use quadlab::scenario::Scenario;
+use quadlab::sim::metrics::{Status, Summary};
+use quadlab::sim::runner;
+use quadlab::telemetry::rerun::{read_recording, RerunOptions, RerunSink, Target};
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("quadlab-rrd-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn record(scenario: &str, overrides: &[&str], path: &Path) -> Summary {
+    let file = format!("{}/scenarios/{scenario}.toml", env!("CARGO_MANIFEST_DIR"));
+    let mut o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    o.push(format!(
+        "plant.mjcf={}/mjcf/scene_flat.xml",
+        env!("CARGO_MANIFEST_DIR")
+    ));
+    let s = Scenario::load(&file, &o).unwrap();
+    let options = RerunOptions {
+        frame_rate: s.output.frame_rate,
+        recording_id: format!("{}-seed{}", s.name, s.seed),
+        solve_times: s.output.solve_times,
+    };
+    let mut sink = RerunSink::create(&Target::File(path.to_path_buf()), &options).unwrap();
+    runner::run(&s, None, &mut sink).unwrap()
+}
+
+#[test]
+fn a_recording_decodes_with_the_run_in_it() {
+    let path = temp("trot.rrd");
+    let summary = record(
+        "trot",
+        &[
+            "duration=3.0",
+            "controller.kind=rql",
+            "controller.critic.warmup=20",
+            "output.solve_times=true",
+        ],
+        &path,
+    );
+    assert_eq!(summary.status, Status::Completed);
+    let rec = read_recording(&path).unwrap();
+    assert_eq!(rec.recordings, 1);
+    assert_eq!(rec.blueprints, 1, "the default blueprint is in the file");
+    let entities: std::collections::BTreeSet<&str> =
+        rec.chunks.iter().map(|(e, _)| e.as_str()).collect();
+    for e in [
+        "world/robot/trunk",
+        "world/robot/trunk/trunk",
+        "world/robot/FR_calf/FR_foot",
+        "world/floor",
+        "world/grf/FR",
+        "world/grf/RL",
+        "world/swing/FL",
+        "world/footholds",
+        "world/contacts",
+        "world/plan/predicted",
+        "world/plan/desired",
+        "plots/tracking/roll",
+        "plots/tracking/vx",
+        "plots/cost/running",
+        "plots/cost/accumulated",
+        "plots/solver/qp_iterations",
+        "plots/torques/RR_calf_joint",
+        "plots/critic/w03",
+        "plots/critic/td_residual",
+        "log",
+    ] {
+        assert!(
+            entities.contains(e),
+            "missing entity {e}; have {entities:?}"
+        );
+    }
+    // One scalar row per MPC tick, and the last accumulated cost is the summary's.
+    let acc = &rec.scalars["plots/cost/accumulated"];
+    assert_eq!(acc.len(), summary.mpc_ticks);
+    assert_eq!(rec.scalars["plots/tracking/x"].len(), summary.mpc_ticks);
+    let solve = &rec.scalars["plots/solver/solve_ms"];
+    let max = solve.iter().map(|(_, v)| *v).fold(0.0, f64::max);
+    assert!(
+        (max - summary.mpc_solve_ms_max).abs() < 1e-9,
+        "max solve {max} vs {}",
+        summary.mpc_solve_ms_max
+    );
+    assert_eq!(acc.last().unwrap().1, summary.accumulated_running_cost);
+    let running: f64 = rec.scalars["plots/cost/running"]
+        .iter()
+        .map(|(_, v)| v)
+        .sum();
+    assert!(
+        (running - summary.accumulated_running_cost).abs()
+            < 1e-9 * summary.accumulated_running_cost.max(1.0)
+    );
+    // Times are simulation times at the MPC rate.
+    assert_eq!(acc[0].0, 0.0);
+    assert!((acc[1].0 - 0.03).abs() < 1e-9);
+    // The robot's transforms are logged at the frame rate (50 Hz over 3 s).
+    let trunk_rows: usize = rec
+        .chunks
+        .iter()
+        .filter(|(e, _)| e == "world/robot/trunk")
+        .map(|(_, n)| n)
+        .sum();
+    assert!(
+        (149..=152).contains(&trunk_rows),
+        "{trunk_rows} trunk poses"
+    );
+    // Events: start first, end last.
+    assert!(
+        rec.events
+            .first()
+            .unwrap()
+            .1
+            .starts_with("start: scenario `trot`"),
+        "{:?}",
+        rec.events.first()
+    );
+    assert!(
+        rec.events.last().unwrap().1.starts_with("end: Completed"),
+        "{:?}",
+        rec.events.last()
+    );
+    assert!(rec
+        .events
+        .iter()
+        .any(|(_, e)| e.starts_with("command: vx 0.5")));
+}
+
+#[test]
+fn identical_runs_write_identical_files() {
+    let (a, b) = (temp("a.rrd"), temp("b.rrd"));
+    record("push", &["duration=5.5"], &a);
+    record("push", &["duration=5.5"], &b);
+    let (a, b) = (std::fs::read(a).unwrap(), std::fs::read(b).unwrap());
+    assert!(a.len() > 100_000, "{} bytes", a.len());
+    assert!(
+        a == b,
+        "recordings differ ({} vs {} bytes)",
+        a.len(),
+        b.len()
+    );
+}
+
+#[test]
+fn a_fall_is_the_last_event_and_the_file_decodes_whole() {
+    // Pace at the paper's μ = 0.3 cannot hold the roll (see scenarios/pace.toml): it falls.
+    let path = temp("fall.rrd");
+    let summary = record("pace", &["controller.mu=0.3"], &path);
+    assert_eq!(summary.status, Status::Fell);
+    let rec = read_recording(&path).unwrap();
+    assert_eq!(rec.blueprints, 1);
+    let n = rec.events.len();
+    assert!(
+        rec.events[n - 2].1.starts_with("fell at t = "),
+        "{:?}",
+        rec.events
+    );
+    assert!(
+        rec.events[n - 1].1.starts_with("end: Fell"),
+        "{:?}",
+        rec.events[n - 1]
+    );
+    assert_eq!(
+        rec.scalars["plots/cost/accumulated"].len(),
+        summary.mpc_ticks
+    );
+}
+
+#[test]
+fn an_unwritable_path_fails_before_the_run() {
+    let options = RerunOptions {
+        frame_rate: 50.0,
+        recording_id: "x".into(),
+        solve_times: false,
+    };
+    let err = RerunSink::create(&Target::File("/proc/quadlab/run.rrd".into()), &options)
+        .err()
+        .unwrap();
+    assert!(
+        err.to_string()
+            .starts_with("cannot write recording /proc/quadlab/run.rrd: "),
+        "{err}"
+    );
+}
