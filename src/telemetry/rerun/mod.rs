@@ -2,27 +2,30 @@
 //! viewer). This is the only module that imports the `rerun` crate.
 //!
 //! **Determinism.** Rerun's own stream assigns time-based random ids (row ids, chunk ids,
-//! blueprint container ids) and a wall-clock `log_time`, so two identical runs would give
-//! different bytes. This sink builds every chunk itself with ids from a counter, uses only
-//! the `sim_time` timeline, builds the blueprint from the blueprint archetypes with ids
-//! derived from fixed names, and encodes the file with Rerun's encoder: the same run gives
-//! the same file, byte for byte. The file holds two concatenated RRD streams (the recording,
-//! then its default blueprint), each with its own footer; Rerun's decoder and viewer read
-//! concatenated streams.
+//! blueprint container ids) and a wall-clock `log_time`, and its encoder orders the footer's
+//! schema by a `HashMap`, so two identical runs would give different bytes. This sink builds
+//! every chunk itself with ids from a counter, logs only on the `sim_time` timeline, builds
+//! the blueprint from the blueprint archetypes with ids derived from fixed names
+//! ([`blueprint`]) and encodes with a footer whose schema is sorted ([`encode`]): the same run
+//! gives the same file, byte for byte (wall-clock solve times are left out unless asked for).
+//! The file is one RRD stream: the recording, its default blueprint and the activation
+//! command; the footer indexes the recording.
 //!
-//! High-rate series (scalars at every MPC tick, body transforms at the frame rate) are
-//! buffered and written as columnar chunks (the `send_columns` path); 3D overlays (forces,
-//! footholds, plans, swing paths) are one row per tick.
+//! Everything logged per tick or per frame (scalars, body transforms, force arrows, footholds,
+//! swing paths, plans, contacts) is buffered and written as columnar chunks every
+//! 100 ticks (the `send_columns` path); styles and geometry are logged once, statically.
+
+mod blueprint;
+mod encode;
+mod read;
 
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use re_log_encoding::{DecoderApp, Encoder, EncodingOptions};
 use rerun::external::re_log_types::{
-    ApplicationId, BlueprintActivationCommand, LogMsg, SetStoreInfo, StoreId, StoreInfo, StoreKind,
-    StoreSource,
+    ApplicationId, LogMsg, SetStoreInfo, StoreId, StoreInfo, StoreKind, StoreSource,
 };
 use rerun::log::{Chunk, ChunkId, RowId};
 use rerun::time::{TimeInt, TimePoint, Timeline};
@@ -31,6 +34,8 @@ use rerun::{
     TimeColumn,
 };
 use thiserror::Error;
+
+pub use self::read::{read_recording, Recording};
 
 use super::{FrameRecord, RunInfo, Sink, TickRecord};
 use crate::locomotion::swing::swing_point;
@@ -507,141 +512,6 @@ impl RerunSink {
         }
     }
 
-    /// The default blueprint: the 3D view beside tabs of plots grouped by kind, and the
-    /// event log.
-    fn blueprint_messages(&self, critic: bool) -> Vec<(String, Box<dyn AsComponents>)> {
-        use rerun::blueprint::components as bpc;
-        use rerun::external::re_sdk_types::blueprint::archetypes as bp;
-        let uuid = |name: &str| {
-            // A fixed, name-derived id (FNV-1a over the name), so the blueprint is the same
-            // for every run.
-            let mut h: u128 = 0x6c62272e07bb014262b821756295c58d;
-            for b in name.bytes() {
-                h ^= b as u128;
-                h = h.wrapping_mul(0x0000000001000000000000000000013B);
-            }
-            datatypes::Uuid {
-                bytes: h.to_be_bytes(),
-            }
-        };
-        let view_path = |name: &str| format!("view/{}", uuid_string(&uuid(name)));
-        let container_path = |name: &str| format!("container/{}", uuid_string(&uuid(name)));
-        let mut out: Vec<(String, Box<dyn AsComponents>)> = Vec::new();
-        let mut view = |name: &str, class: &str, origin: &str, contents: &[&str]| {
-            let path = view_path(name);
-            out.push((
-                format!("{path}/ViewContents"),
-                Box::new(bp::ViewContents::new(
-                    contents
-                        .iter()
-                        .map(|q| bpc::QueryExpression(q.to_string().into())),
-                )),
-            ));
-            out.push((
-                path.clone(),
-                Box::new(
-                    bp::ViewBlueprint::new(bpc::ViewClass(class.to_string().into()))
-                        .with_display_name(components::Name(name.to_string().into()))
-                        .with_space_origin(origin.to_string()),
-                ),
-            ));
-            path
-        };
-        let world = view("robot", "3D", "/world", &["/world/**"]);
-        let mut plot_groups = vec![
-            ("tracking errors", "/plots/tracking"),
-            ("running cost", "/plots/cost"),
-            ("solver", "/plots/solver"),
-            ("joint torques", "/plots/torques"),
-        ];
-        if critic {
-            plot_groups.push(("critic", "/plots/critic"));
-        }
-        let plots: Vec<String> = plot_groups
-            .iter()
-            .map(|(name, origin)| view(name, "TimeSeries", origin, &["$origin/**"]))
-            .collect();
-        let log = view("events", "TextLog", "/log", &["/log"]);
-        let mut container = |name: &str,
-                             kind: bpc::ContainerKind,
-                             children: &[String],
-                             shares: Option<[f32; 2]>| {
-            let mut c = bp::ContainerBlueprint::new(kind)
-                .with_display_name(components::Name(name.to_string().into()))
-                .with_contents(
-                    children
-                        .iter()
-                        .map(|p| bpc::IncludedContent(p.clone().into())),
-                );
-            if let Some(s) = shares {
-                c = match kind {
-                    bpc::ContainerKind::Horizontal => {
-                        c.with_col_shares(s.map(|v| bpc::ColumnShare(datatypes::Float32(v))))
-                    }
-                    _ => c.with_row_shares(s.map(|v| bpc::RowShare(datatypes::Float32(v)))),
-                };
-            }
-            out.push((container_path(name), Box::new(c)));
-            container_path(name)
-        };
-        let tabs = container("plots", bpc::ContainerKind::Tabs, &plots, None);
-        let left = container(
-            "left",
-            bpc::ContainerKind::Vertical,
-            &[world, log],
-            Some([3.0, 1.0]),
-        );
-        container(
-            "root",
-            bpc::ContainerKind::Horizontal,
-            &[left, tabs],
-            Some([1.0, 1.0]),
-        );
-        out.push((
-            "viewport".into(),
-            Box::new(
-                bp::ViewportBlueprint::new()
-                    .with_root_container(bpc::RootContainer(uuid("root")))
-                    .with_auto_layout(bpc::AutoLayout(datatypes::Bool(false)))
-                    .with_auto_views(bpc::AutoViews(datatypes::Bool(false))),
-            ),
-        ));
-        out
-    }
-
-    /// The blueprint store's messages: store info, blueprint chunks, activation.
-    fn blueprint_log_msgs(
-        &self,
-        critic: bool,
-    ) -> Result<(Vec<LogMsg>, BlueprintActivationCommand), String> {
-        let blueprint = StoreId::new(
-            StoreKind::Blueprint,
-            ApplicationId::from(APP_ID),
-            "quadlab-default-blueprint",
-        );
-        let mut ids = Ids(1 << 40);
-        let info = StoreInfo::new(blueprint.clone(), StoreSource::Other(APP_ID.into()));
-        let mut msgs = vec![LogMsg::SetStoreInfo(SetStoreInfo {
-            row_id: ids.row().as_tuid(),
-            info,
-        })];
-        let time = TimePoint::default().with(
-            Timeline::new_sequence("blueprint"),
-            TimeInt::new_temporal(0),
-        );
-        for (path, arch) in self.blueprint_messages(critic) {
-            let chunk = Chunk::builder_with_id(ids.chunk(), path.as_str())
-                .with_archetype(ids.row(), time.clone(), arch.as_ref())
-                .build()
-                .map_err(|e| e.to_string())?;
-            msgs.push(LogMsg::ArrowMsg(
-                blueprint.clone(),
-                chunk.to_arrow_msg().map_err(|e| e.to_string())?,
-            ));
-        }
-        Ok((msgs, BlueprintActivationCommand::make_default(blueprint)))
-    }
-
     fn finish_file(&mut self, critic: bool) -> Result<(), TelemetryError> {
         let Some(Output::File { msgs, file, path }) = self.out.take() else {
             return Ok(());
@@ -651,81 +521,16 @@ impl RerunSink {
             message: e.to_string(),
         };
         let (mut blueprint, activation) =
-            self.blueprint_log_msgs(critic).map_err(|e| write_err(&e))?;
+            blueprint::blueprint_log_msgs(critic).map_err(|e| write_err(&e))?;
         blueprint.push(LogMsg::BlueprintActivationCommand(activation));
         let mut out = BufWriter::new(file);
-        write_stream(&mut out, &msgs).map_err(|e| write_err(&e))?;
-        // The blueprint, as a second RRD stream appended to the same file.
-        write_stream(&mut out, &blueprint).map_err(|e| write_err(&e))?;
+        let mut all = msgs;
+        all.extend(blueprint);
+        encode::write_stream(&mut out, &all).map_err(|e| write_err(&e))?;
         use std::io::Write as _;
         out.flush().map_err(|e| write_err(&e))?;
         Ok(())
     }
-}
-
-/// Polls a future that never waits (in-memory reads) to completion.
-fn block_on<F: std::future::Future>(future: F) -> F::Output {
-    let mut future = std::pin::pin!(future);
-    let mut cx = std::task::Context::from_waker(std::task::Waker::noop());
-    loop {
-        if let std::task::Poll::Ready(v) = future.as_mut().poll(&mut cx) {
-            return v;
-        }
-    }
-}
-
-/// Encodes `msgs` as one RRD stream with its footer, deterministically.
-///
-/// Rerun's encoder builds the footer's Sorbet schema from a `HashMap`, so its field order
-/// changes from process to process. The stream is therefore encoded once in memory, its
-/// footer read back and its schema fields sorted by name (the schema's SHA-256 is defined
-/// over the sorted fields, so nothing else changes), and the same messages encoded again
-/// with that footer.
-fn write_stream(out: &mut impl std::io::Write, msgs: &[LogMsg]) -> Result<(), String> {
-    let version = rerun::external::re_build_info::CrateVersion::LOCAL;
-    let options = EncodingOptions::PROTOBUF_COMPRESSED;
-    let mut first = Encoder::new_eager(version, options, Vec::new()).map_err(|e| e.to_string())?;
-    for m in msgs {
-        first.append(m).map_err(|e| e.to_string())?;
-    }
-    first.finish().map_err(|e| e.to_string())?;
-    let bytes = first.into_inner().map_err(|e| e.to_string())?;
-    let footer = block_on(re_log_encoding::read_rrd_footer(&bytes::Bytes::from(bytes)))
-        .map_err(|e| e.to_string())?
-        .ok_or("the encoder wrote no footer")?;
-    let mut footer = footer;
-    for manifest in footer.manifests.values_mut() {
-        let schema = &manifest.sorbet_schema;
-        let mut fields: Vec<_> = schema.fields().iter().cloned().collect();
-        fields.sort_by(|a, b| a.name().cmp(b.name()));
-        manifest.sorbet_schema = rerun::external::arrow::datatypes::Schema::new_with_metadata(
-            fields,
-            schema.metadata().clone(),
-        );
-    }
-    let mut second = Encoder::new_eager(version, options, out).map_err(|e| e.to_string())?;
-    second.do_not_emit_footer();
-    for m in msgs {
-        second.append(m).map_err(|e| e.to_string())?;
-    }
-    // SAFETY (in the encoder's sense: the footer must describe the stream): this footer was
-    // computed by the encoder for exactly these messages, encoded identically; only the
-    // order of its schema fields changed.
-    #[allow(unsafe_code)]
-    unsafe {
-        second
-            .finish_with_custom_footer(&footer)
-            .map_err(|e| e.to_string())?;
-    }
-    Ok(())
-}
-
-fn uuid_string(u: &datatypes::Uuid) -> String {
-    let b = u.bytes;
-    format!(
-        "{:02x}{:02x}{:02x}{:02x}-{:02x}{:02x}-{:02x}{:02x}-{:02x}{:02x}-{:02x}{:02x}{:02x}{:02x}{:02x}{:02x}",
-        b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7], b[8], b[9], b[10], b[11], b[12], b[13], b[14], b[15]
-    )
 }
 
 impl Sink for RerunSink {
@@ -871,9 +676,8 @@ impl Sink for RerunSink {
         }
         match self.out.take() {
             Some(Output::Stream(rec)) => {
-                let (msgs, activation) = self
-                    .blueprint_log_msgs(critic)
-                    .map_err(TelemetryError::Rerun)?;
+                let (msgs, activation) =
+                    blueprint::blueprint_log_msgs(critic).map_err(TelemetryError::Rerun)?;
                 rec.send_blueprint(msgs, activation);
                 rec.flush_blocking()
                     .map_err(|e| TelemetryError::Rerun(e.to_string()))?;
@@ -886,73 +690,4 @@ impl Sink for RerunSink {
             None => Ok(()),
         }
     }
-}
-
-/// A recording read back: its messages, decoded by Rerun's own decoder.
-pub struct Recording {
-    /// `(entity path, rows)` per data chunk, in file order.
-    pub chunks: Vec<(String, usize)>,
-    /// Data stores found.
-    pub recordings: usize,
-    /// Blueprint stores found.
-    pub blueprints: usize,
-    /// Every logged scalar: entity path → `(time, value)` rows.
-    pub scalars: BTreeMap<String, Vec<(f64, f64)>>,
-    /// Text events `(time, text)` in order.
-    pub events: Vec<(f64, String)>,
-}
-
-/// Decodes `path` whole (both streams, footers included).
-pub fn read_recording(path: &Path) -> Result<Recording, TelemetryError> {
-    let read_err = |message: String| TelemetryError::Read {
-        path: path.to_path_buf(),
-        message,
-    };
-    let bytes = std::fs::read(path).map_err(|e| read_err(e.to_string()))?;
-    let mut rec = Recording {
-        chunks: Vec::new(),
-        recordings: 0,
-        blueprints: 0,
-        scalars: BTreeMap::new(),
-        events: Vec::new(),
-    };
-    for msg in DecoderApp::decode_lazy(bytes.as_slice()) {
-        let msg = msg.map_err(|e| read_err(e.to_string()))?;
-        match msg {
-            LogMsg::SetStoreInfo(info) => match info.info.store_id.kind() {
-                StoreKind::Recording => rec.recordings += 1,
-                StoreKind::Blueprint => rec.blueprints += 1,
-            },
-            LogMsg::ArrowMsg(store, arrow) => {
-                if store.kind() != StoreKind::Recording {
-                    continue;
-                }
-                let chunk = Chunk::from_arrow_msg(&arrow).map_err(|e| read_err(e.to_string()))?;
-                let entity = chunk.entity_path().to_string();
-                let entity = entity.trim_start_matches('/').to_string();
-                rec.chunks.push((entity.clone(), chunk.num_rows()));
-                let times: Vec<f64> = chunk
-                    .timelines()
-                    .get(&TIMELINE.into())
-                    .map(|tc| tc.times_raw().iter().map(|n| *n as f64 * 1e-9).collect())
-                    .unwrap_or_default();
-                if entity.starts_with("plots/") {
-                    let values: Vec<f64> = chunk
-                        .iter_slices::<f64>(archetypes::Scalars::descriptor_scalars().component)
-                        .map(|s| s.first().copied().unwrap_or(f64::NAN))
-                        .collect();
-                    let series = rec.scalars.entry(entity).or_default();
-                    series.extend(times.iter().copied().zip(values));
-                } else if entity == "log" {
-                    let texts: Vec<String> = chunk
-                        .iter_slices::<String>(archetypes::TextLog::descriptor_text().component)
-                        .map(|s| s.first().map(|t| t.to_string()).unwrap_or_default())
-                        .collect();
-                    rec.events.extend(times.iter().copied().zip(texts));
-                }
-            }
-            LogMsg::BlueprintActivationCommand(_) => {}
-        }
-    }
-    Ok(rec)
 }
