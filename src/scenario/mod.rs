@@ -44,6 +44,16 @@ pub enum ScenarioError {
         /// What is wrong.
         message: String,
     },
+    /// A section is invalid as a whole.
+    #[error("scenario {path}: `{field}`: {message}")]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// Dotted field name.
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
     /// A value is out of range.
     #[error("scenario {path}: `{field}` = {value} is out of range (allowed: {range})")]
     Range {
@@ -450,11 +460,20 @@ impl Scenario {
                 range,
                 value,
             } => self.range(&format!("controller.{field}"), value, range),
-            other => self.range("controller", other, "valid settings"),
+            other => ScenarioError::Invalid {
+                path: self.source.clone(),
+                field: "controller".into(),
+                message: other.to_string(),
+            },
         })?;
-        self.gait
-            .resolve()
-            .map_err(|e| self.range("gait", e, "a valid gait"))?;
+        if let Err((field, range, value)) = self.controller.critic.check() {
+            return Err(self.range(&format!("controller.{field}"), value, range));
+        }
+        self.gait.resolve().map_err(|e| ScenarioError::Invalid {
+            path: self.source.clone(),
+            field: "gait".into(),
+            message: e.to_string(),
+        })?;
         if !non_negative(self.gait.start) {
             return Err(self.range("gait.start", self.gait.start, ">= 0 s"));
         }
