@@ -9,6 +9,7 @@ use crate::model::params::SrbParams;
 use crate::model::srb::{self, Forces, State};
 
 mod error;
+pub mod mismatch;
 pub mod mujoco;
 pub mod rigid_body;
 pub mod visual;

@@ -16,6 +16,7 @@ use crate::locomotion::foothold::FootholdSettings;
 use crate::locomotion::gait::{Gait, GaitError, BUILT_IN};
 use crate::locomotion::reference::ReferenceSettings;
 use crate::locomotion::swing::SwingSettings;
+use crate::plant::mismatch::Mismatch;
 
 /// Scenario errors.
 #[derive(Debug, Error)]
@@ -327,6 +328,9 @@ pub struct Scenario {
     /// Outputs.
     #[serde(default)]
     pub output: OutputConfig,
+    /// Model mismatch (plant changes, actuation latency, controller-side SRB overrides).
+    #[serde(default)]
+    pub mismatch: Mismatch,
     /// Where the scenario was read from (relative paths inside resolve against the working
     /// directory).
     #[serde(skip)]
@@ -466,6 +470,9 @@ impl Scenario {
                 message: other.to_string(),
             },
         })?;
+        if let Err((field, range, value)) = self.mismatch.check() {
+            return Err(self.range(&format!("mismatch.{field}"), value, range));
+        }
         if let Err((field, range, value)) = self.controller.critic.check() {
             return Err(self.range(&format!("controller.{field}"), value, range));
         }

@@ -85,6 +85,8 @@ pub struct Summary {
     pub final_yaw_rad: f64,
     /// The RQL critic at the end of the run (absent for MPC).
     pub critic: Option<CriticSummary>,
+    /// The model mismatch the run used.
+    pub mismatch: crate::plant::mismatch::Mismatch,
 }
 
 /// The critic's final state in a summary.
@@ -206,6 +208,7 @@ impl Metrics {
             final_position: [last[0], last[1], last[2]],
             final_yaw_rad: last[THETA + 2],
             critic: None,
+            mismatch: Default::default(),
         }
     }
 }

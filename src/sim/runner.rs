@@ -80,14 +80,16 @@ fn build_and_run(
     sink: &mut dyn Sink,
 ) -> Result<Summary, RunError> {
     let path = mjcf.unwrap_or(&scenario.plant.mjcf);
-    let mut mujoco = MujocoPlant::load(path)?;
+    let mut mujoco = MujocoPlant::load_with(path, &scenario.mismatch)?;
     match scenario.plant.kind {
         PlantKind::Mujoco => run_loop(&mut mujoco, scenario, sink),
         PlantKind::RigidBody => {
             let state = mujoco.state();
             let feet = std::array::from_fn(|i| state.feet[i].position);
+            // The rigid body is the changed robot (payload, link masses); the controller
+            // still plans with the nominal parameters.
             let mut plant = RigidBodyPlant::new(
-                mujoco.srb_params().clone(),
+                mujoco.actual_srb_params(),
                 state.srb_state(),
                 feet,
                 mujoco.timestep(),
@@ -116,7 +118,13 @@ pub fn run_loop<P: Plant>(
             "controller.delta = {delta} s must be a whole multiple of the plant timestep {dt} s"
         )));
     }
-    let params = plant.srb_params().clone();
+    let mut params = plant.srb_params().clone();
+    if let Some(m) = scenario.mismatch.srb_mass {
+        params.mass = m;
+    }
+    params.inertia *= scenario.mismatch.srb_inertia_scale;
+    let mut pending: std::collections::VecDeque<crate::plant::LegCommand> =
+        std::collections::VecDeque::new();
     let mut planner_box: Box<dyn ForcePlanner> = match scenario.controller.kind {
         ControllerKind::Mpc => Box::new(Mpc::new(params, settings)?),
         ControllerKind::Rql => Box::new(Rql::new(
@@ -336,7 +344,22 @@ pub fn run_loop<P: Plant>(
                 critic: mpc.critic(),
             });
         }
-        match plant.step(&command) {
+        // Actuation latency: the command computed now is applied `latency_ticks` steps later
+        // (until then the last applied one, or nothing at the start).
+        let applied = if scenario.mismatch.latency_ticks == 0 {
+            command
+        } else {
+            pending.push_back(command);
+            if pending.len() > scenario.mismatch.latency_ticks {
+                pending.pop_front().expect("queue is not empty")
+            } else {
+                crate::plant::LegCommand {
+                    stance: [true; 4],
+                    ..Default::default()
+                }
+            }
+        };
+        match plant.step(&applied) {
             Ok(()) => sim_time = t + dt,
             Err(PlantError::Diverged {
                 time,
@@ -354,6 +377,7 @@ pub fn run_loop<P: Plant>(
     }
     let mut summary = metrics.summary(status, reason, sim_time, wall.elapsed().as_secs_f64());
     summary.critic = mpc.critic().map(|c| c.into());
+    summary.mismatch = scenario.mismatch.clone();
     mpc.finish()?;
     sink.event(
         sim_time,
