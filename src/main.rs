@@ -257,6 +257,17 @@ fn bench(
             1e6 / raw
         );
     }
+    if let Some(r) = &report.recording {
+        println!(
+            "recording (N = {}, {} s): telemetry off {:.3} s wall, Rerun sink on {:.3} s wall ({:+.0} %), {:.1} MB .rrd",
+            r.horizon,
+            duration,
+            r.off_s,
+            r.on_s,
+            (r.on_s / r.off_s - 1.0) * 100.0,
+            r.bytes as f64 / 1e6
+        );
+    }
     Ok(())
 }
 
