@@ -6,7 +6,6 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use quadlab::scenario::Scenario;
 use quadlab::sim::metrics::{Status, Summary};
 use quadlab::sim::runner;
 use quadlab::telemetry::rerun::{read_recording, RerunOptions, RerunSink, Target};
@@ -18,13 +17,7 @@ fn temp(name: &str) -> PathBuf {
 }
 
 fn record(scenario: &str, overrides: &[&str], path: &Path) -> Summary {
-    let file = format!("{}/scenarios/{scenario}.toml", env!("CARGO_MANIFEST_DIR"));
-    let mut o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    o.push(format!(
-        "plant.mjcf={}/mjcf/scene_flat.xml",
-        env!("CARGO_MANIFEST_DIR")
-    ));
-    let s = Scenario::load(&file, &o).unwrap();
+    let s = common::run::load_scenario(scenario, overrides);
     let options = RerunOptions {
         frame_rate: s.output.frame_rate,
         recording_id: format!("{}-seed{}", s.name, s.seed),

@@ -5,15 +5,21 @@ use quadlab::sim::metrics::{Status, Summary};
 use quadlab::sim::runner;
 use quadlab::telemetry::memory::MemorySink;
 
-/// Loads `scenarios/{name}.toml` with `overrides` and runs it, keeping every tick.
-pub fn run_scenario(name: &str, overrides: &[&str]) -> (Scenario, Summary, MemorySink) {
+/// Loads `scenarios/{name}.toml` with `overrides` (and the shipped scene, wherever the test
+/// runs from).
+pub fn load_scenario(name: &str, overrides: &[&str]) -> Scenario {
     let path = format!("{}/scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
     let mut o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     o.push(format!(
         "plant.mjcf={}/mjcf/scene_flat.xml",
         env!("CARGO_MANIFEST_DIR")
     ));
-    let scenario = Scenario::load(&path, &o).unwrap();
+    Scenario::load(&path, &o).unwrap()
+}
+
+/// Loads `scenarios/{name}.toml` with `overrides` and runs it, keeping every tick.
+pub fn run_scenario(name: &str, overrides: &[&str]) -> (Scenario, Summary, MemorySink) {
+    let scenario = load_scenario(name, overrides);
     let mut sink = MemorySink::default();
     let summary = runner::run(&scenario, None, &mut sink).unwrap();
     (scenario, summary, sink)
