@@ -15,4 +15,5 @@ pub mod model;
 pub mod plant;
 pub mod scenario;
 pub mod sim;
+pub mod study;
 pub mod telemetry;

@@ -11,6 +11,8 @@ use quadlab::scenario::Scenario;
 use quadlab::sim::metrics::{Status, Summary};
 use quadlab::sim::runner;
 use quadlab::telemetry::rerun::{RerunOptions, RerunSink, Target};
+use quadlab::telemetry::timeseries::{Tee, TimeseriesSink};
+use quadlab::telemetry::Sink;
 
 const DEFAULT_SCENE: &str = "mjcf/scene_flat.xml";
 
@@ -71,6 +73,20 @@ enum Command {
         /// Runs at a time (default: the number of cores).
         #[arg(long)]
         jobs: Option<usize>,
+    },
+    /// Run a study: a grid of scenario overrides × seeds, in parallel, resumable.
+    Study {
+        /// The study file (TOML).
+        study: PathBuf,
+        /// Runs at a time (default: the number of cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Run only shard i of n (`--shard 1/2`); results gather every finished case.
+        #[arg(long, value_name = "i/n")]
+        shard: Option<String>,
+        /// Output folder (default: the study's `out`, else runs/studies/<name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Hold the stand pose with a joint-space PD controller and report how the robot settles.
     Stand {
@@ -135,6 +151,38 @@ fn run(cli: Cli) -> Result<()> {
                 require_stable,
                 target,
             )
+        }
+        Command::Study {
+            study,
+            jobs,
+            shard,
+            out,
+        } => {
+            let mut study = quadlab::study::Study::load(&study)?;
+            if let Some(out) = out {
+                study.out = out;
+            }
+            let shard = shard
+                .as_deref()
+                .map(quadlab::study::parse_shard)
+                .transpose()?;
+            let jobs =
+                jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            let n = study.cases().len();
+            println!(
+                "study `{}`: {n} cases into {}",
+                study.name,
+                study.out.display()
+            );
+            let report = quadlab::study::run(&study, jobs, shard, &|line| println!("{line}"))?;
+            println!(
+                "ran {}, skipped {} (done before); results of {} cases in {}/results.csv and results.json",
+                report.ran,
+                report.skipped,
+                report.gathered,
+                study.out.display()
+            );
+            Ok(())
         }
         Command::Compare {
             scenario,
@@ -302,9 +350,17 @@ fn run_scenario(
         )?),
         None => None,
     };
-    let summary = match recorder.as_mut() {
-        Some(sink) => runner::run(&scenario, mjcf, sink)?,
-        None => runner::run(&scenario, mjcf, &mut ())?,
+    let mut timeseries = out
+        .filter(|_| scenario.output.timeseries)
+        .map(|dir| TimeseriesSink::new(dir.join("timeseries.csv")));
+    let mut none = ();
+    let recorder: &mut dyn Sink = match recorder.as_mut() {
+        Some(sink) => sink,
+        None => &mut none,
+    };
+    let summary = match timeseries.as_mut() {
+        Some(ts) => runner::run(&scenario, mjcf, &mut Tee(recorder, ts))?,
+        None => runner::run(&scenario, mjcf, recorder)?,
     };
     if let Some(Target::File(file)) = &target {
         let size = std::fs::metadata(file).map(|m| m.len()).unwrap_or(0);
@@ -320,6 +376,11 @@ fn run_scenario(
         let mut json = serde_json::to_value(&summary)?;
         json["scenario"] = serde_json::to_value(&scenario)?;
         json["quadlab_version"] = env!("CARGO_PKG_VERSION").into();
+        json["versions"] = serde_json::json!({
+            "quadlab": env!("CARGO_PKG_VERSION"),
+            "mujoco": quadlab::plant::mujoco::MUJOCO_VERSION,
+            "rerun": quadlab::telemetry::rerun::RERUN_VERSION,
+        });
         std::fs::write(&file, serde_json::to_string_pretty(&json)? + "\n")
             .with_context(|| format!("cannot write {}", file.display()))?;
         println!("summary written to {}", file.display());

@@ -23,6 +23,8 @@ use super::{
 use crate::model::params::{BodyInertial, SrbParams};
 use crate::model::rotation::euler_zyx;
 
+/// The MuJoCo version quadlab is built and fetched for (mujoco-rs 7.0.0, the mujoco 3.17.0 wheel).
+pub const MUJOCO_VERSION: &str = "3.17.0";
 /// Name of the trunk body.
 pub const TRUNK: &str = "trunk";
 /// Name of the nominal standing keyframe.

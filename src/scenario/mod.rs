@@ -273,6 +273,8 @@ pub struct OutputConfig {
     pub frame_rate: f64,
     /// Also record the planner's wall-clock solve times (makes the file irreproducible).
     pub solve_times: bool,
+    /// With `--out DIR`, also write `DIR/timeseries.csv` (one row per MPC tick).
+    pub timeseries: bool,
 }
 
 impl Default for OutputConfig {
@@ -282,6 +284,7 @@ impl Default for OutputConfig {
             record: true,
             frame_rate: 50.0,
             solve_times: false,
+            timeseries: false,
         }
     }
 }

@@ -4,6 +4,7 @@
 
 pub mod memory;
 pub mod rerun;
+pub mod timeseries;
 
 use nalgebra::Vector3;
 

@@ -43,6 +43,8 @@ use crate::model::srb::{self, NX};
 use crate::plant::visual::Shape;
 use crate::plant::{JOINT_SUFFIXES, LEG_NAMES};
 
+/// The Rerun SDK version recordings are written with.
+pub const RERUN_VERSION: &str = "0.36.3";
 /// The timeline every series is logged on.
 pub const TIMELINE: &str = "sim_time";
 /// The application id of recordings.

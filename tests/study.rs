@@ -1,0 +1,145 @@
+//! Studies: grid expansion in a stable order, a two-case study end to end with its tables,
+//! resuming skips finished cases, and shards cover the grid exactly once.
+
+use std::path::PathBuf;
+
+use quadlab::study::{parse_shard, run, shard, Study};
+
+fn study_file(name: &str, grid: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("quadlab-study-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let root = env!("CARGO_MANIFEST_DIR");
+    let text = format!(
+        "name = \"{name}\"\nbase = \"{root}/scenarios/stand.toml\"\nout = \"{}\"\nseeds = [0, 1]\n[grid]\n{grid}",
+        dir.join("out").display()
+    );
+    let path = dir.join("study.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn the_grid_expands_in_a_stable_order() {
+    let s = Study::load(&study_file(
+        "order",
+        "\"controller.kind\" = [\"mpc\", \"rql\"]\n\"controller.horizon\" = [4, 6, 8]\n",
+    ))
+    .unwrap();
+    let cases = s.cases();
+    assert_eq!(cases.len(), 2 * 3 * 2);
+    // Keys in sorted order (controller.horizon before controller.kind), seeds innermost.
+    assert_eq!(cases[0].id, "0000_horizon=4_kind=mpc_seed=0");
+    assert_eq!(
+        cases[1].overrides(),
+        ["controller.horizon=4", "controller.kind=\"mpc\"", "seed=1"]
+    );
+    assert_eq!(
+        cases[2].overrides(),
+        ["controller.horizon=4", "controller.kind=\"rql\"", "seed=0"]
+    );
+    assert_eq!(
+        cases[11].overrides(),
+        ["controller.horizon=8", "controller.kind=\"rql\"", "seed=1"]
+    );
+    assert_eq!(
+        Study::load(&study_file(
+            "order2",
+            "\"controller.kind\" = [\"mpc\", \"rql\"]\n\"controller.horizon\" = [4, 6, 8]\n"
+        ))
+        .unwrap()
+        .cases()
+        .iter()
+        .map(|c| c.id.clone())
+        .collect::<Vec<_>>(),
+        cases.iter().map(|c| c.id.clone()).collect::<Vec<_>>()
+    );
+    let ids: std::collections::BTreeSet<_> = cases.iter().map(|c| &c.id).collect();
+    assert_eq!(ids.len(), cases.len(), "ids are unique");
+}
+
+#[test]
+fn shards_cover_the_grid_exactly_once() {
+    let s = Study::load(&study_file(
+        "shards",
+        "\"controller.horizon\" = [2, 3, 4, 5, 6]\n",
+    ))
+    .unwrap();
+    let cases = s.cases();
+    let (a, b) = (shard(&cases, 1, 2), shard(&cases, 2, 2));
+    assert_eq!(a.len() + b.len(), cases.len());
+    let mut all: Vec<usize> = a.iter().chain(&b).map(|c| c.index).collect();
+    all.sort();
+    assert_eq!(all, (0..cases.len()).collect::<Vec<_>>());
+    assert_eq!(parse_shard("2/3").unwrap(), (2, 3));
+    assert_eq!(
+        parse_shard("0/3").unwrap_err().to_string(),
+        "--shard 0/3: expected i/n with 1 <= i <= n"
+    );
+}
+
+#[test]
+fn a_two_case_study_runs_writes_its_tables_and_resumes() {
+    let path = study_file(
+        "e2e",
+        "\"duration\" = [0.5]\n\"controller.horizon\" = [4, 6]\n",
+    );
+    let mut s = Study::load(&path).unwrap();
+    s.seeds = vec![0];
+    let _ = std::fs::remove_dir_all(&s.out);
+    let lines = std::sync::Mutex::new(Vec::new());
+    let report = run(&s, 2, None, &|l| lines.lock().unwrap().push(l.to_string())).unwrap();
+    assert_eq!((report.ran, report.skipped, report.gathered), (2, 0, 2));
+    assert_eq!(lines.lock().unwrap().len(), 2);
+    let csv = std::fs::read_to_string(s.out.join("results.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows.len(), 3, "{csv}");
+    assert!(
+        rows[0].starts_with("case,controller.horizon,duration,seed,status,sim_time_s"),
+        "{}",
+        rows[0]
+    );
+    assert!(
+        rows[1].starts_with("0000_horizon=4_duration=0.5_seed=0,4,0.5,0,completed,0.5"),
+        "{}",
+        rows[1]
+    );
+    assert!(
+        rows[2].starts_with("0001_horizon=6_duration=0.5_seed=0,6,0.5,0,completed,0.5"),
+        "{}",
+        rows[2]
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(s.out.join("results.json")).unwrap())
+            .unwrap();
+    assert_eq!(json["cases"].as_array().unwrap().len(), 2);
+    assert_eq!(json["cases"][1]["controller.horizon"], 6);
+    assert_eq!(json["cases"][1]["status"], "completed");
+    // Each case's summary holds the resolved scenario with the case's values.
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(
+            s.out
+                .join("cases/0001_horizon=6_duration=0.5_seed=0/summary.json"),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    assert_eq!(summary["scenario"]["controller"]["horizon"], 6);
+    assert_eq!(
+        summary["accumulated_running_cost"],
+        json["cases"][1]["accumulated_running_cost"]
+    );
+    // The plot: a PNG of the accumulated cost against the horizon.
+    let png = std::fs::read(s.out.join("accumulated_running_cost.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    assert!(png.len() > 5_000, "{} bytes", png.len());
+    // Running again skips both.
+    let again = run(&s, 2, None, &|_| {}).unwrap();
+    assert_eq!((again.ran, again.skipped, again.gathered), (0, 2, 2));
+    // A bad key fails before anything runs, naming the case.
+    let bad = Study::load(&study_file("bad", "\"controller.horizn\" = [4]\n")).unwrap();
+    let err = run(&bad, 1, None, &|_| {}).unwrap_err().to_string();
+    assert!(
+        err.starts_with("study case `0000_horizn=4_seed=0`: scenario ") && err.contains("horizn"),
+        "{err}"
+    );
+}
