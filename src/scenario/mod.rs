@@ -313,8 +313,8 @@ pub struct Scenario {
     /// Command timeline (sorted by `t`); empty = stand still.
     #[serde(default)]
     pub commands: Vec<CommandPoint>,
-    /// Pushes on the trunk.
-    #[serde(default)]
+    /// Pushes on the trunk (`[[pushes]]`, or `[[disturbances]]`).
+    #[serde(default, alias = "disturbances")]
     pub pushes: Vec<Push>,
     /// Fall limits.
     #[serde(default)]
@@ -592,6 +592,17 @@ mod tests {
         assert_eq!(s.controller.mpc.horizon, 4);
         assert_eq!(s.gait.name, "trot");
         assert_eq!(s.duration, 3.0);
+    }
+
+    #[test]
+    fn disturbances_is_an_alias_of_pushes() {
+        let s = parse(
+            "duration = 1.0\n[[disturbances]]\nt = 0.2\nduration = 0.1\nforce = [0.0, 10.0, 0.0]\n",
+            &[],
+        )
+        .unwrap();
+        assert_eq!(s.pushes.len(), 1);
+        assert_eq!(s.pushes[0].force, [0.0, 10.0, 0.0]);
     }
 
     #[test]
