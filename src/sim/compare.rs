@@ -1,8 +1,7 @@
 //! MPC vs RQL on one scenario across horizons: the paper's comparison, measured.
 
-use std::sync::Mutex;
-
 use super::metrics::Summary;
+use super::parallel::map_parallel;
 use super::runner::{self, RunError};
 use crate::scenario::{ControllerKind, Scenario};
 
@@ -27,34 +26,33 @@ pub fn compare(
         .iter()
         .flat_map(|&n| [(n, ControllerKind::Mpc), (n, ControllerKind::Rql)])
         .collect();
-    let results: Mutex<Vec<Option<Result<Summary, RunError>>>> =
-        Mutex::new((0..cases.len()).map(|_| None).collect());
-    let next = Mutex::new(0usize);
-    std::thread::scope(|scope| {
-        for _ in 0..jobs.max(1) {
-            scope.spawn(|| loop {
-                let i = {
-                    let mut n = next.lock().expect("queue lock");
-                    let i = *n;
-                    *n += 1;
-                    i
-                };
-                let Some(&(horizon, kind)) = cases.get(i) else {
-                    break;
-                };
-                let mut s = base.clone();
-                s.controller.mpc.horizon = horizon;
-                s.controller.kind = kind;
-                let r = runner::run(&s, None, &mut ());
-                results.lock().expect("results lock")[i] = Some(r);
-            });
-        }
+    let mut results = map_parallel(cases.len(), jobs, |i| {
+        let (horizon, kind) = cases[i];
+        let mut s = base.clone();
+        s.controller.mpc.horizon = horizon;
+        s.controller.kind = kind;
+        runner::run(&s, None, &mut ())
     });
-    let mut results = results.into_inner().expect("results lock");
+    // The first error, if any (cases after it may not have run).
+    if let Some(e) = results.iter_mut().find_map(|r| match r.take() {
+        Some(Err(e)) => Some(e),
+        other => {
+            *r = other;
+            None
+        }
+    }) {
+        return Err(e);
+    }
+    let mut summaries = results.into_iter().map(|r| match r {
+        Some(Ok(s)) => s,
+        _ => unreachable!("every case ran when none failed"),
+    });
     let mut rows = Vec::new();
-    for (k, &n) in horizons.iter().enumerate() {
-        let mpc = results[2 * k].take().expect("every case ran")?;
-        let rql = results[2 * k + 1].take().expect("every case ran")?;
+    for &n in horizons {
+        let (mpc, rql) = (
+            summaries.next().expect("two runs per horizon"),
+            summaries.next().expect("two runs per horizon"),
+        );
         rows.push(CompareRow {
             horizon: n,
             mpc,

@@ -3,4 +3,5 @@
 pub mod bench;
 pub mod compare;
 pub mod metrics;
+pub mod parallel;
 pub mod runner;

@@ -24,6 +24,7 @@ use thiserror::Error;
 pub mod plot;
 
 use crate::scenario::{Scenario, ScenarioError};
+use crate::sim::parallel::map_parallel;
 use crate::sim::runner::{self, RunError};
 
 /// Study errors.
@@ -315,53 +316,32 @@ pub fn run(
         })?;
         scenarios.push(s);
     }
-    let next = Mutex::new(0usize);
     let done = Mutex::new(0usize);
     let report = Mutex::new(StudyReport::default());
-    let failure: Mutex<Option<StudyError>> = Mutex::new(None);
     let total = todo.len();
-    std::thread::scope(|scope| {
-        for _ in 0..jobs.max(1) {
-            scope.spawn(|| loop {
-                let i = {
-                    let mut n = next.lock().expect("queue");
-                    let i = *n;
-                    *n += 1;
-                    i
-                };
-                if i >= total || failure.lock().expect("failure").is_some() {
-                    break;
-                }
-                let case = &todo[i];
-                let dir = study.out.join("cases").join(&case.id);
-                let file = dir.join("summary.json");
-                let line = if file.is_file() {
-                    report.lock().expect("report").skipped += 1;
-                    "skipped (done)".to_string()
-                } else {
-                    match run_case(&scenarios[i], &dir, &file, case) {
-                        Ok(status) => {
-                            report.lock().expect("report").ran += 1;
-                            status
-                        }
-                        Err(e) => {
-                            *failure.lock().expect("failure") = Some(e);
-                            break;
-                        }
-                    }
-                };
-                let k = {
-                    let mut d = done.lock().expect("done");
-                    *d += 1;
-                    *d
-                };
-                let filled = k * 20 / total.max(1);
-                let bar = format!("{}{}", "#".repeat(filled), "-".repeat(20 - filled));
-                progress(&format!("[{bar}] {k}/{total} {}: {line}", case.id));
-            });
-        }
+    let results = map_parallel(total, jobs, |i| {
+        let case = &todo[i];
+        let dir = study.out.join("cases").join(&case.id);
+        let file = dir.join("summary.json");
+        let line = if file.is_file() {
+            report.lock().expect("report").skipped += 1;
+            "skipped (done)".to_string()
+        } else {
+            let status = run_case(&scenarios[i], &dir, &file, case)?;
+            report.lock().expect("report").ran += 1;
+            status
+        };
+        let k = {
+            let mut d = done.lock().expect("done");
+            *d += 1;
+            *d
+        };
+        let filled = k * 20 / total.max(1);
+        let bar = format!("{}{}", "#".repeat(filled), "-".repeat(20 - filled));
+        progress(&format!("[{bar}] {k}/{total} {}: {line}", case.id));
+        Ok(())
     });
-    if let Some(e) = failure.into_inner().expect("failure") {
+    if let Some(e) = results.into_iter().find_map(|r| r.and_then(Result::err)) {
         return Err(e);
     }
     let mut report = report.into_inner().expect("report");
