@@ -231,11 +231,6 @@ impl Critic {
         &self.settings
     }
 
-    /// Per-weight lower bounds.
-    pub fn lower_bounds(&self) -> &[f64; NZ] {
-        &self.lower
-    }
-
     /// Current weights.
     pub fn weights(&self) -> &[f64; NZ] {
         &self.w

@@ -78,11 +78,6 @@ impl Rql {
         })
     }
 
-    /// The critic.
-    pub fn critic_ref(&self) -> &Critic {
-        &self.critic
-    }
-
     /// Replaces the critic's weights (for tests and warm starts).
     pub fn set_weights(&mut self, w: [f64; NZ]) {
         self.critic = Critic::new(self.critic.settings().clone(), w, self.floor);

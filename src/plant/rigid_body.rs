@@ -174,12 +174,6 @@ impl RigidBodyPlant {
             ..RobotState::default()
         }
     }
-
-    /// Overwrites the state (for tests that start from a disturbance).
-    pub fn set_srb_state(&mut self, x: State) {
-        self.x = x;
-        self.state = self.compute_state();
-    }
 }
 
 impl Plant for RigidBodyPlant {

@@ -238,11 +238,6 @@ impl Mpc {
         self.fallbacks
     }
 
-    /// Forgets the previous plan (the next tick starts from static forces).
-    pub fn reset(&mut self) {
-        self.previous = None;
-    }
-
     fn check_input(&self, input: &MpcInput) -> Result<(), MpcError> {
         let n = self.settings.horizon;
         for (what, got) in [

@@ -177,18 +177,8 @@ pub struct RerunSink {
     overlays: Overlays,
     ticks: usize,
     error: Option<TelemetryError>,
-    stats: RecordingStats,
     critic_plots: bool,
     solve_times: bool,
-}
-
-/// What was written, for reports.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct RecordingStats {
-    /// Chunks written.
-    pub chunks: usize,
-    /// Scalar rows written.
-    pub scalar_rows: usize,
 }
 
 fn sim_time(t: f64) -> TimePoint {
@@ -252,7 +242,6 @@ impl RerunSink {
             overlays: Overlays::default(),
             ticks: 0,
             error: None,
-            stats: RecordingStats::default(),
             critic_plots: false,
             solve_times: options.solve_times,
         };
@@ -262,11 +251,6 @@ impl RerunSink {
             sink.write_msg(LogMsg::SetStoreInfo(SetStoreInfo { row_id, info }));
         }
         Ok(sink)
-    }
-
-    /// What was written so far.
-    pub fn stats(&self) -> &RecordingStats {
-        &self.stats
     }
 
     fn fail(&mut self, e: impl std::fmt::Display) {
@@ -293,7 +277,6 @@ impl RerunSink {
             Ok(c) => c,
             Err(e) => return self.fail(e),
         };
-        self.stats.chunks += 1;
         match &self.out {
             Some(Output::File { .. }) => match chunk.to_arrow_msg() {
                 Ok(msg) => {
@@ -330,7 +313,6 @@ impl RerunSink {
             if series.times.is_empty() {
                 continue;
             }
-            self.stats.scalar_rows += series.times.len();
             let columns =
                 archetypes::Scalars::new(series.values.iter().copied()).columns_of_unit_batches();
             self.send_columns(&path, series.times, columns);
