@@ -1,5 +1,6 @@
 //! The paper's single-rigid-body model: rotations, dynamics and parameters.
 
+pub mod friction;
 pub mod params;
 pub mod rotation;
 pub mod srb;

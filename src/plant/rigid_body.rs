@@ -8,6 +8,7 @@
 
 use super::visual::{BodyPose, Geom, Shape, Visual};
 use super::{FootState, LegCommand, Plant, PlantError, RobotState};
+use crate::model::friction::project_to_cone;
 use crate::model::params::SrbParams;
 use crate::model::rotation::rotation_zyx;
 use crate::model::srb::{self, leg_force, Forces, SrbModel, State, NLEGS};
@@ -69,19 +70,7 @@ impl RigidBodyPlant {
 
     /// Projects a force onto the plant's friction cone (and `f_z ≥ 0`).
     pub fn project(&self, f: Vector3<f64>) -> Vector3<f64> {
-        let fz = f.z.max(0.0);
-        let t = (f.x * f.x + f.y * f.y).sqrt();
-        let limit = self.mu * fz;
-        let scale = if t > limit {
-            if t > 0.0 {
-                limit / t
-            } else {
-                0.0
-            }
-        } else {
-            1.0
-        };
-        Vector3::new(f.x * scale, f.y * scale, fz)
+        project_to_cone(f, self.mu, f64::INFINITY)
     }
 
     /// One physics step: `stance[i]` says whether foot i is on the ground, `swing_targets`

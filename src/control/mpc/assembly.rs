@@ -11,6 +11,7 @@ use super::settings::{FrictionModel, MpcSettings};
 use super::Terminal;
 use crate::control::cost::RunningCost;
 use crate::control::qp::{Cone, Pattern, QpStructure};
+use crate::model::friction::project_to_cone;
 use crate::model::srb::{Linearization, State, NLEGS, NX, OMEGA, P, THETA, V};
 
 /// Nonzero pattern of `∂Φ/∂x` (identity included), from the structure of `f`.
@@ -216,17 +217,13 @@ pub(super) fn structure(
 
 /// Projects one foot force onto the planner's constraint set (removes solver round-off).
 pub(super) fn project_force(f: Vector3<f64>, settings: &MpcSettings) -> Vector3<f64> {
-    let fz = f.z.clamp(0.0, settings.f_max);
-    let limit = settings.mu * fz;
     match settings.friction {
         FrictionModel::Pyramid => {
+            let fz = f.z.clamp(0.0, settings.f_max);
+            let limit = settings.mu * fz;
             Vector3::new(f.x.clamp(-limit, limit), f.y.clamp(-limit, limit), fz)
         }
-        FrictionModel::Cone => {
-            let t = (f.x * f.x + f.y * f.y).sqrt();
-            let scale = if t > limit { limit / t } else { 1.0 };
-            Vector3::new(f.x * scale, f.y * scale, fz)
-        }
+        FrictionModel::Cone => project_to_cone(f, settings.mu, settings.f_max),
     }
 }
 
