@@ -71,7 +71,6 @@ pub struct MujocoPlant {
     torque_limits: [[f64; 2]; NJOINTS],
     stand_key: usize,
     warning_baseline: Vec<i32>,
-    jacp: Vec<f64>,
     state: RobotState,
     srb: SrbParams,
 }
@@ -274,7 +273,6 @@ impl MujocoPlant {
             });
         }
         let legs: [LegBinding; 4] = legs.try_into().expect("four legs were bound");
-        let nv = model.ffi().nv as usize;
         let data = MjData::new(Box::new(model));
         let mut plant = Self {
             path,
@@ -285,7 +283,6 @@ impl MujocoPlant {
             torque_limits,
             stand_key,
             warning_baseline: vec![0; WARNING_NAMES.len()],
-            jacp: vec![0.0; 3 * nv],
             state: RobotState::default(),
             srb: SrbParams {
                 mass: 0.0,
@@ -573,8 +570,8 @@ impl MujocoPlant {
         }
         let nv = qvel.len();
         for (leg, b) in self.legs.iter().enumerate() {
-            site_jacobian(d, b.site, &mut self.jacp);
-            let jacp = &self.jacp;
+            // Translational Jacobian of the foot site, 3 × nv, row-major.
+            let (jacp, _) = d.jac_site(true, false, b.site);
             let mut velocity = Vector3::zeros();
             for r in 0..3 {
                 velocity[r] = (0..nv).map(|c| jacp[r * nv + c] * qvel[c]).sum();
@@ -618,12 +615,6 @@ impl MujocoPlant {
         }
         self.state = state;
     }
-}
-
-/// Translational Jacobian of `site` (3 × nv, row-major) into `out`.
-fn site_jacobian(d: &MjData<Box<MjModel>>, site: usize, out: &mut [f64]) {
-    let (jacp, _) = d.jac_site(true, false, site);
-    out.copy_from_slice(&jacp);
 }
 
 fn mat3(m: &[f64; 9]) -> Matrix3<f64> {
