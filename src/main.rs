@@ -9,9 +9,11 @@ use quadlab::locomotion::joint_hold::JointHold;
 use quadlab::plant::mujoco::MujocoPlant;
 use quadlab::scenario::Scenario;
 use quadlab::sim::metrics::{Status, Summary};
-use quadlab::sim::runner;
+use quadlab::sim::record::RunRecord;
+use quadlab::sim::{SimOptions, StopToken};
 use quadlab::telemetry::rerun::{RerunOptions, RerunSink, Target};
-use quadlab::telemetry::timeseries::{Tee, TimeseriesSink};
+use quadlab::telemetry::tee::Tee;
+use quadlab::telemetry::timeseries::TimeseriesSink;
 use quadlab::telemetry::Sink;
 
 const DEFAULT_SCENE: &str = "mjcf/scene_flat.xml";
@@ -60,20 +62,6 @@ enum Command {
         #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = "", conflicts_with = "rrd")]
         connect: Option<String>,
     },
-    /// Run MPC and RQL on one scenario across horizons and print a Markdown table.
-    Compare {
-        /// The scenario file (TOML).
-        scenario: PathBuf,
-        /// Horizons to compare.
-        #[arg(long, value_delimiter = ',', default_values_t = [2usize, 3, 4, 5, 15, 20])]
-        horizons: Vec<usize>,
-        /// Override a scenario value (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        overrides: Vec<String>,
-        /// Runs at a time (default: the number of cores).
-        #[arg(long)]
-        jobs: Option<usize>,
-    },
     /// Run a study: a grid of scenario overrides × seeds, in parallel, resumable.
     Study {
         /// The study file (TOML).
@@ -116,14 +104,16 @@ enum Command {
 
 fn main() {
     // Ctrl-C ends the run at its next step; summary and recording are still written.
-    let _ = ctrlc::set_handler(runner::request_stop);
-    if let Err(e) = run(Cli::parse()) {
+    let stop = StopToken::new();
+    let on_signal = stop.clone();
+    let _ = ctrlc::set_handler(move || on_signal.request());
+    if let Err(e) = run(Cli::parse(), stop) {
         eprintln!("error: {e:#}");
         std::process::exit(1);
     }
 }
 
-fn run(cli: Cli) -> Result<()> {
+fn run(cli: Cli, stop: StopToken) -> Result<()> {
     match cli.command {
         Command::Inspect { mjcf } => inspect(&mjcf),
         Command::Run {
@@ -150,6 +140,7 @@ fn run(cli: Cli) -> Result<()> {
                 &overrides,
                 require_stable,
                 target,
+                stop,
             )
         }
         Command::Study {
@@ -174,7 +165,8 @@ fn run(cli: Cli) -> Result<()> {
                 study.name,
                 study.out.display()
             );
-            let report = quadlab::study::run(&study, jobs, shard, &|line| println!("{line}"))?;
+            let report =
+                quadlab::study::run(&study, jobs, shard, &stop, &|line| println!("{line}"))?;
             println!(
                 "ran {}, skipped {} (done before); results of {} cases in {}/results.csv and results.json",
                 report.ran,
@@ -182,20 +174,6 @@ fn run(cli: Cli) -> Result<()> {
                 report.gathered,
                 study.out.display()
             );
-            Ok(())
-        }
-        Command::Compare {
-            scenario,
-            horizons,
-            overrides,
-            jobs,
-        } => {
-            let base = Scenario::load(&scenario, &overrides)?;
-            let jobs =
-                jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-            let rows = quadlab::sim::compare::compare(&base, &horizons, jobs)?;
-            println!("MPC vs RQL on `{}` ({} s):\n", base.name, base.duration);
-            print!("{}", quadlab::sim::compare::markdown(&rows));
             Ok(())
         }
         Command::Stand { mjcf, duration } => stand(&mjcf, duration),
@@ -245,7 +223,7 @@ fn stand(path: &PathBuf, duration: f64) -> Result<()> {
         "--duration must be positive, got {duration}"
     );
     let mut plant = MujocoPlant::load(path)?;
-    let hold = JointHold::default();
+    let hold = JointHold::stand(*plant.torque_limits());
     let steps = (duration / plant.timestep()).round() as usize;
     let start = Instant::now();
     for _ in 0..steps {
@@ -326,6 +304,7 @@ fn run_scenario(
     overrides: &[String],
     require_stable: bool,
     target: Option<Target>,
+    stop: StopToken,
 ) -> Result<()> {
     let scenario = Scenario::load(path, overrides)?;
     if let Some(dir) = out {
@@ -350,17 +329,22 @@ fn run_scenario(
         )?),
         None => None,
     };
-    let mut timeseries = out
-        .filter(|_| scenario.output.timeseries)
-        .map(|dir| TimeseriesSink::new(dir.join("timeseries.csv")));
+    let mut timeseries = match out.filter(|_| scenario.output.timeseries) {
+        Some(dir) => Some(TimeseriesSink::create(&dir.join("timeseries.csv"))?),
+        None => None,
+    };
     let mut none = ();
     let recorder: &mut dyn Sink = match recorder.as_mut() {
         Some(sink) => sink,
         None => &mut none,
     };
+    let options = SimOptions {
+        mjcf: mjcf.map(std::path::Path::to_path_buf),
+        stop,
+    };
     let summary = match timeseries.as_mut() {
-        Some(ts) => runner::run(&scenario, mjcf, &mut Tee(recorder, ts))?,
-        None => runner::run(&scenario, mjcf, recorder)?,
+        Some(ts) => quadlab::sim::run(&scenario, &options, &mut Tee(recorder, ts))?,
+        None => quadlab::sim::run(&scenario, &options, recorder)?,
     };
     if let Some(Target::File(file)) = &target {
         let size = std::fs::metadata(file).map(|m| m.len()).unwrap_or(0);
@@ -373,16 +357,7 @@ fn run_scenario(
     print_summary(&scenario, &summary);
     if let Some(dir) = out {
         let file = dir.join("summary.json");
-        let mut json = serde_json::to_value(&summary)?;
-        json["scenario"] = serde_json::to_value(&scenario)?;
-        json["quadlab_version"] = env!("CARGO_PKG_VERSION").into();
-        json["versions"] = serde_json::json!({
-            "quadlab": env!("CARGO_PKG_VERSION"),
-            "mujoco": quadlab::plant::mujoco::MUJOCO_VERSION,
-            "rerun": quadlab::telemetry::rerun::RERUN_VERSION,
-        });
-        std::fs::write(&file, serde_json::to_string_pretty(&json)? + "\n")
-            .with_context(|| format!("cannot write {}", file.display()))?;
+        RunRecord::new(summary.clone(), &scenario).write(&file)?;
         println!("summary written to {}", file.display());
     }
     if require_stable && summary.status != Status::Completed {

@@ -67,6 +67,7 @@ pub struct CriticSettings {
     pub features: Features,
     /// Initial weights (15: state then force); unset = the running cost's weights times
     /// `initial_scale` (force weights: `P_u` times `initial_scale / 4`).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub initial_weights: Option<Vec<f64>>,
     /// Scale of the default initial weights.
     pub initial_scale: f64,
@@ -84,13 +85,18 @@ pub struct CriticSettings {
     pub buffer: usize,
     /// Discount γ of the TD target, in (0, 1].
     pub gamma: f64,
+    /// Whether the critic learns; `false` freezes it at its initial weights (MPC with a
+    /// fixed quadratic terminal cost: the baseline that isolates learning).
+    pub learn: bool,
     /// Transitions in the buffer before the first update (100 = 3 s at δ = 0.03 s: fitting
     /// on the first second of standing, when every error is ~0, gave weights that
     /// destabilised the trot at N = 3 and N = 20).
     pub warmup: usize,
     /// Load initial weights from this JSON file (`{"weights": [...]}`).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub load: Option<std::path::PathBuf>,
     /// Save the final weights to this JSON file.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub save: Option<std::path::PathBuf>,
 }
 
@@ -106,6 +112,7 @@ impl Default for CriticSettings {
             lambda: 1e-3,
             buffer: 500,
             gamma: 0.95,
+            learn: true,
             warmup: 100,
             load: None,
             save: None,
@@ -126,8 +133,8 @@ impl CriticSettings {
         if !(self.lambda >= 0.0 && self.lambda.is_finite()) {
             return Err(("critic.lambda", ">= 0", self.lambda.to_string()));
         }
-        if self.buffer < 2 {
-            return Err(("critic.buffer", ">= 2", self.buffer.to_string()));
+        if !(2..=1_000_000).contains(&self.buffer) {
+            return Err(("critic.buffer", "[2, 1000000]", self.buffer.to_string()));
         }
         if !(self.gamma > 0.0 && self.gamma <= 1.0) {
             return Err(("critic.gamma", "(0, 1]", self.gamma.to_string()));
@@ -189,6 +196,11 @@ pub struct CriticReport {
     pub buffer_fill: usize,
     /// Updates so far.
     pub updates: usize,
+    /// The weights the critic started from (after clamping to the bounds).
+    pub initial_weights: [f64; NZ],
+    /// RMS TD residual over the buffer at the initial weights, when the first update ran
+    /// (NaN before it).
+    pub td_residual_first: f64,
 }
 
 /// The critic: weights and replay buffer.
@@ -200,6 +212,8 @@ pub struct Critic {
     samples: VecDeque<Sample>,
     updates: usize,
     td_residual: f64,
+    w_initial: [f64; NZ],
+    td_residual_first: f64,
 }
 
 impl Critic {
@@ -223,6 +237,8 @@ impl Critic {
             lower,
             updates: 0,
             td_residual: 0.0,
+            w_initial: w,
+            td_residual_first: f64::NAN,
         }
     }
 
@@ -248,6 +264,8 @@ impl Critic {
             td_residual: self.td_residual,
             buffer_fill: self.transitions(),
             updates: self.updates,
+            initial_weights: self.w_initial,
+            td_residual_first: self.td_residual_first,
         }
     }
 
@@ -300,15 +318,19 @@ impl Critic {
             .sum::<f64>()
     }
 
-    /// One critic update (a no-op during warm-up). Returns whether it ran.
+    /// One critic update (a no-op during warm-up, and always when `learn` is off). Returns
+    /// whether it ran.
     pub fn update(&mut self) -> bool {
         let m = self.transitions();
-        if m < self.settings.warmup.max(1) {
+        if !self.settings.learn || m < self.settings.warmup.max(1) {
             return false;
         }
         let n = self.settings.features.len();
         let g = self.settings.gamma;
         let w_prev = self.w;
+        if self.updates == 0 {
+            self.td_residual_first = (2.0 * self.td_loss(&w_prev, &w_prev) / m as f64).sqrt();
+        }
         // Normal equations: H = Σ φ φᵀ + λ' 1, b = Σ φ (r + γ φ'ᵀ w_prev) + λ' w_prev.
         let mut h = DMatrix::<f64>::zeros(n, n);
         let mut b = DVector::<f64>::zeros(n);

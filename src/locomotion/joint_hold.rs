@@ -1,5 +1,5 @@
 //! A joint-space PD hold: `τ = K_p (q* − q) − K_d q̇`, clamped to the motor limit. It keeps
-//! the robot at a nominal pose without any model (used to check the plant and to settle).
+//! the robot at a nominal pose without any dynamics model (used to check the plant and to settle).
 
 use crate::plant::{JointTorques, RobotState, NJOINTS};
 
@@ -15,28 +15,27 @@ pub struct JointHold {
     pub kp: f64,
     /// Derivative gain (N·m·s/rad).
     pub kd: f64,
-    /// Torque limit (N·m).
-    pub torque_limit: f64,
+    /// Torque limits `[min, max]` per joint, leg-major (N·m): the model's motor ranges.
+    pub torque_limits: [[f64; 2]; NJOINTS],
 }
 
-impl Default for JointHold {
-    fn default() -> Self {
+impl JointHold {
+    /// The stand-pose hold (K_p = 80 N·m/rad, K_d = 3 N·m·s/rad) within `torque_limits`.
+    pub fn stand(torque_limits: [[f64; 2]; NJOINTS]) -> Self {
         Self {
             target: std::array::from_fn(|j| STAND_POSE[j % 3]),
             kp: 80.0,
             kd: 3.0,
-            torque_limit: 33.5,
+            torque_limits,
         }
     }
-}
 
-impl JointHold {
     /// Torques for `state`.
     pub fn torques(&self, state: &RobotState) -> JointTorques {
         std::array::from_fn(|j| {
             let tau = self.kp * (self.target[j] - state.joint_positions[j])
                 - self.kd * state.joint_velocities[j];
-            tau.clamp(-self.torque_limit, self.torque_limit)
+            tau.clamp(self.torque_limits[j][0], self.torque_limits[j][1])
         })
     }
 }

@@ -8,9 +8,9 @@ pub fn stance_torques(jacobian: &Matrix3<f64>, force: &Vector3<f64>) -> Vector3<
     -(jacobian.transpose() * force)
 }
 
-/// Clamps each torque to `±limit`.
-pub fn clamp_torques(tau: Vector3<f64>, limit: f64) -> Vector3<f64> {
-    tau.map(|t| t.clamp(-limit, limit))
+/// Clamps each torque to its joint's `[min, max]`.
+pub fn clamp_torques(tau: Vector3<f64>, limits: [[f64; 2]; 3]) -> Vector3<f64> {
+    Vector3::from_fn(|k, _| tau[k].clamp(limits[k][0], limits[k][1]))
 }
 
 #[cfg(test)]
@@ -27,8 +27,11 @@ mod tests {
         let back = j.transpose().try_inverse().unwrap() * tau;
         assert!((back + f).norm() < 1e-12);
         assert_eq!(
-            clamp_torques(Vector3::new(50.0, -40.0, 1.0), 33.5),
-            Vector3::new(33.5, -33.5, 1.0)
+            clamp_torques(
+                Vector3::new(50.0, -40.0, 1.0),
+                [[-33.5, 33.5], [-20.0, 30.0], [-1.0, 0.5]]
+            ),
+            Vector3::new(33.5, -20.0, 0.5)
         );
     }
 }

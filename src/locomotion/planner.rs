@@ -9,7 +9,7 @@ use super::gait::Gait;
 use super::legs::{clamp_torques, stance_torques};
 use super::swing::{swing_point, swing_torques, SwingSettings};
 use crate::model::srb::{self, leg_force, Forces, Levers, State, NLEGS, P, V};
-use crate::plant::{LegCommand, RobotState};
+use crate::plant::{LegCommand, RobotState, NJOINTS};
 
 /// Per-leg planning state.
 #[derive(Clone, Debug)]
@@ -18,7 +18,7 @@ pub struct LegPlanner {
     gait_start: f64,
     footholds: FootholdSettings,
     swing: SwingSettings,
-    torque_limit: f64,
+    torque_limits: [[f64; 2]; NJOINTS],
     /// Hip positions in the body frame relative to the CoM (x, y only).
     hip_offsets: [Vector3<f64>; NLEGS],
     liftoff: [Vector3<f64>; NLEGS],
@@ -38,14 +38,16 @@ fn body_motion(state: &RobotState, x_des_now: &State) -> BodyMotion {
 }
 
 impl LegPlanner {
-    /// A planner for `gait` starting at time `gait_start`; the hips' offsets are taken from
-    /// the robot's nominal stance `state` (feet under the hips).
+    /// A planner for `gait` starting at time `gait_start`, clamping joint torques to
+    /// `torque_limits` (`[min, max]` per joint, leg-major, N·m: the model's motor ranges);
+    /// the hips' offsets are taken from the robot's nominal stance `state` (feet under the
+    /// hips).
     pub fn new(
         gait: Gait,
         gait_start: f64,
         footholds: FootholdSettings,
         swing: SwingSettings,
-        torque_limit: f64,
+        torque_limits: [[f64; 2]; NJOINTS],
         state: &RobotState,
     ) -> Self {
         let hip_offsets = std::array::from_fn(|leg| {
@@ -58,7 +60,7 @@ impl LegPlanner {
             gait_start,
             footholds,
             swing,
-            torque_limit,
+            torque_limits,
             hip_offsets,
             liftoff: feet,
             touchdown: feet,
@@ -89,6 +91,26 @@ impl LegPlanner {
     /// Swing settings.
     pub fn swing_settings(&self) -> &SwingSettings {
         &self.swing
+    }
+
+    /// The swing path of `leg` from its lift-off position to its touchdown target,
+    /// `samples + 1` points (world); empty when the leg is in stance at `t`.
+    pub fn swing_path(&self, leg: usize, t: f64, samples: usize) -> Vec<Vector3<f64>> {
+        if self.gait.swing_progress(leg, t - self.gait_start).is_none() {
+            return Vec::new();
+        }
+        (0..=samples)
+            .map(|i| {
+                swing_point(
+                    &self.liftoff[leg],
+                    &self.touchdown[leg],
+                    self.swing.height,
+                    i as f64 / samples as f64,
+                    1.0,
+                )
+                .position
+            })
+            .collect()
     }
 
     /// Lift-off positions of the feet's last swing (world).
@@ -211,7 +233,8 @@ impl LegPlanner {
                     &bias,
                 )
             };
-            let tau = clamp_torques(tau, self.torque_limit);
+            let limits = &self.torque_limits[3 * leg..3 * leg + 3];
+            let tau = clamp_torques(tau, limits.try_into().expect("three joints per leg"));
             command.torques[3 * leg..3 * leg + 3].copy_from_slice(tau.as_slice());
         }
         command

@@ -20,6 +20,10 @@ use super::rotation::{
 
 /// Number of state entries.
 pub const NX: usize = 12;
+/// Short names of the state entries, in state order (plot and column names).
+pub const STATE_NAMES: [&str; NX] = [
+    "x", "y", "z", "roll", "pitch", "yaw", "vx", "vy", "vz", "wx", "wy", "wz",
+];
 /// Number of legs.
 pub const NLEGS: usize = 4;
 /// Number of force entries (`3 × NLEGS`).

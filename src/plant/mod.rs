@@ -9,6 +9,7 @@ use crate::model::params::SrbParams;
 use crate::model::srb::{self, Forces, State};
 
 mod error;
+pub mod latency;
 pub mod mismatch;
 pub mod mujoco;
 pub mod rigid_body;
@@ -118,4 +119,28 @@ pub trait Plant {
     fn visual(&self) -> visual::Visual;
     /// The world pose of every body of [`Plant::visual`], now.
     fn body_poses(&self) -> Vec<visual::BodyPose>;
+}
+
+impl<P: Plant + ?Sized> Plant for Box<P> {
+    fn state(&self) -> &RobotState {
+        (**self).state()
+    }
+    fn timestep(&self) -> f64 {
+        (**self).timestep()
+    }
+    fn srb_params(&self) -> &SrbParams {
+        (**self).srb_params()
+    }
+    fn step(&mut self, command: &LegCommand) -> Result<(), PlantError> {
+        (**self).step(command)
+    }
+    fn set_external_force(&mut self, force: Vector3<f64>, point: Vector3<f64>) {
+        (**self).set_external_force(force, point)
+    }
+    fn visual(&self) -> visual::Visual {
+        (**self).visual()
+    }
+    fn body_poses(&self) -> Vec<visual::BodyPose> {
+        (**self).body_poses()
+    }
 }

@@ -67,8 +67,11 @@ pub struct MujocoPlant {
     data: MjData<Box<MjModel>>,
     trunk: usize,
     trunk_dof: usize,
+    /// Address of the trunk's free joint in `qpos`.
+    free_qpos: usize,
     legs: [LegBinding; 4],
     torque_limits: [[f64; 2]; NJOINTS],
+    model_torque_limits: [[f64; 2]; NJOINTS],
     stand_key: usize,
     warning_baseline: Vec<i32>,
     state: RobotState,
@@ -197,6 +200,7 @@ impl MujocoPlant {
                 message: format!("body `{TRUNK}` has no free joint"),
             })?;
         let trunk_dof = model.jnt_dofadr()[trunk_joint] as usize;
+        let free_qpos = model.jnt_qposadr()[trunk_joint] as usize;
         let stand_key = model
             .name_to_id(MjtObjBase::mjOBJ_KEY, STAND_KEY)
             .ok_or_else(|| missing(&path, "keyframe", STAND_KEY))?;
@@ -240,10 +244,33 @@ impl MujocoPlant {
                 let gear = model.actuator_gear()[act][0];
                 let range = if model.actuator_ctrllimited()[act] {
                     model.actuator_ctrlrange()[act]
-                } else {
+                } else if model.actuator_forcelimited()[act] {
                     model.actuator_forcerange()[act]
+                } else {
+                    return Err(PlantError::BadObject {
+                        path: path.clone(),
+                        message: format!(
+                            "the actuator of joint `{name}` has no torque limit (set ctrllimited=\"true\" and ctrlrange, or forcerange)"
+                        ),
+                    });
                 };
-                torque_limits[3 * leg + k] = [range[0] * gear, range[1] * gear];
+                let (a, b) = (range[0] * gear, range[1] * gear);
+                let (lo, hi) = (a.min(b), a.max(b));
+                if !(gear.is_finite()
+                    && gear != 0.0
+                    && lo.is_finite()
+                    && hi.is_finite()
+                    && lo < 0.0
+                    && hi > 0.0)
+                {
+                    return Err(PlantError::BadObject {
+                        path: path.clone(),
+                        message: format!(
+                            "the actuator of joint `{name}` has torque range [{lo}, {hi}] N m (gear {gear}); it must be finite and contain 0 strictly inside"
+                        ),
+                    });
+                }
+                torque_limits[3 * leg + k] = [lo, hi];
                 actuator[k] = act;
             }
             let site_name = format!("{leg_name}_foot");
@@ -279,8 +306,10 @@ impl MujocoPlant {
             data,
             trunk,
             trunk_dof,
+            free_qpos,
             legs,
             torque_limits,
+            model_torque_limits: torque_limits,
             stand_key,
             warning_baseline: vec![0; WARNING_NAMES.len()],
             state: RobotState::default(),
@@ -330,9 +359,16 @@ impl MujocoPlant {
         self.data.model().ffi().opt.timestep
     }
 
-    /// Joint torque limits `[min, max]` per joint, leg-major (N·m).
+    /// Joint torque limits `[min, max]` the plant applies, per joint, leg-major (N·m):
+    /// the model's motor ranges times any mismatch scale.
     pub fn torque_limits(&self) -> &[[f64; 2]; NJOINTS] {
         &self.torque_limits
+    }
+
+    /// The motor ranges of the model file, before any mismatch scaling: what a controller
+    /// that does not know of the mismatch clamps its commands to.
+    pub fn model_torque_limits(&self) -> &[[f64; 2]; NJOINTS] {
+        &self.model_torque_limits
     }
 
     /// Applies `torques` (clamped to the actuator limits) for one physics step.
@@ -381,7 +417,7 @@ impl MujocoPlant {
         base_quaternion: [f64; 4],
         joints: &[f64; NJOINTS],
     ) {
-        let free = self.data.model().jnt_qposadr()[0] as usize;
+        let free = self.free_qpos;
         let qpos = self.data.qpos_mut();
         qpos[free..free + 3].copy_from_slice(base_position.as_slice());
         qpos[free + 3..free + 7].copy_from_slice(&base_quaternion);

@@ -367,12 +367,17 @@ fn parse_override(text: &str) -> Result<(Vec<String>, toml::Value), ScenarioErro
     if path.iter().any(String::is_empty) {
         return Err(err("empty key segment"));
     }
-    let value = value.trim();
-    let parsed = toml::from_str::<toml::Table>(&format!("v = {value}"))
+    Ok((path, parse_literal(value)))
+}
+
+/// Parses `text` as a TOML literal (`4`, `0.5`, `"rql"`, `[0.0, 0.5, 0.5, 0.0]`, `true`);
+/// anything that is not one is taken as a bare string (`rql`).
+pub fn parse_literal(text: &str) -> toml::Value {
+    let text = text.trim();
+    toml::from_str::<toml::Table>(&format!("v = {text}"))
         .ok()
         .and_then(|mut t| t.remove("v"))
-        .unwrap_or_else(|| toml::Value::String(value.to_string()));
-    Ok((path, parsed))
+        .unwrap_or_else(|| toml::Value::String(text.to_string()))
 }
 
 fn apply_override(
@@ -549,19 +554,6 @@ impl Scenario {
             ));
         }
         Ok(())
-    }
-
-    /// The command in force at time `t` (zero velocity before the first entry); `None`
-    /// height means "the starting height".
-    pub fn command_at(&self, t: f64) -> Option<&CommandPoint> {
-        self.commands.iter().rev().find(|c| c.t <= t + 1e-12)
-    }
-
-    /// The total push force at time `t` and its point (the first active push's point).
-    pub fn push_at(&self, t: f64) -> Option<&Push> {
-        self.pushes
-            .iter()
-            .find(|p| t >= p.t - 1e-12 && t < p.t + p.duration - 1e-12)
     }
 }
 

@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use super::runner::{self, RunError};
+use super::simulation::{run, RunError, SimOptions};
 use crate::locomotion::joint_hold::JointHold;
 use crate::plant::mujoco::MujocoPlant;
 use crate::plant::PlantError;
@@ -60,7 +60,7 @@ pub fn bench(
     horizons: &[usize],
 ) -> Result<BenchReport, RunError> {
     let mut plant = MujocoPlant::load(mjcf)?;
-    let hold = JointHold::default();
+    let hold = JointHold::stand(*plant.torque_limits());
     let start = Instant::now();
     for _ in 0..raw_steps {
         let tau = hold.torques(plant.state());
@@ -70,11 +70,15 @@ pub fn bench(
     }
     let raw_steps_per_s = raw_steps as f64 / start.elapsed().as_secs_f64();
     let timestep = plant.timestep();
+    let options = SimOptions {
+        mjcf: Some(mjcf.to_path_buf()),
+        ..SimOptions::default()
+    };
     let mut loops = Vec::new();
     for &n in horizons {
         let mut s = scenario.clone();
         s.controller.mpc.horizon = n;
-        let summary = runner::run(&s, Some(mjcf), &mut ())?;
+        let summary = run(&s, &options, &mut ())?;
         let steps = summary.sim_time_s / timestep;
         loops.push(LoopRate {
             horizon: n,
@@ -88,15 +92,15 @@ pub fn bench(
     let mut s = scenario.clone();
     s.controller.mpc.horizon = 10;
     let path = std::env::temp_dir().join(format!("quadlab-bench-{}.rrd", std::process::id()));
-    let options = RerunOptions {
+    let recording = RerunOptions {
         frame_rate: s.output.frame_rate,
         recording_id: "bench".into(),
         solve_times: false,
     };
-    let off = runner::run(&s, Some(mjcf), &mut ())?;
+    let off = run(&s, &options, &mut ())?;
     let start = Instant::now();
-    let mut sink = RerunSink::create(&Target::File(path.clone()), &options)?;
-    runner::run(&s, Some(mjcf), &mut sink)?;
+    let mut sink = RerunSink::create(&Target::File(path.clone()), &recording)?;
+    run(&s, &options, &mut sink)?;
     let on_s = start.elapsed().as_secs_f64();
     let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
     let _ = std::fs::remove_file(&path);

@@ -1,23 +1,11 @@
 //! Run metrics, accumulated per MPC tick, and the summary a run writes.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::model::rotation::rot_z;
 use crate::model::srb::{self, State, THETA, V};
 
-/// How a run ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Status {
-    /// Ran its full duration.
-    Completed,
-    /// Trunk height or tilt beyond the termination limits.
-    Fell,
-    /// The simulation diverged.
-    Diverged,
-    /// Stopped on request (Ctrl-C).
-    Interrupted,
-}
+pub use crate::telemetry::Status;
 
 /// Accumulates per-tick quantities.
 #[derive(Clone, Debug, Default)]
@@ -37,7 +25,7 @@ pub struct Metrics {
 }
 
 /// The numbers a run reports (keys fixed: scripts depend on them).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// `completed`, `fell` or `diverged`.
     pub status: Status,
@@ -90,7 +78,7 @@ pub struct Summary {
 }
 
 /// The critic's final state in a summary.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CriticSummary {
     /// Final weights (12 state, 3 force).
     pub weights: Vec<f64>,
@@ -100,6 +88,13 @@ pub struct CriticSummary {
     pub buffer_fill: usize,
     /// Updates run.
     pub updates: usize,
+    /// The weights it started from.
+    pub initial_weights: Vec<f64>,
+    /// How far the weights moved: `‖w − w₀‖ / ‖w₀‖` (Euclidean).
+    pub weight_change: f64,
+    /// RMS TD residual at the initial weights when learning started (NaN if it never did;
+    /// written as `null`).
+    pub td_residual_first: Option<f64>,
 }
 
 impl From<crate::control::critic::CriticReport> for CriticSummary {
@@ -109,7 +104,26 @@ impl From<crate::control::critic::CriticReport> for CriticSummary {
             td_residual: r.td_residual,
             buffer_fill: r.buffer_fill,
             updates: r.updates,
+            initial_weights: r.initial_weights.to_vec(),
+            weight_change: relative_change(&r.weights, &r.initial_weights),
+            td_residual_first: Some(r.td_residual_first).filter(|v| v.is_finite()),
         }
+    }
+}
+
+/// `‖w − w₀‖ / ‖w₀‖` (0 when both are zero).
+fn relative_change(w: &[f64], w0: &[f64]) -> f64 {
+    let d = w
+        .iter()
+        .zip(w0)
+        .map(|(a, b)| (a - b).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let n = w0.iter().map(|b| b * b).sum::<f64>().sqrt();
+    if n > 0.0 {
+        d / n
+    } else {
+        d
     }
 }
 

@@ -1,7 +1,15 @@
-//! Running a scenario: the lockstep loop and its metrics.
+//! Running a scenario: the [`Simulation`] and its named parts (command timeline,
+//! disturbances, termination check), its metrics and the record a run writes.
 
 pub mod bench;
-pub mod compare;
+pub mod disturbance;
 pub mod metrics;
 pub mod parallel;
-pub mod runner;
+pub mod record;
+pub mod simulation;
+pub mod stop;
+pub mod termination;
+pub mod timeline;
+
+pub use simulation::{run, PlannerTick, Progress, RunError, SimOptions, Simulation};
+pub use stop::StopToken;

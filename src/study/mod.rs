@@ -10,22 +10,33 @@
 //! "controller.horizon" = [2, 3, 4, 5]
 //! ```
 //!
-//! Case `k` of the expansion runs into `OUT/cases/<id>/summary.json`; a case whose summary
-//! exists is skipped, so an interrupted study resumes where it stopped, and `--shard i/n`
-//! runs the cases with `k mod n = i − 1`. `results.csv` and `results.json` gather every
-//! finished case (of all shards) in case order.
+//! Case `k` of the expansion runs into `OUT/cases/<id>/summary.json` (a
+//! [`RunRecord`](crate::sim::record::RunRecord)); a case whose summary exists is skipped, so
+//! an interrupted study resumes where it stopped, and `--shard i/n` runs the cases with
+//! `k mod n = i − 1`. `results.csv` and `results.json` gather every finished case (of all
+//! shards) in case order; `aggregate.csv` gives one row per grid cell with the mean, spread
+//! and 95 % interval over seeds of every metric.
 
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 
 use serde::Deserialize;
 use thiserror::Error;
 
+mod charts;
+mod execute;
+mod gather;
+pub mod metrics;
 pub mod plot;
+mod shard;
+pub mod stats;
 
-use crate::scenario::{Scenario, ScenarioError};
-use crate::sim::parallel::map_parallel;
-use crate::sim::runner::{self, RunError};
+pub use execute::{run, StudyReport};
+pub use gather::gather;
+pub use shard::{parse_shard, shard};
+
+use crate::scenario::{parse_literal, ScenarioError};
+use crate::sim::record::RecordError;
+use crate::sim::RunError;
 
 /// Study errors.
 #[derive(Debug, Error)]
@@ -65,6 +76,9 @@ pub enum StudyError {
     /// A bad `--shard`.
     #[error("--shard {0}: expected i/n with 1 <= i <= n")]
     Shard(String),
+    /// A case's record cannot be written or read.
+    #[error(transparent)]
+    Record(#[from] RecordError),
 }
 
 #[derive(Deserialize)]
@@ -167,6 +181,19 @@ impl Study {
             }
             axes.push((key, values.iter().map(toml_literal).collect()));
         }
+        for y in &file.plot.y {
+            if metrics::by_name(y).is_none() {
+                return Err(err(format!(
+                    "[plot] y: unknown metric `{y}` (known: {})",
+                    metrics::NAMES.join(", ")
+                )));
+            }
+        }
+        if let Some(x) = &file.plot.x {
+            if !axes.iter().any(|(k, _)| k == x) {
+                return Err(err(format!("[plot] x: `{x}` is not a grid key")));
+            }
+        }
         Ok(Self {
             out: file
                 .out
@@ -242,294 +269,21 @@ fn toml_literal(v: &toml::Value) -> String {
     }
 }
 
-/// Parses `i/n`.
-pub fn parse_shard(text: &str) -> Result<(usize, usize), StudyError> {
-    let bad = || StudyError::Shard(text.to_string());
-    let (i, n) = text.split_once('/').ok_or_else(bad)?;
-    let (i, n): (usize, usize) = (
-        i.trim().parse().map_err(|_| bad())?,
-        n.trim().parse().map_err(|_| bad())?,
-    );
-    if i == 0 || n == 0 || i > n {
-        return Err(bad());
-    }
-    Ok((i, n))
-}
-
-/// The cases of shard `i` of `n` (1-based): those with `index mod n = i − 1`.
-pub fn shard(cases: &[Case], i: usize, n: usize) -> Vec<Case> {
-    cases
-        .iter()
-        .filter(|c| c.index % n == i - 1)
-        .cloned()
-        .collect()
-}
-
-/// What a study run did.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct StudyReport {
-    /// Cases run now.
-    pub ran: usize,
-    /// Cases skipped because their summary existed.
-    pub skipped: usize,
-    /// Finished cases gathered into the results (all shards).
-    pub gathered: usize,
-}
-
-/// The metrics copied into `results.csv`, in column order.
-const METRICS: [&str; 12] = [
-    "status",
-    "sim_time_s",
-    "distance_m",
-    "mean_forward_speed_mps",
-    "rms_roll_deg",
-    "rms_pitch_deg",
-    "rms_height_error_m",
-    "accumulated_running_cost",
-    "mean_running_cost",
-    "mpc_solve_ms_mean",
-    "solver_fallbacks",
-    "wall_time_s",
-];
-
-/// Runs the study's cases (of one shard, if given), `jobs` at a time, reporting each
-/// finished case to `progress`, then writes `results.csv` and `results.json`.
-pub fn run(
-    study: &Study,
-    jobs: usize,
-    shard_of: Option<(usize, usize)>,
-    progress: &(dyn Fn(&str) + Sync),
-) -> Result<StudyReport, StudyError> {
-    let all = study.cases();
-    let todo = match shard_of {
-        Some((i, n)) => shard(&all, i, n),
-        None => all.clone(),
-    };
-    // Parse every case up front: a bad key fails before anything runs.
-    let mut scenarios = Vec::new();
-    for case in &todo {
-        let s = Scenario::load(&study.base, &case.overrides()).map_err(|source| {
-            StudyError::Scenario {
-                case: case.id.clone(),
-                source,
-            }
-        })?;
-        scenarios.push(s);
-    }
-    let done = Mutex::new(0usize);
-    let report = Mutex::new(StudyReport::default());
-    let total = todo.len();
-    let results = map_parallel(total, jobs, |i| {
-        let case = &todo[i];
-        let dir = study.out.join("cases").join(&case.id);
-        let file = dir.join("summary.json");
-        let line = if file.is_file() {
-            report.lock().expect("report").skipped += 1;
-            "skipped (done)".to_string()
-        } else {
-            let status = run_case(&scenarios[i], &dir, &file, case)?;
-            report.lock().expect("report").ran += 1;
-            status
-        };
-        let k = {
-            let mut d = done.lock().expect("done");
-            *d += 1;
-            *d
-        };
-        let filled = k * 20 / total.max(1);
-        let bar = format!("{}{}", "#".repeat(filled), "-".repeat(20 - filled));
-        progress(&format!("[{bar}] {k}/{total} {}: {line}", case.id));
-        Ok(())
-    });
-    if let Some(e) = results.into_iter().find_map(|r| r.and_then(Result::err)) {
-        return Err(e);
-    }
-    let mut report = report.into_inner().expect("report");
-    report.gathered = gather(study, &all)?;
-    Ok(report)
-}
-
-fn run_case(
-    scenario: &Scenario,
-    dir: &Path,
-    file: &Path,
-    case: &Case,
-) -> Result<String, StudyError> {
-    let write_err = |p: &Path, e: std::io::Error| StudyError::Write {
-        path: p.to_path_buf(),
-        message: e.to_string(),
-    };
-    std::fs::create_dir_all(dir).map_err(|e| write_err(dir, e))?;
-    let summary = runner::run(scenario, None, &mut ()).map_err(|source| StudyError::Run {
-        case: case.id.clone(),
-        source,
-    })?;
-    let mut json = serde_json::to_value(&summary).expect("summaries serialise");
-    json["case"] = serde_json::json!(case
-        .values
-        .iter()
-        .map(|(k, v)| (k.clone(), v.clone()))
-        .collect::<std::collections::BTreeMap<_, _>>());
-    json["scenario"] = serde_json::to_value(scenario).expect("scenarios serialise");
-    // Write to a temporary name first, so a killed run never leaves a half summary that
-    // would be skipped on resume.
-    let tmp = dir.join("summary.json.part");
-    std::fs::write(
-        &tmp,
-        serde_json::to_string_pretty(&json).expect("json") + "\n",
-    )
-    .map_err(|e| write_err(&tmp, e))?;
-    std::fs::rename(&tmp, file).map_err(|e| write_err(file, e))?;
-    Ok(format!(
-        "{:?}, accumulated cost {:.3}",
-        summary.status, summary.accumulated_running_cost
-    )
-    .to_lowercase())
-}
-
-/// Writes `results.csv` and `results.json` from every finished case; returns how many.
-fn gather(study: &Study, cases: &[Case]) -> Result<usize, StudyError> {
-    let write_err = |p: &Path, e: std::io::Error| StudyError::Write {
-        path: p.to_path_buf(),
-        message: e.to_string(),
-    };
-    let mut rows = Vec::new();
-    for case in cases {
-        let file = study.out.join("cases").join(&case.id).join("summary.json");
-        let Ok(text) = std::fs::read_to_string(&file) else {
-            continue;
-        };
-        let summary: serde_json::Value =
-            serde_json::from_str(&text).map_err(|e| StudyError::File {
-                path: file.clone(),
-                message: e.to_string(),
-            })?;
-        rows.push((case, summary));
-    }
-    std::fs::create_dir_all(&study.out).map_err(|e| write_err(&study.out, e))?;
-    let mut csv = String::from("case");
-    let keys: Vec<&String> = cases
-        .first()
-        .map(|c| c.values.iter().map(|(k, _)| k).collect())
-        .unwrap_or_default();
-    for k in &keys {
-        csv += &format!(",{k}");
-    }
-    for m in METRICS {
-        csv += &format!(",{m}");
-    }
-    csv += "\n";
-    let mut json_rows = Vec::new();
-    for (case, summary) in &rows {
-        csv += &case.id;
-        for (_, v) in &case.values {
-            csv += &format!(",{}", v.trim_matches('"'));
-        }
-        for m in METRICS {
-            let v = &summary[m];
-            csv += &format!(
-                ",{}",
-                v.as_str()
-                    .map(str::to_string)
-                    .unwrap_or_else(|| v.to_string())
-            );
-        }
-        csv += "\n";
-        let mut row = serde_json::Map::new();
-        row.insert("case".into(), case.id.clone().into());
-        for (k, v) in &case.values {
-            row.insert(
-                k.clone(),
-                toml::from_str::<toml::Table>(&format!("v = {v}"))
-                    .ok()
-                    .and_then(|mut t| t.remove("v"))
-                    .map(|t| serde_json::to_value(t).unwrap_or_default())
-                    .unwrap_or_default(),
-            );
-        }
-        for m in METRICS {
-            row.insert(m.into(), summary[m].clone());
-        }
-        json_rows.push(serde_json::Value::Object(row));
-    }
-    let csv_path = study.out.join("results.csv");
-    std::fs::write(&csv_path, csv).map_err(|e| write_err(&csv_path, e))?;
-    write_plots(study, &rows)?;
-    let json_path = study.out.join("results.json");
-    let json = serde_json::json!({ "study": study.name, "cases": json_rows });
-    std::fs::write(
-        &json_path,
-        serde_json::to_string_pretty(&json).expect("json") + "\n",
-    )
-    .map_err(|e| write_err(&json_path, e))?;
-    Ok(rows.len())
-}
-
-/// One PNG per plotted metric: `OUT/<metric>.png`.
-fn write_plots(study: &Study, rows: &[(&Case, serde_json::Value)]) -> Result<(), StudyError> {
-    let numeric = |v: &str| v.parse::<f64>().ok();
-    let x_key = study.plot.x.clone().or_else(|| {
-        study
-            .axes
+impl Case {
+    /// The value of grid key `key` in this case, as a TOML value.
+    pub fn value(&self, key: &str) -> Option<toml::Value> {
+        self.values
             .iter()
-            .find(|(_, vals)| vals.len() > 1 && vals.iter().all(|v| numeric(v).is_some()))
-            .map(|(k, _)| k.clone())
-    });
-    let Some(x_key) = x_key else { return Ok(()) };
-    for metric in &study.plot.y {
-        // series label -> x -> values over seeds
-        let mut series: std::collections::BTreeMap<
-            String,
-            std::collections::BTreeMap<i64, (f64, Vec<f64>)>,
-        > = std::collections::BTreeMap::new();
-        for (case, summary) in rows {
-            let Some(x) = case
-                .values
-                .iter()
-                .find(|(k, _)| k == &x_key)
-                .and_then(|(_, v)| numeric(v))
-            else {
-                continue;
-            };
-            let Some(y) = summary[metric.as_str()].as_f64() else {
-                continue;
-            };
-            let label = case
-                .values
-                .iter()
-                .filter(|(k, _)| k != &x_key && k != "seed")
-                .map(|(_, v)| v.trim_matches('"').to_string())
-                .collect::<Vec<_>>()
-                .join(" ");
-            let e = series
-                .entry(label)
-                .or_default()
-                .entry((x * 1e6).round() as i64)
-                .or_insert((x, Vec::new()));
-            e.1.push(y);
-        }
-        let lines = series
-            .into_iter()
-            .map(|(label, pts)| plot::Line {
-                label,
-                points: pts
-                    .into_values()
-                    .map(|(x, ys)| (x, ys.iter().sum::<f64>() / ys.len() as f64))
-                    .collect(),
-            })
-            .collect();
-        let chart = plot::Chart {
-            title: format!("{}: {metric}", study.name),
-            x_label: x_key.clone(),
-            y_label: metric.clone(),
-            lines,
-        };
-        let path = study.out.join(format!("{metric}.png"));
-        if let Err(message) = plot::write_png(&chart, &path) {
-            if message != "nothing to plot" {
-                return Err(StudyError::Write { path, message });
-            }
-        }
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| parse_literal(v))
     }
-    Ok(())
+
+    /// The grid cell: every value but the seed.
+    pub fn cell(&self) -> Vec<(String, String)> {
+        self.values
+            .iter()
+            .filter(|(k, _)| k != "seed")
+            .cloned()
+            .collect()
+    }
 }

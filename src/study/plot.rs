@@ -10,6 +10,8 @@ pub struct Line {
     pub label: String,
     /// Points `(x, y)`, sorted by x.
     pub points: Vec<(f64, f64)>,
+    /// Error-bar half-widths, one per point (empty: none).
+    pub errors: Vec<f64>,
 }
 
 /// A chart.
@@ -202,10 +204,22 @@ fn label(v: f64) -> String {
 
 /// Draws `chart` into a PNG at `path`.
 pub fn write_png(chart: &Chart, path: &Path) -> Result<(), String> {
+    let half = |l: &Line, i: usize| {
+        l.errors
+            .get(i)
+            .copied()
+            .filter(|e| e.is_finite())
+            .unwrap_or(0.0)
+    };
     let pts: Vec<(f64, f64)> = chart
         .lines
         .iter()
-        .flat_map(|l| l.points.iter().copied())
+        .flat_map(|l| {
+            l.points
+                .iter()
+                .enumerate()
+                .flat_map(move |(i, &(x, y))| [(x, y - half(l, i)), (x, y + half(l, i))])
+        })
         .filter(|(x, y)| x.is_finite() && y.is_finite())
         .collect();
     if pts.is_empty() {
@@ -289,6 +303,16 @@ pub fn write_png(chart: &Chart, path: &Path) -> Result<(), String> {
         }
         for &(x, y) in &p {
             c.dot(x, y, 5, col);
+        }
+        for (i, &(x, y)) in line.points.iter().enumerate() {
+            let e = half(line, i);
+            if e > 0.0 && x.is_finite() && y.is_finite() {
+                let (px, lo) = to_px(x, y - e);
+                let (_, hi) = to_px(x, y + e);
+                c.line((px, lo), (px, hi), 2, col);
+                c.line((px - 6, lo), (px + 6, lo), 2, col);
+                c.line((px - 6, hi), (px + 6, hi), 2, col);
+            }
         }
         let ly = TOP as i64 + 10 + k as i64 * 26;
         let lx = (W - RIGHT) as i64 + 20;

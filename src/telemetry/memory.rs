@@ -1,6 +1,6 @@
 //! An in-memory sink: keeps scalar series and events.
 
-use super::{Sink, TickRecord};
+use super::{Event, Sink, TelemetryError, TickRecord};
 use crate::model::srb::State;
 
 /// One tick's scalars.
@@ -27,8 +27,8 @@ pub struct TickScalars {
 pub struct MemorySink {
     /// Ticks in order.
     pub ticks: Vec<TickScalars>,
-    /// Events `(time, text)` in order.
-    pub events: Vec<(f64, String)>,
+    /// Events `(time, event)` in order.
+    pub events: Vec<(f64, Event)>,
     /// Whether `finish` ran.
     pub finished: bool,
 }
@@ -46,11 +46,11 @@ impl Sink for MemorySink {
         });
     }
 
-    fn event(&mut self, time: f64, text: &str) {
-        self.events.push((time, text.to_string()));
+    fn event(&mut self, time: f64, event: &Event) {
+        self.events.push((time, event.clone()));
     }
 
-    fn finish(&mut self) -> Result<(), super::rerun::TelemetryError> {
+    fn finish(&mut self) -> Result<(), TelemetryError> {
         self.finished = true;
         Ok(())
     }

@@ -1,10 +1,16 @@
-//! Telemetry: what the runner reports while it runs. A [`Sink`] receives every MPC tick and
-//! every event; `()` is the sink that keeps nothing, [`memory::MemorySink`] keeps everything
-//! (for tests and metrics).
+//! Telemetry: what a simulation reports while it runs. A [`Sink`] receives every MPC tick and
+//! every [`Event`]; `()` is the sink that keeps nothing, [`memory::MemorySink`] keeps
+//! everything (for tests and metrics), [`tee::Tee`] feeds two sinks.
 
+mod error;
+pub mod event;
 pub mod memory;
 pub mod rerun;
+pub mod tee;
 pub mod timeseries;
+
+pub use error::TelemetryError;
+pub use event::{Event, Status};
 
 use nalgebra::Vector3;
 
@@ -19,8 +25,8 @@ use crate::plant::{JointTorques, RobotState};
 pub struct RunInfo<'a> {
     /// Scenario name.
     pub scenario: &'a str,
-    /// `mpc` or `rql`.
-    pub controller: &'a str,
+    /// The force planner.
+    pub controller: crate::scenario::ControllerKind,
     /// Horizon N.
     pub horizon: usize,
     /// Prediction step δ (s).
@@ -38,8 +44,11 @@ pub struct FrameRecord<'a> {
     pub bodies: &'a [BodyPose],
 }
 
+/// Points along each swing path a tick record carries (`SWING_SAMPLES + 1` per path).
+pub const SWING_SAMPLES: usize = 16;
+
 /// Swing-leg geometry at a tick.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct SwingInfo {
     /// Lift-off position (world).
     pub liftoff: Vector3<f64>,
@@ -47,6 +56,9 @@ pub struct SwingInfo {
     pub touchdown: Vector3<f64>,
     /// Progress through the swing, or `None` in stance.
     pub progress: Option<f64>,
+    /// The swing path from lift-off to touchdown, `SWING_SAMPLES + 1` points (world);
+    /// empty in stance.
+    pub path: Vec<Vector3<f64>>,
 }
 
 /// One MPC tick as the runner saw it.
@@ -73,9 +85,7 @@ pub struct TickRecord<'a> {
     /// Joint torques commanded at this tick's first physics step.
     pub torques: &'a JointTorques,
     /// Swing legs' paths.
-    pub swing: [SwingInfo; 4],
-    /// Swing apex height (m).
-    pub swing_height: f64,
+    pub swing: &'a [SwingInfo; 4],
     /// The RQL critic after this tick's update.
     pub critic: Option<CriticReport>,
 }
@@ -98,12 +108,12 @@ pub trait Sink {
     fn tick(&mut self, record: &TickRecord) {
         let _ = record;
     }
-    /// A text event (start, end, fall, fallback, push, command change).
-    fn event(&mut self, time: f64, text: &str) {
-        let _ = (time, text);
+    /// An event (start, end, fall, fallback, push, command change) at simulation `time`.
+    fn event(&mut self, time: f64, event: &Event) {
+        let _ = (time, event);
     }
     /// The run ended (normally or early); a sink flushes and closes here.
-    fn finish(&mut self) -> Result<(), rerun::TelemetryError> {
+    fn finish(&mut self) -> Result<(), TelemetryError> {
         Ok(())
     }
 }

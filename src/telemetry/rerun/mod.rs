@@ -33,15 +33,14 @@ use rerun::{
     archetypes, components, datatypes, AsComponents, RecordingStream, RecordingStreamBuilder,
     TimeColumn,
 };
-use thiserror::Error;
 
 pub use self::read::{read_recording, Recording};
 
-use super::{FrameRecord, RunInfo, Sink, TickRecord};
-use crate::locomotion::swing::swing_point;
-use crate::model::srb::{self, NX};
+use super::{Event, FrameRecord, RunInfo, Sink, TelemetryError, TickRecord};
+use crate::model::srb::{self, NX, STATE_NAMES};
 use crate::plant::visual::Shape;
 use crate::plant::{JOINT_SUFFIXES, LEG_NAMES};
+use crate::scenario::ControllerKind;
 
 /// The Rerun SDK version recordings are written with.
 pub const RERUN_VERSION: &str = "0.36.3";
@@ -55,35 +54,6 @@ const FLUSH_TICKS: usize = 100;
 const ARROW_SCALE: f32 = 0.004;
 /// Fixed TUID time base (2026-01-01T00:00:00Z in ns): ids are `base << 64 | counter`.
 const ID_BASE_NANOS: u128 = 1_767_225_600_000_000_000;
-
-/// State-error plot names, in state order.
-const STATE_NAMES: [&str; NX] = [
-    "x", "y", "z", "roll", "pitch", "yaw", "vx", "vy", "vz", "wx", "wy", "wz",
-];
-
-/// Telemetry errors.
-#[derive(Debug, Error)]
-pub enum TelemetryError {
-    /// The recording file cannot be written.
-    #[error("cannot write recording {path}: {message}")]
-    Write {
-        /// The file.
-        path: PathBuf,
-        /// The reason.
-        message: String,
-    },
-    /// Rerun refused data or a connection.
-    #[error("rerun: {0}")]
-    Rerun(String),
-    /// A recording cannot be read back.
-    #[error("cannot read recording {path}: {message}")]
-    Read {
-        /// The file.
-        path: PathBuf,
-        /// The reason.
-        message: String,
-    },
-}
 
 /// Where the recording goes.
 #[derive(Clone, Debug, PartialEq)]
@@ -205,7 +175,7 @@ impl RerunSink {
         );
         let out = match target {
             Target::File(path) => {
-                let write_err = |message: String| TelemetryError::Write {
+                let write_err = |message: String| TelemetryError::Recording {
                     path: path.clone(),
                     message,
                 };
@@ -227,7 +197,7 @@ impl RerunSink {
                     Target::Connect(Some(url)) => builder.connect_grpc_opts(url.clone()),
                     _ => builder.connect_grpc(),
                 }
-                .map_err(|e| TelemetryError::Rerun(e.to_string()))?;
+                .map_err(|e| TelemetryError::Stream(e.to_string()))?;
                 Output::Stream(rec)
             }
         };
@@ -259,7 +229,7 @@ impl RerunSink {
                 Some(Output::File { path, .. }) => path.clone(),
                 _ => PathBuf::from("<stream>"),
             };
-            self.error = Some(TelemetryError::Write {
+            self.error = Some(TelemetryError::Recording {
                 path,
                 message: e.to_string(),
             });
@@ -500,7 +470,7 @@ impl RerunSink {
         let Some(Output::File { msgs, file, path }) = self.out.take() else {
             return Ok(());
         };
-        let write_err = |e: &dyn std::fmt::Display| TelemetryError::Write {
+        let write_err = |e: &dyn std::fmt::Display| TelemetryError::Recording {
             path: path.clone(),
             message: e.to_string(),
         };
@@ -520,7 +490,7 @@ impl RerunSink {
 impl Sink for RerunSink {
     fn start(&mut self, info: &RunInfo) {
         self.log_geometry(info);
-        self.critic_plots = info.controller == "rql";
+        self.critic_plots = info.controller == ControllerKind::Rql;
     }
 
     fn frame_period(&self) -> Option<f64> {
@@ -588,24 +558,7 @@ impl Sink for RerunSink {
             let f = srb::leg_force(&forces, leg) * ARROW_SCALE as f64;
             o.grf_vectors[leg].push(f32x3(&f));
             o.grf_origins[leg].push(f32x3(&r.state.feet[leg].position));
-            let s = &r.swing[leg];
-            o.swing[leg].push(match s.progress {
-                Some(_) => (0..=16)
-                    .map(|i| {
-                        f32x3(
-                            &swing_point(
-                                &s.liftoff,
-                                &s.touchdown,
-                                r.swing_height,
-                                i as f64 / 16.0,
-                                1.0,
-                            )
-                            .position,
-                        )
-                    })
-                    .collect(),
-                None => Vec::new(),
-            });
+            o.swing[leg].push(r.swing[leg].path.iter().map(f32x3).collect());
             o.footholds.push(f32x3(&r.footholds[leg]));
             o.contacts.push(f32x3(&r.state.feet[leg].position));
             o.contact_colors
@@ -634,12 +587,8 @@ impl Sink for RerunSink {
         }
     }
 
-    fn event(&mut self, time: f64, text: &str) {
-        let level = if text.starts_with("fell")
-            || text.starts_with("diverged")
-            || text.starts_with("error")
-            || text.starts_with("solver fallback")
-        {
+    fn event(&mut self, time: f64, event: &Event) {
+        let level = if event.is_warning() {
             components::TextLogLevel::WARN
         } else {
             components::TextLogLevel::INFO
@@ -647,7 +596,7 @@ impl Sink for RerunSink {
         self.log(
             "log",
             Some(time),
-            &archetypes::TextLog::new(text).with_level(level),
+            &archetypes::TextLog::new(event.to_string()).with_level(level),
         );
     }
 
@@ -661,10 +610,10 @@ impl Sink for RerunSink {
         match self.out.take() {
             Some(Output::Stream(rec)) => {
                 let (msgs, activation) =
-                    blueprint::blueprint_log_msgs(critic).map_err(TelemetryError::Rerun)?;
+                    blueprint::blueprint_log_msgs(critic).map_err(TelemetryError::Stream)?;
                 rec.send_blueprint(msgs, activation);
                 rec.flush_blocking()
-                    .map_err(|e| TelemetryError::Rerun(e.to_string()))?;
+                    .map_err(|e| TelemetryError::Stream(e.to_string()))?;
                 Ok(())
             }
             Some(out) => {

@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use quadlab::sim::StopToken;
 use quadlab::study::{parse_shard, run, shard, Study};
 
 fn study_file(name: &str, grid: &str) -> PathBuf {
@@ -87,7 +88,10 @@ fn a_two_case_study_runs_writes_its_tables_and_resumes() {
     s.seeds = vec![0];
     let _ = std::fs::remove_dir_all(&s.out);
     let lines = std::sync::Mutex::new(Vec::new());
-    let report = run(&s, 2, None, &|l| lines.lock().unwrap().push(l.to_string())).unwrap();
+    let report = run(&s, 2, None, &StopToken::new(), &|l: &str| {
+        lines.lock().unwrap().push(l.to_string())
+    })
+    .unwrap();
     assert_eq!((report.ran, report.skipped, report.gathered), (2, 0, 2));
     assert_eq!(lines.lock().unwrap().len(), 2);
     let csv = std::fs::read_to_string(s.out.join("results.csv")).unwrap();
@@ -133,11 +137,13 @@ fn a_two_case_study_runs_writes_its_tables_and_resumes() {
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     assert!(png.len() > 5_000, "{} bytes", png.len());
     // Running again skips both.
-    let again = run(&s, 2, None, &|_| {}).unwrap();
+    let again = run(&s, 2, None, &StopToken::new(), &|_| {}).unwrap();
     assert_eq!((again.ran, again.skipped, again.gathered), (0, 2, 2));
     // A bad key fails before anything runs, naming the case.
     let bad = Study::load(&study_file("bad", "\"controller.horizn\" = [4]\n")).unwrap();
-    let err = run(&bad, 1, None, &|_| {}).unwrap_err().to_string();
+    let err = run(&bad, 1, None, &StopToken::new(), &|_| {})
+        .unwrap_err()
+        .to_string();
     assert!(
         err.starts_with("study case `0000_horizn=4_seed=0`: scenario ") && err.contains("horizn"),
         "{err}"

@@ -1,7 +1,7 @@
 //! Runs are deterministic: the same scenario twice gives identical summaries (wall-clock
 //! fields aside) and identical traces.
 
-mod common;
+use crate::common;
 
 use common::run::run_scenario;
 

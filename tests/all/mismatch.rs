@@ -2,7 +2,7 @@
 //! controller plans with), lowers the standing height or raises the cost, and the summary
 //! records it; friction, torque limits and latency act; controller-side overrides apply.
 
-mod common;
+use crate::common;
 
 use common::run::{assert_completed, run_scenario};
 use quadlab::plant::mismatch::Mismatch;

@@ -1,7 +1,7 @@
 //! The MPC force planner on its own (no plant): forces at rest, reaction to a roll error,
 //! constraint satisfaction, SQP convergence and the documented failure outcomes.
 
-mod common;
+use crate::common;
 
 use common::*;
 use nalgebra::Vector3;

@@ -1,7 +1,7 @@
 //! Trotting in MuJoCo with the MPC (N = 10): in place, forward at 0.5 and 1.0 m/s, and the
 //! same trot on the rigid-body plant; pace and bound walk 10 s without falling.
 
-mod common;
+use crate::common;
 
 use common::run::{assert_completed, run_scenario};
 use quadlab::telemetry::memory::TickScalars;

@@ -1,6 +1,6 @@
 //! Turning on the spot at 0.6 rad/s for 10 s: the mean yaw rate is within ±20 %.
 
-mod common;
+use crate::common;
 
 use common::run::{assert_completed, run_scenario};
 

@@ -2,12 +2,12 @@
 //! entities, one scalar row per MPC tick and values that match the summary; identical runs
 //! give identical bytes; a fall is the recording's last word; bad paths fail early.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 
 use quadlab::sim::metrics::{Status, Summary};
-use quadlab::sim::runner;
+use quadlab::sim::SimOptions;
 use quadlab::telemetry::rerun::{read_recording, RerunOptions, RerunSink, Target};
 
 fn temp(name: &str) -> PathBuf {
@@ -24,7 +24,7 @@ fn record(scenario: &str, overrides: &[&str], path: &Path) -> Summary {
         solve_times: s.output.solve_times,
     };
     let mut sink = RerunSink::create(&Target::File(path.to_path_buf()), &options).unwrap();
-    runner::run(&s, None, &mut sink).unwrap()
+    quadlab::sim::run(&s, &SimOptions::default(), &mut sink).unwrap()
 }
 
 #[test]

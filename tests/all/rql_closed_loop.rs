@@ -1,7 +1,7 @@
 //! RQL learns live, with no pre-training: on the rigid-body plant and on MuJoCo it stands
 //! 10 s and trots 15 s at 0.5 m/s without falling, at N = 4 and N = 10.
 
-mod common;
+use crate::common;
 
 use common::run::{assert_completed, run_scenario};
 
@@ -82,7 +82,7 @@ fn weights_are_saved_and_loaded_for_warm_starts() {
     let scenario =
         quadlab::scenario::Scenario::load(&path, &["controller.kind=rql".into(), load.clone()])
             .unwrap();
-    let err = quadlab::sim::runner::run(&scenario, None, &mut ())
+    let err = quadlab::sim::run(&scenario, &quadlab::sim::SimOptions::default(), &mut ())
         .unwrap_err()
         .to_string();
     assert!(

@@ -1,9 +1,10 @@
 //! A 60 N lateral push on the trunk for 0.2 s during a 0.5 m/s trot: the robot does not
 //! fall and is back to the commanded speed within 2 s.
 
-mod common;
+use crate::common;
 
 use common::run::{assert_completed, run_scenario};
+use quadlab::telemetry::Event;
 
 #[test]
 fn recovers_from_a_lateral_push() {
@@ -39,7 +40,7 @@ fn recovers_from_a_lateral_push() {
     assert!(
         sink.events
             .iter()
-            .any(|(t, e)| e.starts_with("push:") && (*t - 5.0).abs() < 1e-9),
+            .any(|(t, e)| matches!(e, Event::Push { .. }) && (*t - 5.0).abs() < 1e-9),
         "{:?}",
         sink.events
     );

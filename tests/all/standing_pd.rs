@@ -9,7 +9,7 @@ const SCENE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf/scene_flat.xml");
 #[test]
 fn pd_hold_stands_five_seconds_on_four_feet() {
     let mut plant = MujocoPlant::load(SCENE).unwrap();
-    let hold = JointHold::default();
+    let hold = JointHold::stand(*plant.torque_limits());
     let steps = (5.0 / plant.timestep()).round() as usize;
     let mut heights = Vec::with_capacity(steps);
     for _ in 0..steps {

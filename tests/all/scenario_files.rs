@@ -5,7 +5,7 @@ use std::path::Path;
 
 use quadlab::scenario::Scenario;
 use quadlab::sim::metrics::Status;
-use quadlab::sim::runner;
+use quadlab::sim::SimOptions;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
@@ -25,8 +25,8 @@ fn every_shipped_scenario_loads_and_runs_one_second() {
             ],
         )
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        let summary =
-            runner::run(&s, None, &mut ()).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let summary = quadlab::sim::run(&s, &SimOptions::default(), &mut ())
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         assert_eq!(
             summary.status,
             Status::Completed,
@@ -112,7 +112,9 @@ fn malformed_scenarios_are_clear_errors() {
         &[],
     )
     .unwrap();
-    let e = runner::run(&s, None, &mut ()).unwrap_err().to_string();
+    let e = quadlab::sim::run(&s, &SimOptions::default(), &mut ())
+        .unwrap_err()
+        .to_string();
     assert_eq!(e, "MJCF file nope/robot.xml not found");
     // A bad override names itself.
     let e = Scenario::parse(

@@ -1,7 +1,7 @@
 //! The RQL actor: with zero critic weights and horizon N it is the MPC with N − 1 steps;
 //! with weights it is still a convex QP with the same constraints.
 
-mod common;
+use crate::common;
 
 use common::*;
 use nalgebra::Vector3;

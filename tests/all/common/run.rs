@@ -2,7 +2,7 @@
 
 use quadlab::scenario::Scenario;
 use quadlab::sim::metrics::{Status, Summary};
-use quadlab::sim::runner;
+use quadlab::sim::SimOptions;
 use quadlab::telemetry::memory::MemorySink;
 
 /// Loads `scenarios/{name}.toml` with `overrides` (and the shipped scene, wherever the test
@@ -21,7 +21,7 @@ pub fn load_scenario(name: &str, overrides: &[&str]) -> Scenario {
 pub fn run_scenario(name: &str, overrides: &[&str]) -> (Scenario, Summary, MemorySink) {
     let scenario = load_scenario(name, overrides);
     let mut sink = MemorySink::default();
-    let summary = runner::run(&scenario, None, &mut sink).unwrap();
+    let summary = quadlab::sim::run(&scenario, &SimOptions::default(), &mut sink).unwrap();
     (scenario, summary, sink)
 }
 

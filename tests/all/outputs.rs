@@ -2,13 +2,14 @@
 //! scenario, versions), timeseries.csv, recording.rrd; a fall is a result (exit 0) unless
 //! --require-stable; errors exit 1 with one line.
 
-mod common;
+use crate::common;
 
 use std::process::Command;
 
-use quadlab::sim::runner;
+use quadlab::sim::SimOptions;
 use quadlab::telemetry::memory::MemorySink;
-use quadlab::telemetry::timeseries::{Tee, TimeseriesSink};
+use quadlab::telemetry::tee::Tee;
+use quadlab::telemetry::timeseries::TimeseriesSink;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
@@ -31,8 +32,9 @@ fn timeseries_rows_match_the_run() {
     let s = common::run::load_scenario("trot", &["duration=2.0"]);
     let path = temp("ts").with_extension("csv");
     let mut memory = MemorySink::default();
-    let mut ts = TimeseriesSink::new(path.clone());
-    let summary = runner::run(&s, None, &mut Tee(&mut memory, &mut ts)).unwrap();
+    let mut ts = TimeseriesSink::create(&path).unwrap();
+    let summary =
+        quadlab::sim::run(&s, &SimOptions::default(), &mut Tee(&mut memory, &mut ts)).unwrap();
     let csv = std::fs::read_to_string(&path).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), summary.mpc_ticks + 1);

@@ -1,7 +1,7 @@
 //! Closed loop on the rigid-body plant: the MPC recovers a standing robot from a 10° roll
 //! and from a 0.5 m/s lateral velocity kick within 1.5 s, for N = 5 and N = 10.
 
-mod common;
+use crate::common;
 
 use common::*;
 use quadlab::control::mpc::{Mpc, MpcInput, MpcSettings, Outcome};

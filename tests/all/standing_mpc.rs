@@ -1,7 +1,7 @@
 //! The MPC holds the A1 standing in MuJoCo for 10 s: CoM height within 1 cm of the
 //! command, roll and pitch under 1°.
 
-mod common;
+use crate::common;
 
 use common::run::{assert_completed, run_scenario};
 

@@ -1,0 +1,576 @@
+//! The simulation: one scenario on one plant, driven in lockstep — physics at the plant's
+//! timestep, leg control every physics step, the force planner every δ — with no wall clock
+//! in the loop, so a run is deterministic for a given scenario.
+//!
+//! One physics step ([`Simulation::step`]) reads like the tick diagram:
+//!
+//! ```text
+//! state ─▶ telemetry frame ─▶ stop / termination check ─▶ disturbances
+//!       ─▶ (every δ) command timeline ─▶ reference + footholds ─▶ force planner
+//!       ─▶ leg stack ─▶ telemetry tick ─▶ plant step
+//! ```
+//!
+//! ```no_run
+//! use quadlab::scenario::Scenario;
+//! use quadlab::sim::{SimOptions, Simulation};
+//! let scenario = Scenario::load("scenarios/trot.toml", &[]).unwrap();
+//! let mut sink = ();
+//! let mut sim = Simulation::new(&scenario, &SimOptions::default(), &mut sink).unwrap();
+//! while sim.step().unwrap().running() {
+//!     let height = sim.state().com_position.z;
+//!     # let _ = height;
+//! }
+//! let summary = sim.finish().unwrap();
+//! # let _ = summary;
+//! ```
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use thiserror::Error;
+
+use super::disturbance::Disturbances;
+use super::metrics::{Metrics, Status, Summary};
+use super::stop::StopToken;
+use super::termination::FallCheck;
+use super::timeline::CommandTimeline;
+use crate::control::mpc::{Mpc, MpcError, MpcInput, MpcOutput, Outcome};
+use crate::control::rql::Rql;
+use crate::control::ForcePlanner;
+use crate::locomotion::gait::GaitError;
+use crate::locomotion::planner::LegPlanner;
+use crate::locomotion::reference::{Command, Reference};
+use crate::model::rotation::unwrap_near;
+use crate::model::srb::{Forces, State};
+use crate::plant::latency::Delayed;
+use crate::plant::mujoco::MujocoPlant;
+use crate::plant::rigid_body::RigidBodyPlant;
+use crate::plant::{Plant, PlantError, RobotState};
+use crate::scenario::{ControllerKind, PlantKind, Scenario};
+use crate::telemetry::{
+    Event, FrameRecord, RunInfo, Sink, SwingInfo, TelemetryError, TickRecord, SWING_SAMPLES,
+};
+
+/// Errors that stop a run (a fall or a divergence is a result, not an error).
+#[derive(Debug, Error)]
+pub enum RunError {
+    /// The plant could not be built or stepped.
+    #[error(transparent)]
+    Plant(#[from] PlantError),
+    /// The planner rejected its settings or inputs.
+    #[error(transparent)]
+    Controller(#[from] MpcError),
+    /// The gait is invalid.
+    #[error(transparent)]
+    Gait(#[from] GaitError),
+    /// The timing does not fit together.
+    #[error("{0}")]
+    Timing(String),
+    /// A sink could not write its output.
+    #[error(transparent)]
+    Telemetry(#[from] TelemetryError),
+}
+
+/// How a simulation is built, besides its scenario.
+#[derive(Clone, Debug, Default)]
+pub struct SimOptions {
+    /// Run on this MJCF model instead of the scenario's.
+    pub mjcf: Option<PathBuf>,
+    /// Ends the run (status `interrupted`) when requested.
+    pub stop: StopToken,
+}
+
+/// Whether a simulation goes on after a step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Progress {
+    /// More steps to go.
+    Running,
+    /// The run has ended (completed, fell, diverged or interrupted); call
+    /// [`Simulation::finish`].
+    Ended(Status),
+}
+
+impl Progress {
+    /// Whether the run goes on.
+    pub fn running(self) -> bool {
+        self == Progress::Running
+    }
+}
+
+/// The force planner's latest tick, as the telemetry sees it.
+#[derive(Clone, Debug)]
+pub struct PlannerTick {
+    /// Simulation time of the tick (s).
+    pub time: f64,
+    /// The plan.
+    pub plan: MpcOutput,
+    /// The desired states over the horizon.
+    pub x_des: Vec<State>,
+    /// The desired state now.
+    pub x_des_now: State,
+    /// The tick's running cost.
+    pub running_cost: f64,
+}
+
+/// One scenario running on one plant.
+pub struct Simulation<'a> {
+    scenario: Scenario,
+    plant: Delayed<Box<dyn Plant>>,
+    planner: Box<dyn ForcePlanner>,
+    legs: LegPlanner,
+    reference: Reference,
+    commands: CommandTimeline,
+    disturbances: Disturbances,
+    fall: FallCheck,
+    metrics: Metrics,
+    sink: &'a mut dyn Sink,
+    stop: StopToken,
+    dt: f64,
+    delta: f64,
+    horizon: usize,
+    /// Physics steps per planner tick.
+    every: usize,
+    steps: usize,
+    k: usize,
+    sim_time: f64,
+    yaw: f64,
+    forces: Forces,
+    last_tick: Option<PlannerTick>,
+    frame_period: Option<f64>,
+    next_frame: f64,
+    ended: Option<(Status, Option<String>)>,
+    wall: Instant,
+}
+
+/// Motor ranges `[min, max]` per joint, leg-major (N·m).
+type TorqueLimits = [[f64; 2]; crate::plant::NJOINTS];
+
+/// The plant a scenario names, with `options.mjcf` as its model if given, and the motor
+/// ranges of that model (what the leg stack clamps to).
+fn build_plant(
+    scenario: &Scenario,
+    options: &SimOptions,
+) -> Result<(Box<dyn Plant>, TorqueLimits), RunError> {
+    let path = options.mjcf.as_ref().unwrap_or(&scenario.plant.mjcf);
+    let mujoco = MujocoPlant::load_with(path, &scenario.mismatch)?;
+    let limits = *mujoco.model_torque_limits();
+    let plant: Box<dyn Plant> = match scenario.plant.kind {
+        PlantKind::Mujoco => Box::new(mujoco),
+        PlantKind::RigidBody => {
+            let state = mujoco.state();
+            let feet = std::array::from_fn(|i| state.feet[i].position);
+            // The rigid body is the changed robot (payload, link masses); the controller
+            // still plans with the nominal parameters.
+            Box::new(RigidBodyPlant::new(
+                mujoco.actual_srb_params(),
+                state.srb_state(),
+                feet,
+                mujoco.timestep(),
+                scenario.plant.rigid_body_friction,
+            )?)
+        }
+    };
+    Ok((plant, limits))
+}
+
+/// Physics steps per planner tick: δ must be a whole multiple of the timestep.
+fn steps_per_tick(delta: f64, dt: f64) -> Result<usize, RunError> {
+    let ratio = delta / dt;
+    let every = ratio.round() as usize;
+    if every == 0 || (ratio - every as f64).abs() > 1e-6 {
+        return Err(RunError::Timing(format!(
+            "controller.delta = {delta} s must be a whole multiple of the plant timestep {dt} s"
+        )));
+    }
+    Ok(every)
+}
+
+/// Everything a simulation is built from before it reports to a sink: building can fail
+/// (a bad model, bad settings), starting cannot.
+struct Parts {
+    scenario: Scenario,
+    plant: Delayed<Box<dyn Plant>>,
+    planner: Box<dyn ForcePlanner>,
+    legs: LegPlanner,
+    reference: Reference,
+    rest: Command,
+    dt: f64,
+    every: usize,
+}
+
+impl Parts {
+    fn build(scenario: &Scenario, options: &SimOptions) -> Result<Self, RunError> {
+        let (plant, torque_limits) = build_plant(scenario, options)?;
+        let plant = Delayed::new(plant, scenario.mismatch.latency_ticks);
+        let dt = plant.timestep();
+        let settings = scenario.controller.mpc.clone();
+        let every = steps_per_tick(settings.delta, dt)?;
+        let mut params = plant.srb_params().clone();
+        if let Some(m) = scenario.mismatch.srb_mass {
+            params.mass = m;
+        }
+        params.inertia *= scenario.mismatch.srb_inertia_scale;
+        let planner: Box<dyn ForcePlanner> = match scenario.controller.kind {
+            ControllerKind::Mpc => Box::new(Mpc::new(params, settings)?),
+            ControllerKind::Rql => Box::new(Rql::new(
+                params,
+                settings,
+                scenario.controller.critic.clone(),
+            )?),
+        };
+        let state0 = plant.state().clone();
+        let legs = LegPlanner::new(
+            scenario.gait.resolve()?,
+            scenario.gait.start,
+            scenario.footholds.clone(),
+            scenario.swing.clone(),
+            torque_limits,
+            &state0,
+        );
+        let rest = Command {
+            vx: 0.0,
+            vy: 0.0,
+            yaw_rate: 0.0,
+            height: state0.com_position.z,
+        };
+        let reference = Reference::new(scenario.reference.clone(), &state0.srb_state(), rest);
+        Ok(Self {
+            scenario: scenario.clone(),
+            plant,
+            planner,
+            legs,
+            reference,
+            rest,
+            dt,
+            every,
+        })
+    }
+}
+
+impl<'a> Simulation<'a> {
+    /// Builds the plant, the planner and the leg stack for `scenario`, reporting to `sink`
+    /// (which learns of the start here).
+    pub fn new(
+        scenario: &Scenario,
+        options: &SimOptions,
+        sink: &'a mut dyn Sink,
+    ) -> Result<Self, RunError> {
+        Ok(Self::start(Parts::build(scenario, options)?, options, sink))
+    }
+
+    fn start(parts: Parts, options: &SimOptions, sink: &'a mut dyn Sink) -> Self {
+        let Parts {
+            scenario,
+            plant,
+            planner,
+            legs,
+            reference,
+            rest,
+            dt,
+            every,
+        } = parts;
+        let (delta, horizon) = (
+            scenario.controller.mpc.delta,
+            scenario.controller.mpc.horizon,
+        );
+        let visual = plant.visual();
+        sink.start(&RunInfo {
+            scenario: &scenario.name,
+            controller: scenario.controller.kind,
+            horizon,
+            delta,
+            visual: &visual,
+        });
+        let frame_period = sink.frame_period();
+        sink.event(
+            0.0,
+            &Event::Start {
+                scenario: scenario.name.clone(),
+                controller: scenario.controller.kind,
+                plant: scenario.plant.kind,
+                horizon,
+                delta,
+                gait: legs.gait().name.clone(),
+            },
+        );
+        let yaw = plant.state().euler.z;
+        Self {
+            commands: CommandTimeline::new(scenario.commands.clone(), rest),
+            disturbances: Disturbances::new(scenario.pushes.clone()),
+            fall: FallCheck::new(&scenario.termination),
+            steps: (scenario.duration / dt).round() as usize,
+            scenario,
+            plant,
+            planner,
+            legs,
+            reference,
+            metrics: Metrics::default(),
+            sink,
+            stop: options.stop.clone(),
+            dt,
+            delta,
+            horizon,
+            every,
+            k: 0,
+            sim_time: 0.0,
+            yaw,
+            forces: Forces::zeros(),
+            last_tick: None,
+            frame_period,
+            next_frame: 0.0,
+            ended: None,
+            wall: Instant::now(),
+        }
+    }
+
+    /// The robot's state now.
+    pub fn state(&self) -> &RobotState {
+        self.plant.state()
+    }
+
+    /// Simulation time (s).
+    pub fn time(&self) -> f64 {
+        self.sim_time
+    }
+
+    /// The force planner's latest tick.
+    pub fn plan(&self) -> Option<&PlannerTick> {
+        self.last_tick.as_ref()
+    }
+
+    /// The metrics so far.
+    pub fn metrics(&self) -> &Metrics {
+        &self.metrics
+    }
+
+    /// The scenario this runs.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    fn end(&mut self, status: Status, event: Event) -> Progress {
+        self.sink.event(self.sim_time, &event);
+        self.ended = Some((status, Some(event.to_string())));
+        Progress::Ended(status)
+    }
+
+    /// One physics step (and, every δ, one planner tick).
+    pub fn step(&mut self) -> Result<Progress, RunError> {
+        if let Some((status, _)) = &self.ended {
+            return Ok(Progress::Ended(*status));
+        }
+        if self.k >= self.steps {
+            self.ended = Some((Status::Completed, None));
+            return Ok(Progress::Ended(Status::Completed));
+        }
+        let t = self.k as f64 * self.dt;
+        self.sim_time = t;
+        let mut state = self.plant.state().clone();
+        self.yaw = unwrap_near(state.euler.z, self.yaw);
+        state.euler.z = self.yaw;
+
+        self.telemetry_frame(t);
+        if self.stop.requested() {
+            return Ok(self.end(Status::Interrupted, Event::Interrupted { time: t }));
+        }
+        if let Some(fell) = self.fall.check(t, &state) {
+            return Ok(self.end(Status::Fell, fell));
+        }
+        if let Some(e) = self.disturbances.apply(t, &mut self.plant) {
+            self.sink.event(t, &e);
+        }
+        let planned = self.k.is_multiple_of(self.every);
+        if planned {
+            self.planner_tick(t, &state)?;
+        }
+        let command = self.legs.command(&state, &self.forces, t, self.dt);
+        if planned {
+            self.telemetry_tick(t, &state, &command.stance, &command.torques);
+        }
+        match self.plant.step(&command) {
+            Ok(()) => {
+                self.k += 1;
+                self.sim_time = t + self.dt;
+                Ok(Progress::Running)
+            }
+            Err(PlantError::Diverged {
+                time,
+                warning,
+                info,
+            }) => Ok(self.end(
+                Status::Diverged,
+                Event::Diverged {
+                    time,
+                    warning: warning.to_string(),
+                    info,
+                },
+            )),
+            Err(e) => Err(e.into()),
+        }
+    }
+
+    /// Steps until the run ends.
+    pub fn run_to_end(&mut self) -> Result<Status, RunError> {
+        loop {
+            if let Progress::Ended(status) = self.step()? {
+                return Ok(status);
+            }
+        }
+    }
+
+    /// The robot's pose for the sinks, at their frame rate.
+    fn telemetry_frame(&mut self, t: f64) {
+        if let Some(period) = self.frame_period {
+            if t >= self.next_frame - 1e-9 {
+                let bodies = self.plant.body_poses();
+                self.sink.frame(&FrameRecord {
+                    time: t,
+                    bodies: &bodies,
+                });
+                self.next_frame += period;
+            }
+        }
+    }
+
+    /// The force planner's tick: command timeline → reference → contact schedule and
+    /// levers → plan → learn → metrics.
+    fn planner_tick(&mut self, t: f64, state: &RobotState) -> Result<(), RunError> {
+        let (target, changed) = self.commands.at(t);
+        if let Some(e) = changed {
+            self.sink.event(t, &e);
+        }
+        let x = state.srb_state();
+        let x_des_now = self.reference.current();
+        let x_des = self.reference.horizon(self.delta, self.horizon);
+        let (contacts, levers) = self.legs.horizon(state, &x_des_now, &x_des, t, self.delta);
+        let plan = self.planner.plan(&MpcInput {
+            x0: &x,
+            x_des: &x_des,
+            levers: &levers,
+            contacts: &contacts,
+        })?;
+        self.forces = plan.forces[0];
+        let cost = self.planner.cost().eval(&x, &x_des_now, &self.forces);
+        self.planner.learn(&x, &x_des_now, &self.forces, cost);
+        let fallback = matches!(
+            plan.outcome,
+            Outcome::FallbackShifted | Outcome::FallbackStatic
+        );
+        self.metrics.tick(
+            &x,
+            &x_des_now,
+            cost,
+            plan.solve_time,
+            plan.qp_iterations,
+            fallback,
+        );
+        if fallback {
+            self.sink.event(
+                t,
+                &Event::SolverFallback {
+                    outcome: plan.outcome,
+                    status: plan.status,
+                },
+            );
+        }
+        self.reference.advance(&target, &x, self.delta);
+        self.last_tick = Some(PlannerTick {
+            time: t,
+            plan,
+            x_des,
+            x_des_now,
+            running_cost: cost,
+        });
+        Ok(())
+    }
+
+    /// The tick record for the sinks.
+    fn telemetry_tick(
+        &mut self,
+        t: f64,
+        state: &RobotState,
+        stance: &[bool; 4],
+        torques: &crate::plant::JointTorques,
+    ) {
+        let Some(tick) = &self.last_tick else { return };
+        let progress = self.legs.swing_progress(t);
+        let swing: [SwingInfo; 4] = std::array::from_fn(|leg| SwingInfo {
+            liftoff: self.legs.liftoff_positions()[leg],
+            touchdown: self.legs.touchdown_targets()[leg],
+            progress: progress[leg],
+            path: self.legs.swing_path(leg, t, SWING_SAMPLES),
+        });
+        self.sink.tick(&TickRecord {
+            time: t,
+            state,
+            x_des: &tick.x_des_now,
+            x_des_horizon: &tick.x_des,
+            plan: &tick.plan,
+            stance: *stance,
+            footholds: self.legs.touchdown_targets(),
+            running_cost: tick.running_cost,
+            accumulated_cost: self.metrics.accumulated_cost(),
+            torques,
+            swing: &swing,
+            critic: self.planner.critic(),
+        });
+    }
+
+    /// Ends the run (if it has not ended) and returns its summary; the sink is finished.
+    pub fn finish(mut self) -> Result<Summary, RunError> {
+        let result = self.summarise();
+        if let Err(e) = &result {
+            self.sink.event(0.0, &Event::Error(e.to_string()));
+        }
+        let finished = self.sink.finish();
+        let summary = result?;
+        finished?;
+        Ok(summary)
+    }
+
+    fn summarise(&mut self) -> Result<Summary, RunError> {
+        let (status, reason) = self.ended.take().unwrap_or((Status::Completed, None));
+        let mut summary = self.metrics.summary(
+            status,
+            reason,
+            self.sim_time,
+            self.wall.elapsed().as_secs_f64(),
+        );
+        summary.critic = self.planner.critic().map(|c| c.into());
+        summary.mismatch = self.scenario.mismatch.clone();
+        self.planner.finish()?;
+        self.sink.event(
+            self.sim_time,
+            &Event::End {
+                status: summary.status,
+                sim_time: summary.sim_time_s,
+                accumulated_cost: summary.accumulated_running_cost,
+            },
+        );
+        Ok(summary)
+    }
+}
+
+/// Runs `scenario` to its end, reporting to `sink`; the sink is finished whatever happens
+/// (an error is logged to it first).
+pub fn run(
+    scenario: &Scenario,
+    options: &SimOptions,
+    sink: &mut dyn Sink,
+) -> Result<Summary, RunError> {
+    let parts = match Parts::build(scenario, options) {
+        Ok(parts) => parts,
+        Err(e) => {
+            sink.event(0.0, &Event::Error(e.to_string()));
+            let _ = sink.finish();
+            return Err(e);
+        }
+    };
+    let mut sim = Simulation::start(parts, options, sink);
+    if let Err(e) = sim.run_to_end() {
+        sim.sink.event(0.0, &Event::Error(e.to_string()));
+        let _ = sim.sink.finish();
+        return Err(e);
+    }
+    sim.finish()
+}

@@ -1,0 +1,129 @@
+//! Running a study's cases: in parallel, resumable (a case with a record is skipped), one
+//! shard at a time if asked, and stoppable (an interrupted case writes no record, so it runs
+//! again on resume).
+
+use std::path::Path;
+use std::sync::Mutex;
+
+use super::{gather, shard, Case, Study, StudyError};
+use crate::scenario::Scenario;
+use crate::sim::metrics::Status;
+use crate::sim::parallel::map_parallel;
+use crate::sim::record::RunRecord;
+use crate::sim::{SimOptions, StopToken};
+
+/// What a study run did.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StudyReport {
+    /// Cases run now.
+    pub ran: usize,
+    /// Cases skipped because their record existed.
+    pub skipped: usize,
+    /// Cases stopped (or never started) because a stop was requested; they have no record.
+    pub interrupted: usize,
+    /// Finished cases gathered into the results (all shards).
+    pub gathered: usize,
+}
+
+/// Runs the study's cases (of one shard, if given), `jobs` at a time, reporting each
+/// finished case to `progress`, then gathers the results (see [`gather`]).
+pub fn run(
+    study: &Study,
+    jobs: usize,
+    shard_of: Option<(usize, usize)>,
+    stop: &StopToken,
+    progress: &(dyn Fn(&str) + Sync),
+) -> Result<StudyReport, StudyError> {
+    let all = study.cases();
+    let todo = match shard_of {
+        Some((i, n)) => shard(&all, i, n),
+        None => all.clone(),
+    };
+    // Parse every case up front: a bad key fails before anything runs.
+    let mut scenarios = Vec::new();
+    for case in &todo {
+        let s = Scenario::load(&study.base, &case.overrides()).map_err(|source| {
+            StudyError::Scenario {
+                case: case.id.clone(),
+                source,
+            }
+        })?;
+        scenarios.push(s);
+    }
+    let done = Mutex::new(0usize);
+    let report = Mutex::new(StudyReport::default());
+    let total = todo.len();
+    let results = map_parallel(total, jobs, |i| {
+        let case = &todo[i];
+        let dir = study.out.join("cases").join(&case.id);
+        let file = dir.join("summary.json");
+        let line = if file.is_file() {
+            report.lock().expect("report").skipped += 1;
+            "skipped (done)".to_string()
+        } else if stop.requested() {
+            report.lock().expect("report").interrupted += 1;
+            return Ok(());
+        } else {
+            match run_case(&scenarios[i], &dir, &file, case, stop)? {
+                Some(line) => {
+                    report.lock().expect("report").ran += 1;
+                    line
+                }
+                None => {
+                    report.lock().expect("report").interrupted += 1;
+                    "interrupted (no record written)".to_string()
+                }
+            }
+        };
+        let k = {
+            let mut d = done.lock().expect("done");
+            *d += 1;
+            *d
+        };
+        let filled = k * 20 / total.max(1);
+        let bar = format!("{}{}", "#".repeat(filled), "-".repeat(20 - filled));
+        progress(&format!("[{bar}] {k}/{total} {}: {line}", case.id));
+        Ok(())
+    });
+    if let Some(e) = results.into_iter().find_map(|r| r.and_then(Result::err)) {
+        return Err(e);
+    }
+    let mut report = report.into_inner().expect("report");
+    report.gathered = gather(study, &all)?;
+    Ok(report)
+}
+
+/// Runs one case and writes its record; `None` when it was interrupted.
+fn run_case(
+    scenario: &Scenario,
+    dir: &Path,
+    file: &Path,
+    case: &Case,
+    stop: &StopToken,
+) -> Result<Option<String>, StudyError> {
+    std::fs::create_dir_all(dir).map_err(|e| StudyError::Write {
+        path: dir.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    let options = SimOptions {
+        stop: stop.clone(),
+        ..SimOptions::default()
+    };
+    let summary =
+        crate::sim::run(scenario, &options, &mut ()).map_err(|source| StudyError::Run {
+            case: case.id.clone(),
+            source,
+        })?;
+    if summary.status == Status::Interrupted {
+        return Ok(None);
+    }
+    let line = format!(
+        "{:?}, accumulated cost {:.3}",
+        summary.status, summary.accumulated_running_cost
+    )
+    .to_lowercase();
+    let mut record = RunRecord::new(summary, scenario);
+    record.case = Some(case.values.iter().cloned().collect());
+    record.write(file)?;
+    Ok(Some(line))
+}

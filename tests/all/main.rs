@@ -1,0 +1,23 @@
+//! quadlab's behaviour tests, one module per behaviour, in one test binary (one link of
+//! MuJoCo and Rerun instead of one per file).
+
+mod common;
+mod critic_learning;
+mod determinism;
+mod foot_jacobian;
+mod mismatch;
+mod model_facts;
+mod mpc_planner;
+mod mpc_rigid_body_standing;
+mod outputs;
+mod plant_errors;
+mod push_recovery;
+mod recording;
+mod rql_actor;
+mod rql_closed_loop;
+mod scenario_files;
+mod standing_mpc;
+mod standing_pd;
+mod study;
+mod turning;
+mod walking;
