@@ -16,8 +16,10 @@
 //! 100 ticks (the `send_columns` path); styles and geometry are logged once, statically.
 
 mod blueprint;
+mod columns;
 mod encode;
 mod read;
+mod statics;
 
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -29,16 +31,14 @@ use rerun::external::re_log_types::{
 };
 use rerun::log::{Chunk, ChunkId, RowId};
 use rerun::time::{TimeInt, TimePoint, Timeline};
-use rerun::{
-    archetypes, components, datatypes, AsComponents, RecordingStream, RecordingStreamBuilder,
-    TimeColumn,
-};
+use rerun::{archetypes, components, AsComponents, RecordingStream, RecordingStreamBuilder};
 
 pub use self::read::{read_recording, Recording};
 
+use self::columns::{Overlays, Poses, Series};
+
 use super::{Event, FrameRecord, RunInfo, Sink, TelemetryError, TickRecord};
 use crate::model::srb::{self, NX, STATE_NAMES};
-use crate::plant::visual::Shape;
 use crate::plant::{JOINT_SUFFIXES, LEG_NAMES};
 use crate::scenario::ControllerKind;
 
@@ -104,35 +104,6 @@ impl Ids {
     fn chunk(&mut self) -> ChunkId {
         ChunkId::from_u128(self.next())
     }
-}
-
-/// A buffered scalar series.
-#[derive(Default)]
-struct Series {
-    times: Vec<f64>,
-    values: Vec<f64>,
-}
-
-/// A buffered body transform series.
-#[derive(Default)]
-struct Poses {
-    times: Vec<f64>,
-    translations: Vec<[f32; 3]>,
-    quaternions: Vec<[f32; 4]>,
-}
-
-/// Per-tick 3D overlays, buffered and written as columns.
-#[derive(Default)]
-struct Overlays {
-    times: Vec<f64>,
-    grf_vectors: [Vec<[f32; 3]>; 4],
-    grf_origins: [Vec<[f32; 3]>; 4],
-    swing: [Vec<Vec<[f32; 3]>>; 4],
-    footholds: Vec<[f32; 3]>,
-    contacts: Vec<[f32; 3]>,
-    contact_colors: Vec<components::Color>,
-    predicted: Vec<Vec<[f32; 3]>>,
-    desired: Vec<Vec<[f32; 3]>>,
 }
 
 /// The Rerun sink.
@@ -274,196 +245,6 @@ impl RerunSink {
         let s = self.scalars.entry(path).or_default();
         s.times.push(time);
         s.values.push(value);
-    }
-
-    /// Writes the buffered columns.
-    fn flush_columns(&mut self) {
-        let scalars = std::mem::take(&mut self.scalars);
-        for (path, series) in scalars {
-            if series.times.is_empty() {
-                continue;
-            }
-            let columns =
-                archetypes::Scalars::new(series.values.iter().copied()).columns_of_unit_batches();
-            self.send_columns(&path, series.times, columns);
-        }
-        let o = std::mem::take(&mut self.overlays);
-        if !o.times.is_empty() {
-            let n = o.times.len();
-            for (leg, name) in LEG_NAMES.iter().enumerate() {
-                let arrows = archetypes::Arrows3D::from_vectors(o.grf_vectors[leg].iter().copied())
-                    .with_origins(o.grf_origins[leg].iter().copied())
-                    .columns_of_unit_batches();
-                self.send_columns(&format!("world/grf/{name}"), o.times.clone(), arrows);
-                let strips = archetypes::LineStrips3D::new(o.swing[leg].iter().cloned())
-                    .columns_of_unit_batches();
-                self.send_columns(&format!("world/swing/{name}"), o.times.clone(), strips);
-            }
-            let footholds =
-                archetypes::Points3D::new(o.footholds).columns(std::iter::repeat_n(4, n));
-            self.send_columns("world/footholds", o.times.clone(), footholds);
-            let contacts = archetypes::Points3D::new(o.contacts)
-                .with_colors(o.contact_colors)
-                .columns(std::iter::repeat_n(4, n));
-            self.send_columns("world/contacts", o.times.clone(), contacts);
-            let predicted = archetypes::LineStrips3D::new(o.predicted).columns_of_unit_batches();
-            self.send_columns("world/plan/predicted", o.times.clone(), predicted);
-            let desired = archetypes::LineStrips3D::new(o.desired).columns_of_unit_batches();
-            self.send_columns("world/plan/desired", o.times, desired);
-        }
-        for b in 0..self.poses.len() {
-            let poses = std::mem::take(&mut self.poses[b]);
-            if poses.times.is_empty() {
-                continue;
-            }
-            let columns = archetypes::Transform3D::new()
-                .with_many_translation(poses.translations)
-                .with_many_quaternion(
-                    poses
-                        .quaternions
-                        .into_iter()
-                        .map(datatypes::Quaternion::from_xyzw),
-                )
-                .columns_of_unit_batches();
-            let path = format!("world/robot/{}", self.bodies[b]);
-            self.send_columns(&path, poses.times, columns);
-        }
-    }
-
-    fn send_columns(
-        &mut self,
-        path: &str,
-        times: Vec<f64>,
-        columns: rerun::SerializationResult<impl Iterator<Item = rerun::SerializedComponentColumn>>,
-    ) {
-        let columns = match columns {
-            Ok(c) => c,
-            Err(e) => return self.fail(e),
-        };
-        let row_ids: Vec<RowId> = times.iter().map(|_| self.ids.row()).collect();
-        let time = TimeColumn::new_duration_secs(TIMELINE, times);
-        let timelines = std::iter::once((*time.timeline().name(), time)).collect();
-        let components = columns.map(|c| (c.descriptor, c.list_array)).collect();
-        let chunk = Chunk::from_native_row_ids(
-            self.ids.chunk(),
-            path.into(),
-            Some(true),
-            &row_ids,
-            timelines,
-            components,
-        );
-        self.send(chunk);
-    }
-
-    /// Static styles of the per-tick overlays (their data is logged as columns).
-    fn log_styles(&mut self) {
-        for name in LEG_NAMES {
-            self.log(
-                &format!("world/grf/{name}"),
-                None,
-                &archetypes::Arrows3D::update_fields()
-                    .with_colors([components::Color::from_rgb(230, 60, 40)]),
-            );
-            self.log(
-                &format!("world/swing/{name}"),
-                None,
-                &archetypes::LineStrips3D::update_fields()
-                    .with_colors([components::Color::from_rgb(250, 170, 40)]),
-            );
-        }
-        self.log(
-            "world/footholds",
-            None,
-            &archetypes::Points3D::update_fields().with_radii([0.012]),
-        );
-        self.log(
-            "world/contacts",
-            None,
-            &archetypes::Points3D::update_fields().with_radii([0.025]),
-        );
-        self.log(
-            "world/plan/predicted",
-            None,
-            &archetypes::LineStrips3D::update_fields()
-                .with_colors([components::Color::from_rgb(60, 120, 250)]),
-        );
-        self.log(
-            "world/plan/desired",
-            None,
-            &archetypes::LineStrips3D::update_fields()
-                .with_colors([components::Color::from_rgb(120, 220, 120)]),
-        );
-    }
-
-    fn log_geometry(&mut self, info: &RunInfo) {
-        self.log_styles();
-        self.bodies = info.visual.bodies.clone();
-        self.poses = info
-            .visual
-            .bodies
-            .iter()
-            .map(|_| Poses::default())
-            .collect();
-        self.log(
-            "world",
-            None,
-            &archetypes::ViewCoordinates::RIGHT_HAND_Z_UP(),
-        );
-        for g in &info.visual.geoms {
-            let path = match g.body {
-                Some(b) => format!("world/robot/{}/{}", info.visual.bodies[b], g.name),
-                None => format!("world/{}", g.name),
-            };
-            let q = g.rotation.quaternion();
-            let local = archetypes::Transform3D::from_translation(f32x3(&g.position))
-                .with_quaternion(datatypes::Quaternion::from_xyzw([
-                    q.i as f32, q.j as f32, q.k as f32, q.w as f32,
-                ]));
-            self.log(&path, None, &local);
-            let c = color(g.rgba);
-            match &g.shape {
-                Shape::Box(h) => self.log(
-                    &path,
-                    None,
-                    &archetypes::Boxes3D::from_half_sizes([f32x3(h)])
-                        .with_colors([c])
-                        .with_fill_mode(components::FillMode::Solid),
-                ),
-                Shape::Sphere(r) => self.log(
-                    &path,
-                    None,
-                    &archetypes::Ellipsoids3D::from_radii([*r as f32])
-                        .with_colors([c])
-                        .with_fill_mode(components::FillMode::Solid),
-                ),
-                Shape::Capsule(r, h) => self.log(
-                    &path,
-                    None,
-                    &archetypes::Capsules3D::from_lengths_and_radii([2.0 * *h as f32], [*r as f32])
-                        .with_translations([[0.0, 0.0, -*h as f32]])
-                        .with_colors([c]),
-                ),
-                Shape::Cylinder(r, h) => self.log(
-                    &path,
-                    None,
-                    &archetypes::Cylinders3D::from_lengths_and_radii(
-                        [2.0 * *h as f32],
-                        [*r as f32],
-                    )
-                    .with_colors([c]),
-                ),
-                Shape::Plane => self.log(
-                    &path,
-                    None,
-                    &archetypes::Boxes3D::from_centers_and_half_sizes(
-                        [[0.0, 0.0, -0.001]],
-                        [[10.0, 10.0, 0.001]],
-                    )
-                    .with_colors([c])
-                    .with_fill_mode(components::FillMode::Solid),
-                ),
-            }
-        }
     }
 
     fn finish_file(&mut self, critic: bool) -> Result<(), TelemetryError> {

@@ -7,21 +7,29 @@
 //! A step runs MuJoCo's `mj_step2` (actuation, constraints, integration) then `mj_step1`
 //! (kinematics and velocities of the new state), so the state read after [`MujocoPlant::step`]
 //! is consistent with the positions it reports at no extra `mj_forward`.
+//!
+//! Split by concern: this file binds the model and steps it; [`edit`] applies model
+//! mismatch, [`state`] extracts the plain state, [`inspect`] lists the model's facts,
+//! [`geometry`] gives the drawing geometry and body poses.
 
 use std::path::{Path, PathBuf};
 
-use mujoco_rs::mujoco_c::{mjtBias, mjtGeom, mjtJoint, mjtTrn, mjtWarning};
+use mujoco_rs::mujoco_c::{mjtBias, mjtJoint, mjtTrn, mjtWarning};
 use mujoco_rs::prelude::*;
-use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
-use super::mismatch::{add_point_mass, Inertial, Mismatch};
-use super::visual::{BodyPose, Geom, Shape, Visual};
+mod edit;
+mod geometry;
+mod inspect;
+mod state;
+
+pub use inspect::ModelInfo;
+
+use super::visual::{BodyPose, Visual};
 use super::{
-    FootState, JointTorques, LegCommand, Plant, PlantError, RobotState, JOINT_SUFFIXES, LEG_NAMES,
-    NJOINTS,
+    JointTorques, LegCommand, Plant, PlantError, RobotState, JOINT_SUFFIXES, LEG_NAMES, NJOINTS,
 };
 use crate::model::params::{BodyInertial, SrbParams};
-use crate::model::rotation::euler_zyx;
 
 /// The MuJoCo version quadlab is built and fetched for (mujoco-rs 7.0.0, the mujoco 3.17.0 wheel).
 pub const MUJOCO_VERSION: &str = "3.17.0";
@@ -38,27 +46,6 @@ struct LegBinding {
     actuator: [usize; 3],
     site: usize,
     foot_geom: usize,
-}
-
-/// A model fact sheet for `quadlab inspect`.
-#[derive(Clone, Debug)]
-pub struct ModelInfo {
-    /// The model file.
-    pub path: PathBuf,
-    /// Bodies of the robot: name and mass (kg).
-    pub bodies: Vec<(String, f64)>,
-    /// SRB parameters at the `stand` pose.
-    pub srb: SrbParams,
-    /// Joints: name and range (rad).
-    pub joints: Vec<(String, [f64; 2])>,
-    /// Actuators: name, joint, torque limits (N·m).
-    pub actuators: Vec<(String, String, [f64; 2])>,
-    /// Feet: site name and position at the `stand` pose (world, m).
-    pub feet: Vec<(String, Vector3<f64>)>,
-    /// Physics timestep (s).
-    pub timestep: f64,
-    /// Trunk height at the `stand` pose (m).
-    pub stand_height: f64,
 }
 
 /// The MuJoCo-simulated robot.
@@ -97,86 +84,6 @@ const WARNING_NAMES: [&str; mjtWarning::mjNWARNING as usize] = [
 ];
 
 impl MujocoPlant {
-    /// Loads `path` with `mismatch` applied to the simulated robot. [`Plant::srb_params`]
-    /// stays the nominal model's (what a controller that does not know of the mismatch plans
-    /// with); [`MujocoPlant::actual_srb_params`] gives the changed robot's.
-    pub fn load_with(path: impl AsRef<Path>, mismatch: &Mismatch) -> Result<Self, PlantError> {
-        let mut plant = Self::load(path)?;
-        if mismatch.is_nominal_plant() {
-            return Ok(plant);
-        }
-        if let Err((field, range, value)) = mismatch.check() {
-            return Err(PlantError::InvalidInput {
-                what: "mismatch",
-                detail: format!("`{field}` = {value} is out of range (allowed: {range})"),
-            });
-        }
-        let trunk = plant.trunk;
-        let legs: Vec<usize> = plant
-            .robot_bodies()
-            .into_iter()
-            .filter(|&b| b != trunk)
-            .collect();
-        let feet: Vec<usize> = plant.legs.iter().map(|l| l.foot_geom).collect();
-        // SAFETY: only values change (masses, inertias, CoM positions and frames, friction);
-        // no size, count, index or address, as `model_mut` requires.
-        let model = unsafe { plant.data.model_mut() };
-        for &b in &legs {
-            model.body_mass_mut()[b] *= mismatch.link_mass_scale;
-            for k in 0..3 {
-                model.body_inertia_mut()[b][k] *=
-                    mismatch.link_inertia_scale * mismatch.link_mass_scale;
-            }
-        }
-        if mismatch.payload_mass > 0.0 {
-            let q = model.body_iquat()[trunk];
-            let body = Inertial {
-                mass: model.body_mass()[trunk],
-                com: Vector3::from(model.body_ipos()[trunk]),
-                principal: Vector3::from(model.body_inertia()[trunk]),
-                axes: UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3])),
-            };
-            let out = add_point_mass(
-                &body,
-                mismatch.payload_mass,
-                &Vector3::from(mismatch.payload_offset),
-            );
-            model.body_mass_mut()[trunk] = out.mass;
-            model.body_ipos_mut()[trunk] = out.com.into();
-            model.body_inertia_mut()[trunk] = out.principal.into();
-            let a = out.axes.quaternion();
-            model.body_iquat_mut()[trunk] = [a.w, a.i, a.j, a.k];
-        }
-        for g in 0..model.ffi().ngeom as usize {
-            let is_foot = feet.contains(&g);
-            let is_floor = model.geom_bodyid()[g] == 0
-                && model.geom_type()[g] as i32 == mjtGeom::mjGEOM_PLANE as i32;
-            let mu = if is_foot {
-                mismatch.foot_friction
-            } else if is_floor {
-                mismatch.floor_friction
-            } else {
-                None
-            };
-            if let Some(mu) = mu {
-                model.geom_friction_mut()[g][0] = mu;
-            }
-        }
-        for limit in plant.torque_limits.iter_mut() {
-            limit[0] *= mismatch.torque_limit_scale;
-            limit[1] *= mismatch.torque_limit_scale;
-        }
-        plant.data.set_const();
-        plant.reset()?;
-        Ok(plant)
-    }
-
-    /// SRB parameters of the simulated robot (with any mismatch) at the current pose (the
-    /// `stand` pose right after loading).
-    pub fn actual_srb_params(&self) -> SrbParams {
-        self.composite_params()
-    }
-
     /// Loads `path`, binds every object by name and resets to the `stand` keyframe.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, PlantError> {
         let path = path.as_ref().to_path_buf();
@@ -430,92 +337,7 @@ impl MujocoPlant {
         self.refresh_state();
     }
 
-    /// Pairs of geom names in contact, for checking what touches the floor.
-    pub fn contact_pairs(&self) -> Vec<(String, String)> {
-        let model = self.data.model();
-        let name = |g: i32| {
-            model
-                .id_to_name(MjtObjBase::mjOBJ_GEOM, g as usize)
-                .map(str::to_string)
-                .unwrap_or_else(|| format!("geom#{g}"))
-        };
-        self.data
-            .contact()
-            .iter()
-            .map(|c| (name(c.geom1), name(c.geom2)))
-            .collect()
-    }
-
-    /// Names of the foot geoms, in [`LEG_NAMES`] order.
-    pub fn foot_geom_names(&self) -> Vec<String> {
-        let model = self.data.model();
-        self.legs
-            .iter()
-            .map(|l| {
-                model
-                    .id_to_name(MjtObjBase::mjOBJ_GEOM, l.foot_geom)
-                    .map(str::to_string)
-                    .unwrap_or_else(|| format!("geom#{}", l.foot_geom))
-            })
-            .collect()
-    }
-
-    /// The model's facts, for `quadlab inspect`.
-    pub fn info(&mut self) -> Result<ModelInfo, PlantError> {
-        self.reset()?;
-        let model = self.data.model();
-        let name_of = |kind: MjtObjBase, id: usize| {
-            model
-                .id_to_name(kind, id)
-                .map(str::to_string)
-                .unwrap_or_else(|| format!("#{id}"))
-        };
-        let bodies = self
-            .robot_bodies()
-            .into_iter()
-            .map(|b| (name_of(MjtObjBase::mjOBJ_BODY, b), model.body_mass()[b]))
-            .collect();
-        let joints = (0..model.ffi().njnt as usize)
-            .filter(|&j| model.jnt_type()[j] == mjtJoint::mjJNT_HINGE)
-            .map(|j| (name_of(MjtObjBase::mjOBJ_JOINT, j), model.jnt_range()[j]))
-            .collect();
-        let actuators = self
-            .legs
-            .iter()
-            .enumerate()
-            .flat_map(|(leg, b)| (0..3).map(move |k| (leg, k, b.actuator[k])))
-            .map(|(leg, k, a)| {
-                (
-                    name_of(MjtObjBase::mjOBJ_ACTUATOR, a),
-                    format!("{}_{}", LEG_NAMES[leg], JOINT_SUFFIXES[k]),
-                    self.torque_limits[3 * leg + k],
-                )
-            })
-            .collect();
-        let feet = self
-            .legs
-            .iter()
-            .enumerate()
-            .map(|(leg, b)| {
-                (
-                    name_of(MjtObjBase::mjOBJ_SITE, b.site),
-                    self.state.feet[leg].position,
-                )
-            })
-            .collect();
-        Ok(ModelInfo {
-            path: self.path.clone(),
-            bodies,
-            srb: self.srb.clone(),
-            joints,
-            actuators,
-            feet,
-            timestep: self.timestep(),
-            stand_height: self.state.trunk_position.z,
-        })
-    }
-
-    /// Bodies of the robot: the trunk's subtree.
+    /// Pairs of geom names in contact, for checking what touches the floor.    /// Bodies of the robot: the trunk's subtree.
     fn robot_bodies(&self) -> Vec<usize> {
         let model = self.data.model();
         let root = model.body_rootid()[self.trunk];
@@ -573,84 +395,6 @@ impl MujocoPlant {
         }
         Ok(())
     }
-
-    /// Re-reads the plain state from `mjData` (positions and velocities must be current).
-    fn refresh_state(&mut self) {
-        self.data.subtree_vel();
-        let trunk = self.trunk;
-        let d = &self.data;
-        let rotation = mat3(&d.xmat()[trunk]);
-        let qpos = d.qpos();
-        let qvel = d.qvel();
-        let bias = d.qfrc_bias();
-        let mut state = RobotState {
-            time: d.time(),
-            com_position: Vector3::from(d.subtree_com()[trunk]),
-            com_velocity: Vector3::from(d.subtree_linvel()[trunk]),
-            trunk_position: Vector3::from(d.xpos()[trunk]),
-            euler: euler_zyx(&rotation),
-            rotation,
-            omega_body: Vector3::new(
-                qvel[self.trunk_dof + 3],
-                qvel[self.trunk_dof + 4],
-                qvel[self.trunk_dof + 5],
-            ),
-            ..RobotState::default()
-        };
-        for (leg, b) in self.legs.iter().enumerate() {
-            for k in 0..3 {
-                state.joint_positions[3 * leg + k] = qpos[b.qpos[k]];
-                state.joint_velocities[3 * leg + k] = qvel[b.dof[k]];
-                state.joint_bias[3 * leg + k] = bias[b.dof[k]];
-            }
-        }
-        let nv = qvel.len();
-        for (leg, b) in self.legs.iter().enumerate() {
-            // Translational Jacobian of the foot site, 3 × nv, row-major.
-            let (jacp, _) = d.jac_site(true, false, b.site);
-            let mut velocity = Vector3::zeros();
-            for r in 0..3 {
-                velocity[r] = (0..nv).map(|c| jacp[r * nv + c] * qvel[c]).sum();
-            }
-            let mut jacobian = Matrix3::zeros();
-            for r in 0..3 {
-                for k in 0..3 {
-                    jacobian[(r, k)] = jacp[r * nv + b.dof[k]];
-                }
-            }
-            state.feet[leg] = FootState {
-                position: Vector3::from(d.site_xpos()[b.site]),
-                velocity,
-                jacobian,
-                contact: false,
-                force: Vector3::zeros(),
-            };
-        }
-        for (i, c) in d.contact().iter().enumerate() {
-            let leg = self
-                .legs
-                .iter()
-                .position(|b| b.foot_geom as i32 == c.geom1 || b.foot_geom as i32 == c.geom2);
-            let Some(leg) = leg else { continue };
-            let local = d.contact_force(i);
-            let frame = &c.frame;
-            let mut world = Vector3::zeros();
-            for axis in 0..3 {
-                world += Vector3::new(frame[3 * axis], frame[3 * axis + 1], frame[3 * axis + 2])
-                    * local[axis];
-            }
-            // mj_contactForce gives the force geom1 exerts on geom2 along the normal
-            // (which points from geom1 to geom2).
-            let on_foot = if c.geom2 == self.legs[leg].foot_geom as i32 {
-                world
-            } else {
-                -world
-            };
-            state.feet[leg].contact = true;
-            state.feet[leg].force += on_foot;
-        }
-        self.state = state;
-    }
 }
 
 fn mat3(m: &[f64; 9]) -> Matrix3<f64> {
@@ -693,64 +437,10 @@ impl Plant for MujocoPlant {
     }
 
     fn visual(&self) -> Visual {
-        let model = self.data.model();
-        let bodies = self.robot_bodies();
-        let name = |kind, id: usize, prefix: &str| {
-            model
-                .id_to_name(kind, id)
-                .map(str::to_string)
-                .unwrap_or_else(|| format!("{prefix}#{id}"))
-        };
-        let geoms = (0..model.ffi().ngeom as usize)
-            .filter_map(|g| {
-                let body = model.geom_bodyid()[g] as usize;
-                let index = bodies.iter().position(|&b| b == body);
-                let size = model.geom_size()[g];
-                let shape = match model.geom_type()[g] as i32 {
-                    t if t == mjtGeom::mjGEOM_PLANE as i32 => Shape::Plane,
-                    t if t == mjtGeom::mjGEOM_SPHERE as i32 => Shape::Sphere(size[0]),
-                    t if t == mjtGeom::mjGEOM_CAPSULE as i32 => Shape::Capsule(size[0], size[1]),
-                    t if t == mjtGeom::mjGEOM_CYLINDER as i32 => Shape::Cylinder(size[0], size[1]),
-                    t if t == mjtGeom::mjGEOM_BOX as i32 => Shape::Box(Vector3::from(size)),
-                    _ => return None,
-                };
-                if index.is_none() && shape != Shape::Plane {
-                    return None;
-                }
-                let q = model.geom_quat()[g];
-                Some(Geom {
-                    name: name(MjtObjBase::mjOBJ_GEOM, g, "geom"),
-                    body: index,
-                    shape,
-                    position: Vector3::from(model.geom_pos()[g]),
-                    rotation: UnitQuaternion::from_quaternion(Quaternion::new(
-                        q[0], q[1], q[2], q[3],
-                    )),
-                    rgba: model.geom_rgba()[g],
-                })
-            })
-            .collect();
-        Visual {
-            bodies: bodies
-                .iter()
-                .map(|&b| name(MjtObjBase::mjOBJ_BODY, b, "body"))
-                .collect(),
-            geoms,
-        }
+        self.geometry()
     }
 
     fn body_poses(&self) -> Vec<BodyPose> {
-        self.robot_bodies()
-            .into_iter()
-            .map(|b| {
-                let q = self.data.xquat()[b];
-                BodyPose {
-                    position: Vector3::from(self.data.xpos()[b]),
-                    rotation: UnitQuaternion::from_quaternion(Quaternion::new(
-                        q[0], q[1], q[2], q[3],
-                    )),
-                }
-            })
-            .collect()
+        self.poses()
     }
 }

@@ -1,0 +1,94 @@
+//! Model mismatch applied to the loaded MuJoCo model: payload, link mass and inertia
+//! scaling, foot and floor friction, torque-limit scaling.
+
+use std::path::Path;
+
+use mujoco_rs::mujoco_c::mjtGeom;
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+
+use super::MujocoPlant;
+use crate::model::params::SrbParams;
+use crate::plant::mismatch::{add_point_mass, Inertial, Mismatch};
+use crate::plant::PlantError;
+
+impl MujocoPlant {
+    /// Loads `path` with `mismatch` applied to the simulated robot. [`Plant::srb_params`]
+    /// stays the nominal model's (what a controller that does not know of the mismatch plans
+    /// with); [`MujocoPlant::actual_srb_params`] gives the changed robot's.
+    pub fn load_with(path: impl AsRef<Path>, mismatch: &Mismatch) -> Result<Self, PlantError> {
+        let mut plant = Self::load(path)?;
+        if mismatch.is_nominal_plant() {
+            return Ok(plant);
+        }
+        if let Err((field, range, value)) = mismatch.check() {
+            return Err(PlantError::InvalidInput {
+                what: "mismatch",
+                detail: format!("`{field}` = {value} is out of range (allowed: {range})"),
+            });
+        }
+        let trunk = plant.trunk;
+        let legs: Vec<usize> = plant
+            .robot_bodies()
+            .into_iter()
+            .filter(|&b| b != trunk)
+            .collect();
+        let feet: Vec<usize> = plant.legs.iter().map(|l| l.foot_geom).collect();
+        // SAFETY: only values change (masses, inertias, CoM positions and frames, friction);
+        // no size, count, index or address, as `model_mut` requires.
+        let model = unsafe { plant.data.model_mut() };
+        for &b in &legs {
+            model.body_mass_mut()[b] *= mismatch.link_mass_scale;
+            for k in 0..3 {
+                model.body_inertia_mut()[b][k] *=
+                    mismatch.link_inertia_scale * mismatch.link_mass_scale;
+            }
+        }
+        if mismatch.payload_mass > 0.0 {
+            let q = model.body_iquat()[trunk];
+            let body = Inertial {
+                mass: model.body_mass()[trunk],
+                com: Vector3::from(model.body_ipos()[trunk]),
+                principal: Vector3::from(model.body_inertia()[trunk]),
+                axes: UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3])),
+            };
+            let out = add_point_mass(
+                &body,
+                mismatch.payload_mass,
+                &Vector3::from(mismatch.payload_offset),
+            );
+            model.body_mass_mut()[trunk] = out.mass;
+            model.body_ipos_mut()[trunk] = out.com.into();
+            model.body_inertia_mut()[trunk] = out.principal.into();
+            let a = out.axes.quaternion();
+            model.body_iquat_mut()[trunk] = [a.w, a.i, a.j, a.k];
+        }
+        for g in 0..model.ffi().ngeom as usize {
+            let is_foot = feet.contains(&g);
+            let is_floor = model.geom_bodyid()[g] == 0
+                && model.geom_type()[g] as i32 == mjtGeom::mjGEOM_PLANE as i32;
+            let mu = if is_foot {
+                mismatch.foot_friction
+            } else if is_floor {
+                mismatch.floor_friction
+            } else {
+                None
+            };
+            if let Some(mu) = mu {
+                model.geom_friction_mut()[g][0] = mu;
+            }
+        }
+        for limit in plant.torque_limits.iter_mut() {
+            limit[0] *= mismatch.torque_limit_scale;
+            limit[1] *= mismatch.torque_limit_scale;
+        }
+        plant.data.set_const();
+        plant.reset()?;
+        Ok(plant)
+    }
+
+    /// SRB parameters of the simulated robot (with any mismatch) at the current pose (the
+    /// `stand` pose right after loading).
+    pub fn actual_srb_params(&self) -> SrbParams {
+        self.composite_params()
+    }
+}

@@ -1,0 +1,120 @@
+//! The model's facts for `quadlab inspect` and tests: bodies and masses, joints, actuators,
+//! feet, contacts.
+
+use std::path::PathBuf;
+
+use mujoco_rs::mujoco_c::mjtJoint;
+use mujoco_rs::prelude::*;
+use nalgebra::Vector3;
+
+use super::MujocoPlant;
+use crate::model::params::SrbParams;
+use crate::plant::{PlantError, JOINT_SUFFIXES, LEG_NAMES};
+
+/// A model fact sheet for `quadlab inspect`.
+#[derive(Clone, Debug)]
+pub struct ModelInfo {
+    /// The model file.
+    pub path: PathBuf,
+    /// Bodies of the robot: name and mass (kg).
+    pub bodies: Vec<(String, f64)>,
+    /// SRB parameters at the `stand` pose.
+    pub srb: SrbParams,
+    /// Joints: name and range (rad).
+    pub joints: Vec<(String, [f64; 2])>,
+    /// Actuators: name, joint, torque limits (N·m).
+    pub actuators: Vec<(String, String, [f64; 2])>,
+    /// Feet: site name and position at the `stand` pose (world, m).
+    pub feet: Vec<(String, Vector3<f64>)>,
+    /// Physics timestep (s).
+    pub timestep: f64,
+    /// Trunk height at the `stand` pose (m).
+    pub stand_height: f64,
+}
+
+impl MujocoPlant {
+    /// Pairs of geom names in contact, for checking what touches the floor.
+    pub fn contact_pairs(&self) -> Vec<(String, String)> {
+        let model = self.data.model();
+        let name = |g: i32| {
+            model
+                .id_to_name(MjtObjBase::mjOBJ_GEOM, g as usize)
+                .map(str::to_string)
+                .unwrap_or_else(|| format!("geom#{g}"))
+        };
+        self.data
+            .contact()
+            .iter()
+            .map(|c| (name(c.geom1), name(c.geom2)))
+            .collect()
+    }
+
+    /// Names of the foot geoms, in [`LEG_NAMES`] order.
+    pub fn foot_geom_names(&self) -> Vec<String> {
+        let model = self.data.model();
+        self.legs
+            .iter()
+            .map(|l| {
+                model
+                    .id_to_name(MjtObjBase::mjOBJ_GEOM, l.foot_geom)
+                    .map(str::to_string)
+                    .unwrap_or_else(|| format!("geom#{}", l.foot_geom))
+            })
+            .collect()
+    }
+
+    /// The model's facts, for `quadlab inspect`.
+    pub fn info(&mut self) -> Result<ModelInfo, PlantError> {
+        self.reset()?;
+        let model = self.data.model();
+        let name_of = |kind: MjtObjBase, id: usize| {
+            model
+                .id_to_name(kind, id)
+                .map(str::to_string)
+                .unwrap_or_else(|| format!("#{id}"))
+        };
+        let bodies = self
+            .robot_bodies()
+            .into_iter()
+            .map(|b| (name_of(MjtObjBase::mjOBJ_BODY, b), model.body_mass()[b]))
+            .collect();
+        let joints = (0..model.ffi().njnt as usize)
+            .filter(|&j| model.jnt_type()[j] == mjtJoint::mjJNT_HINGE)
+            .map(|j| (name_of(MjtObjBase::mjOBJ_JOINT, j), model.jnt_range()[j]))
+            .collect();
+        let actuators = self
+            .legs
+            .iter()
+            .enumerate()
+            .flat_map(|(leg, b)| (0..3).map(move |k| (leg, k, b.actuator[k])))
+            .map(|(leg, k, a)| {
+                (
+                    name_of(MjtObjBase::mjOBJ_ACTUATOR, a),
+                    format!("{}_{}", LEG_NAMES[leg], JOINT_SUFFIXES[k]),
+                    self.torque_limits[3 * leg + k],
+                )
+            })
+            .collect();
+        let feet = self
+            .legs
+            .iter()
+            .enumerate()
+            .map(|(leg, b)| {
+                (
+                    name_of(MjtObjBase::mjOBJ_SITE, b.site),
+                    self.state.feet[leg].position,
+                )
+            })
+            .collect();
+        Ok(ModelInfo {
+            path: self.path.clone(),
+            bodies,
+            srb: self.srb.clone(),
+            joints,
+            actuators,
+            feet,
+            timestep: self.timestep(),
+            stand_height: self.state.trunk_position.z,
+        })
+    }
+}

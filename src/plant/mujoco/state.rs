@@ -1,0 +1,87 @@
+//! State extraction: the plain [`RobotState`] read from `mjData` after every step.
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::{mat3, MujocoPlant};
+use crate::model::rotation::euler_zyx;
+use crate::plant::{FootState, RobotState};
+
+impl MujocoPlant {
+    /// Re-reads the plain state from `mjData` (positions and velocities must be current).
+    pub(super) fn refresh_state(&mut self) {
+        self.data.subtree_vel();
+        let trunk = self.trunk;
+        let d = &self.data;
+        let rotation = mat3(&d.xmat()[trunk]);
+        let qpos = d.qpos();
+        let qvel = d.qvel();
+        let bias = d.qfrc_bias();
+        let mut state = RobotState {
+            time: d.time(),
+            com_position: Vector3::from(d.subtree_com()[trunk]),
+            com_velocity: Vector3::from(d.subtree_linvel()[trunk]),
+            trunk_position: Vector3::from(d.xpos()[trunk]),
+            euler: euler_zyx(&rotation),
+            rotation,
+            omega_body: Vector3::new(
+                qvel[self.trunk_dof + 3],
+                qvel[self.trunk_dof + 4],
+                qvel[self.trunk_dof + 5],
+            ),
+            ..RobotState::default()
+        };
+        for (leg, b) in self.legs.iter().enumerate() {
+            for k in 0..3 {
+                state.joint_positions[3 * leg + k] = qpos[b.qpos[k]];
+                state.joint_velocities[3 * leg + k] = qvel[b.dof[k]];
+                state.joint_bias[3 * leg + k] = bias[b.dof[k]];
+            }
+        }
+        let nv = qvel.len();
+        for (leg, b) in self.legs.iter().enumerate() {
+            // Translational Jacobian of the foot site, 3 × nv, row-major.
+            let (jacp, _) = d.jac_site(true, false, b.site);
+            let mut velocity = Vector3::zeros();
+            for r in 0..3 {
+                velocity[r] = (0..nv).map(|c| jacp[r * nv + c] * qvel[c]).sum();
+            }
+            let mut jacobian = Matrix3::zeros();
+            for r in 0..3 {
+                for k in 0..3 {
+                    jacobian[(r, k)] = jacp[r * nv + b.dof[k]];
+                }
+            }
+            state.feet[leg] = FootState {
+                position: Vector3::from(d.site_xpos()[b.site]),
+                velocity,
+                jacobian,
+                contact: false,
+                force: Vector3::zeros(),
+            };
+        }
+        for (i, c) in d.contact().iter().enumerate() {
+            let leg = self
+                .legs
+                .iter()
+                .position(|b| b.foot_geom as i32 == c.geom1 || b.foot_geom as i32 == c.geom2);
+            let Some(leg) = leg else { continue };
+            let local = d.contact_force(i);
+            let frame = &c.frame;
+            let mut world = Vector3::zeros();
+            for axis in 0..3 {
+                world += Vector3::new(frame[3 * axis], frame[3 * axis + 1], frame[3 * axis + 2])
+                    * local[axis];
+            }
+            // mj_contactForce gives the force geom1 exerts on geom2 along the normal
+            // (which points from geom1 to geom2).
+            let on_foot = if c.geom2 == self.legs[leg].foot_geom as i32 {
+                world
+            } else {
+                -world
+            };
+            state.feet[leg].contact = true;
+            state.feet[leg].force += on_foot;
+        }
+        self.state = state;
+    }
+}
