@@ -234,7 +234,7 @@ fn stand(path: &PathBuf, duration: f64) -> Result<()> {
     }
     let wall = start.elapsed().as_secs_f64();
     let s = plant.state();
-    let weight = plant.srb_params().mass * plant.srb_params().gravity;
+    let weight = plant.srb_params().mg();
     let support: f64 = s.feet.iter().map(|f| f.force.z).sum();
     println!("joint-space PD hold on {} for {duration} s", path.display());
     println!("  trunk height      {:.4} m", s.trunk_position.z);

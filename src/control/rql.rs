@@ -48,7 +48,7 @@ impl Rql {
                 value,
             });
         }
-        let weight = params.mass * params.gravity;
+        let weight = params.mg();
         let mpc = Mpc::new(params, settings)?;
         let running: [f64; NZ] = {
             let c = mpc.cost();

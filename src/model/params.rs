@@ -39,7 +39,7 @@ impl SrbParams {
         let mut inertia = Matrix3::zeros();
         for b in bodies {
             let d = b.com - com;
-            inertia += b.inertia + b.mass * (Matrix3::identity() * d.dot(&d) - d * d.transpose());
+            inertia += b.inertia + parallel_axis(&d) * b.mass;
         }
         let inertia = trunk_rotation.transpose() * inertia * trunk_rotation;
         Self {
@@ -49,10 +49,20 @@ impl SrbParams {
         }
     }
 
+    /// The weight `m g` (N).
+    pub fn mg(&self) -> f64 {
+        self.mass * self.gravity
+    }
+
     /// The weight vector `m g` (N), pointing up: the total force that holds the body.
     pub fn weight(&self) -> Vector3<f64> {
-        Vector3::new(0.0, 0.0, self.mass * self.gravity)
+        Vector3::new(0.0, 0.0, self.mg())
     }
+}
+
+/// `|d|² 1 − d dᵀ`: the parallel-axis term per unit mass for an offset `d`.
+pub fn parallel_axis(d: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::identity() * d.dot(d) - d * d.transpose()
 }
 
 /// Centre of mass of a set of bodies (world frame).

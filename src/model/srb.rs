@@ -37,6 +37,16 @@ pub const V: usize = 6;
 /// Offset of the body angular velocity `ω_B` in `x`.
 pub const OMEGA: usize = 9;
 
+/// One classical Runge–Kutta 4 step of `ẋ = f(x)` from `x` over `dt`:
+/// `x + dt/6 (k₁ + 2k₂ + 2k₃ + k₄)`.
+pub fn rk4(x: &State, dt: f64, f: impl Fn(&State) -> State) -> State {
+    let k1 = f(x);
+    let k2 = f(&(x + k1 * (dt / 2.0)));
+    let k3 = f(&(x + k2 * (dt / 2.0)));
+    let k4 = f(&(x + k3 * dt));
+    x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0)
+}
+
 /// SRB state `x = [p, Θ, v, ω_B]`.
 pub type State = SVector<f64, NX>;
 /// Stacked forces `u = [f₁, f₂, f₃, f₄]` (world frame, N).
@@ -212,11 +222,7 @@ impl SrbModel {
 
     /// One classical Runge–Kutta 4 step of `f` with the levers and forces held constant.
     pub fn step_rk4(&self, dt: f64, x: &State, levers: &Levers, u: &Forces) -> State {
-        let k1 = self.dynamics(x, levers, u);
-        let k2 = self.dynamics(&(x + k1 * (dt / 2.0)), levers, u);
-        let k3 = self.dynamics(&(x + k2 * (dt / 2.0)), levers, u);
-        let k4 = self.dynamics(&(x + k3 * dt), levers, u);
-        x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0)
+        rk4(x, dt, |x| self.dynamics(x, levers, u))
     }
 }
 
@@ -295,7 +301,7 @@ mod tests {
     #[test]
     fn weight_split_over_four_feet_holds_the_body_still() {
         let m = model();
-        let mg4 = m.params().mass * m.params().gravity / 4.0;
+        let mg4 = m.params().mg() / 4.0;
         let levers: Levers = [
             Vector3::new(0.18, -0.13, -0.27),
             Vector3::new(0.18, 0.13, -0.27),

@@ -69,3 +69,65 @@ impl<P: Plant> Plant for Delayed<P> {
         self.inner.body_poses()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::params::SrbParams;
+
+    /// A plant that only records the first torque of every command it is stepped with.
+    struct Recorder {
+        state: RobotState,
+        params: SrbParams,
+        seen: Vec<f64>,
+    }
+
+    impl Plant for Recorder {
+        fn state(&self) -> &RobotState {
+            &self.state
+        }
+        fn timestep(&self) -> f64 {
+            0.002
+        }
+        fn srb_params(&self) -> &SrbParams {
+            &self.params
+        }
+        fn step(&mut self, command: &LegCommand) -> Result<(), PlantError> {
+            self.seen.push(command.torques[0]);
+            Ok(())
+        }
+        fn set_external_force(&mut self, _: Vector3<f64>, _: Vector3<f64>) {}
+        fn visual(&self) -> Visual {
+            Visual::default()
+        }
+        fn body_poses(&self) -> Vec<BodyPose> {
+            Vec::new()
+        }
+    }
+
+    fn delayed(ticks: usize) -> Vec<f64> {
+        let inner = Recorder {
+            state: RobotState::default(),
+            params: SrbParams {
+                mass: 1.0,
+                inertia: nalgebra::Matrix3::identity(),
+                gravity: 9.81,
+            },
+            seen: Vec::new(),
+        };
+        let mut plant = Delayed::new(inner, ticks);
+        for k in 1..=5 {
+            let mut c = LegCommand::default();
+            c.torques[0] = k as f64;
+            plant.step(&c).unwrap();
+        }
+        plant.inner.seen
+    }
+
+    #[test]
+    fn commands_arrive_the_given_number_of_steps_late() {
+        assert_eq!(delayed(0), [1.0, 2.0, 3.0, 4.0, 5.0]);
+        assert_eq!(delayed(2), [0.0, 0.0, 1.0, 2.0, 3.0]);
+        assert_eq!(delayed(9), [0.0; 5]);
+    }
+}

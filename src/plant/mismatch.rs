@@ -4,6 +4,8 @@
 use nalgebra::{Matrix3, SymmetricEigen, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::model::params::parallel_axis;
+
 /// Model mismatch. The physical fields change the simulated robot when the MJCF is loaded;
 /// the controller keeps planning with the nominal model's SRB parameters, so they are true
 /// mismatch. `latency_ticks` delays the actuation; `srb_mass` / `srb_inertia_scale` change
@@ -123,11 +125,6 @@ impl Inertial {
         let r = self.axes.to_rotation_matrix();
         r.matrix() * Matrix3::from_diagonal(&self.principal) * r.matrix().transpose()
     }
-}
-
-/// `|d|² 1 − d dᵀ`, the parallel-axis term per unit mass.
-fn parallel_axis(d: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::identity() * d.dot(d) - d * d.transpose()
 }
 
 /// The body with a point mass `mass` added at `at` (body frame): new mass, CoM, and the

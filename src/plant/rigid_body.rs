@@ -115,12 +115,7 @@ impl RigidBodyPlant {
             model.dynamics(x, &levers, &u) + model.external_acceleration(x, &ext_force, &lever_ext)
         };
         let dt = self.dt;
-        let x = self.x;
-        let k1 = deriv(&x);
-        let k2 = deriv(&(x + k1 * (dt / 2.0)));
-        let k3 = deriv(&(x + k2 * (dt / 2.0)));
-        let k4 = deriv(&(x + k3 * dt));
-        let next = x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
+        let next = srb::rk4(&self.x, dt, deriv);
         if next.iter().any(|v| !v.is_finite()) || next.norm() > 1e6 {
             return Err(PlantError::Diverged {
                 time: self.time,

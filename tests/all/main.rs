@@ -16,6 +16,7 @@ mod recording;
 mod rql_actor;
 mod rql_closed_loop;
 mod scenario_files;
+mod simulation;
 mod standing_mpc;
 mod standing_pd;
 mod study;

@@ -149,3 +149,53 @@ fn a_two_case_study_runs_writes_its_tables_and_resumes() {
         "{err}"
     );
 }
+
+#[test]
+fn array_valued_grid_keys_and_seeds_give_well_formed_tables() {
+    let path = study_file(
+        "csv",
+        "\"duration\" = [0.3]\n\"gait.name\" = [\"trot\"]\n\"gait.offsets\" = [[0.0, 0.5, 0.5, 0.0], [0.0, 0.5, 0.0, 0.5]]\n",
+    );
+    let s = Study::load(&path).unwrap();
+    let _ = std::fs::remove_dir_all(&s.out);
+    let report = run(&s, 2, None, &StopToken::new(), &|_| {}).unwrap();
+    assert_eq!(report.gathered, 4);
+    let mut csv = csv::Reader::from_path(s.out.join("results.csv")).unwrap();
+    let header = csv.headers().unwrap().clone();
+    let rows: Vec<csv::StringRecord> = csv.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 4);
+    for r in &rows {
+        assert_eq!(r.len(), header.len());
+    }
+    let col = header.iter().position(|h| h == "gait.offsets").unwrap();
+    assert_eq!(&rows[0][col], "[0.0, 0.5, 0.5, 0.0]");
+    // One aggregate row per grid cell, two seeds each, with mean/std/ci95 per metric.
+    let mut agg = csv::Reader::from_path(s.out.join("aggregate.csv")).unwrap();
+    let header = agg.headers().unwrap().clone();
+    let cells: Vec<csv::StringRecord> = agg.records().map(Result::unwrap).collect();
+    assert_eq!(cells.len(), 2);
+    let at = |name: &str| header.iter().position(|h| h == name).unwrap();
+    for c in &cells {
+        assert_eq!(c.len(), header.len());
+        assert_eq!(&c[at("n")], "2");
+        assert_eq!(&c[at("completed_fraction")], "1.0");
+        // Without randomisation both seeds are the same run: zero spread.
+        assert_eq!(&c[at("accumulated_running_cost_std")], "0.0");
+        assert_eq!(&c[at("accumulated_running_cost_ci95")], "0.0");
+    }
+    assert!(header.iter().any(|h| h == "rms_pitch_deg_mean"));
+    assert!(!header.iter().any(|h| h == "seed"));
+}
+
+#[test]
+fn a_plotted_metric_that_does_not_exist_is_an_error_at_load() {
+    let path = study_file(
+        "badplot",
+        "\"duration\" = [0.3]\n[plot]\ny = [\"acumulated_cost\"]\n",
+    );
+    let err = Study::load(&path).unwrap_err().to_string();
+    assert!(
+        err.contains("[plot] y: unknown metric `acumulated_cost` (known: status, sim_time_s"),
+        "{err}"
+    );
+}

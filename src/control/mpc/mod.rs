@@ -278,7 +278,7 @@ impl Mpc {
     /// The initial guess of the forces: the previous plan shifted by one step (its last
     /// step repeated), else static forces; swing feet zeroed.
     fn initial_forces(&self, contacts: &[[bool; NLEGS]]) -> Vec<Forces> {
-        let weight = self.model.params().mass * self.model.params().gravity;
+        let weight = self.model.params().mg();
         let n = contacts.len();
         (0..n)
             .map(|i| {
@@ -404,7 +404,7 @@ impl Mpc {
             Outcome::Optimal
         } else {
             self.fallbacks += 1;
-            let weight = self.model.params().mass * self.model.params().gravity;
+            let weight = self.model.params().mg();
             let (f, outcome) = match &self.previous {
                 Some(prev) if prev.len() == n => (
                     self.initial_forces(input.contacts),
@@ -457,7 +457,7 @@ impl Mpc {
         self.q.clear();
         self.q.resize(layout.n, 0.0);
         let last = layout.horizon - 1;
-        let mg = self.model.params().mass * self.model.params().gravity;
+        let mg = self.model.params().mg();
         for i in 0..layout.horizon {
             let discount = self.settings.gamma.powi(i as i32);
             let q_weights = match &self.terminal {
