@@ -7,6 +7,7 @@
 
 mod error;
 mod overrides;
+pub mod randomize;
 mod sections;
 mod validate;
 
@@ -72,6 +73,9 @@ pub struct Scenario {
     /// Model mismatch (plant changes, actuation latency, controller-side SRB overrides).
     #[serde(default)]
     pub mismatch: Mismatch,
+    /// What `seed` randomises (off unless turned on).
+    #[serde(default)]
+    pub randomize: randomize::Randomize,
     /// Where the scenario was read from (relative paths inside resolve against the working
     /// directory).
     #[serde(skip)]

@@ -43,6 +43,9 @@ impl Scenario {
         if let Err((field, range, value)) = self.mismatch.check() {
             return Err(self.range(&format!("mismatch.{field}"), value, range));
         }
+        if let Err((field, range, value)) = self.randomize.check() {
+            return Err(self.range(&format!("randomize.{field}"), value, range));
+        }
         if let Err((field, range, value)) = self.controller.critic.check() {
             return Err(self.range(&format!("controller.{field}"), value, range));
         }

@@ -75,6 +75,9 @@ pub struct Summary {
     pub critic: Option<CriticSummary>,
     /// The model mismatch the run used.
     pub mismatch: crate::plant::mismatch::Mismatch,
+    /// What the seed drew (absent when nothing is randomised).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub randomization: Option<crate::sim::random::Draws>,
 }
 
 /// The critic's final state in a summary.
@@ -223,6 +226,7 @@ impl Metrics {
             final_yaw_rad: last[THETA + 2],
             critic: None,
             mismatch: Default::default(),
+            randomization: None,
         }
     }
 }

@@ -5,6 +5,7 @@ pub mod bench;
 pub mod disturbance;
 pub mod metrics;
 pub mod parallel;
+pub mod random;
 pub mod record;
 pub mod simulation;
 pub mod stop;

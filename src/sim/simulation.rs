@@ -31,6 +31,7 @@ use thiserror::Error;
 
 use super::disturbance::Disturbances;
 use super::metrics::{Metrics, Status, Summary};
+use super::random::{Draws, Observer};
 use super::stop::StopToken;
 use super::termination::FallCheck;
 use super::timeline::CommandTimeline;
@@ -121,6 +122,8 @@ pub struct Simulation<'a> {
     reference: Reference,
     commands: CommandTimeline,
     disturbances: Disturbances,
+    observer: Observer,
+    draws: Draws,
     fall: FallCheck,
     metrics: Metrics,
     sink: &'a mut dyn Sink,
@@ -150,9 +153,14 @@ type TorqueLimits = [[f64; 2]; crate::plant::NJOINTS];
 fn build_plant(
     scenario: &Scenario,
     options: &SimOptions,
+    draws: &Draws,
 ) -> Result<(Box<dyn Plant>, TorqueLimits), RunError> {
     let path = options.mjcf.as_ref().unwrap_or(&scenario.plant.mjcf);
-    let mujoco = MujocoPlant::load_with(path, &scenario.mismatch)?;
+    let mut mujoco = MujocoPlant::load_with(path, &scenario.mismatch)?;
+    if draws.initial != Default::default() {
+        let (p, yaw, v, w) = draws.initial_vectors();
+        mujoco.perturb_base(p, yaw, v, w);
+    }
     let limits = *mujoco.model_torque_limits();
     let plant: Box<dyn Plant> = match scenario.plant.kind {
         PlantKind::Mujoco => Box::new(mujoco),
@@ -173,6 +181,20 @@ fn build_plant(
     Ok((plant, limits))
 }
 
+/// `truth` with `noise` added to the SRB part of the state (CoM position and velocity,
+/// Euler angles, body angular velocity); the feet and joints stay exact.
+fn observed(truth: &RobotState, noise: &State) -> RobotState {
+    let mut s = truth.clone();
+    for k in 0..3 {
+        s.com_position[k] += noise[k];
+        s.euler[k] += noise[3 + k];
+        s.com_velocity[k] += noise[6 + k];
+        s.omega_body[k] += noise[9 + k];
+    }
+    s.rotation = crate::model::rotation::rotation_zyx(&s.euler);
+    s
+}
+
 /// Physics steps per planner tick: δ must be a whole multiple of the timestep.
 fn steps_per_tick(delta: f64, dt: f64) -> Result<usize, RunError> {
     let ratio = delta / dt;
@@ -189,6 +211,7 @@ fn steps_per_tick(delta: f64, dt: f64) -> Result<usize, RunError> {
 /// (a bad model, bad settings), starting cannot.
 struct Parts {
     scenario: Scenario,
+    draws: Draws,
     plant: Delayed<Box<dyn Plant>>,
     planner: Box<dyn ForcePlanner>,
     legs: LegPlanner,
@@ -200,7 +223,8 @@ struct Parts {
 
 impl Parts {
     fn build(scenario: &Scenario, options: &SimOptions) -> Result<Self, RunError> {
-        let (plant, torque_limits) = build_plant(scenario, options)?;
+        let draws = Draws::new(scenario.seed, &scenario.randomize, &scenario.commands);
+        let (plant, torque_limits) = build_plant(scenario, options, &draws)?;
         let plant = Delayed::new(plant, scenario.mismatch.latency_ticks);
         let dt = plant.timestep();
         let settings = scenario.controller.mpc.clone();
@@ -236,6 +260,7 @@ impl Parts {
         let reference = Reference::new(scenario.reference.clone(), &state0.srb_state(), rest);
         Ok(Self {
             scenario: scenario.clone(),
+            draws,
             plant,
             planner,
             legs,
@@ -261,6 +286,7 @@ impl<'a> Simulation<'a> {
     fn start(parts: Parts, options: &SimOptions, sink: &'a mut dyn Sink) -> Self {
         let Parts {
             scenario,
+            draws,
             plant,
             planner,
             legs,
@@ -294,9 +320,17 @@ impl<'a> Simulation<'a> {
             },
         );
         let yaw = plant.state().euler.z;
+        let pushes = scenario
+            .pushes
+            .iter()
+            .chain(&draws.pushes)
+            .cloned()
+            .collect();
         Self {
-            commands: CommandTimeline::new(scenario.commands.clone(), rest),
-            disturbances: Disturbances::new(scenario.pushes.clone()),
+            commands: CommandTimeline::new(draws.jittered(&scenario.commands), rest),
+            disturbances: Disturbances::new(pushes),
+            observer: Observer::new(scenario.seed, &scenario.randomize.observation),
+            draws,
             fall: FallCheck::new(&scenario.termination),
             steps: (scenario.duration / dt).round() as usize,
             scenario,
@@ -365,15 +399,22 @@ impl<'a> Simulation<'a> {
         }
         let t = self.k as f64 * self.dt;
         self.sim_time = t;
-        let mut state = self.plant.state().clone();
-        self.yaw = unwrap_near(state.euler.z, self.yaw);
-        state.euler.z = self.yaw;
+        let mut truth = self.plant.state().clone();
+        self.yaw = unwrap_near(truth.euler.z, self.yaw);
+        truth.euler.z = self.yaw;
+        // What the controller sees: the exact state, or the state with observation noise.
+        let noise = self.observer.noise();
+        let seen = match &noise {
+            Some(n) => observed(&truth, n),
+            None => truth.clone(),
+        };
+        let state = &seen;
 
         self.telemetry_frame(t);
         if self.stop.requested() {
             return Ok(self.end(Status::Interrupted, Event::Interrupted { time: t }));
         }
-        if let Some(fell) = self.fall.check(t, &state) {
+        if let Some(fell) = self.fall.check(t, &truth) {
             return Ok(self.end(Status::Fell, fell));
         }
         if let Some(e) = self.disturbances.apply(t, &mut self.plant) {
@@ -381,11 +422,11 @@ impl<'a> Simulation<'a> {
         }
         let planned = self.k.is_multiple_of(self.every);
         if planned {
-            self.planner_tick(t, &state)?;
+            self.planner_tick(t, state, &truth)?;
         }
-        let command = self.legs.command(&state, &self.forces, t, self.dt);
+        let command = self.legs.command(state, &self.forces, t, self.dt);
         if planned {
-            self.telemetry_tick(t, &state, &command.stance, &command.torques);
+            self.telemetry_tick(t, &truth, &command.stance, &command.torques);
         }
         match self.plant.step(&command) {
             Ok(()) => {
@@ -434,7 +475,12 @@ impl<'a> Simulation<'a> {
 
     /// The force planner's tick: command timeline → reference → contact schedule and
     /// levers → plan → learn → metrics.
-    fn planner_tick(&mut self, t: f64, state: &RobotState) -> Result<(), RunError> {
+    fn planner_tick(
+        &mut self,
+        t: f64,
+        state: &RobotState,
+        truth: &RobotState,
+    ) -> Result<(), RunError> {
         let (target, changed) = self.commands.at(t);
         if let Some(e) = changed {
             self.sink.event(t, &e);
@@ -450,16 +496,23 @@ impl<'a> Simulation<'a> {
             contacts: &contacts,
         })?;
         self.forces = plan.forces[0];
+        // The planner learns from what it sees; the metrics score the exact state.
         let cost = self.planner.cost().eval(&x, &x_des_now, &self.forces);
         self.planner.learn(&x, &x_des_now, &self.forces, cost);
+        let x_true = truth.srb_state();
+        let true_cost = if x_true == x {
+            cost
+        } else {
+            self.planner.cost().eval(&x_true, &x_des_now, &self.forces)
+        };
         let fallback = matches!(
             plan.outcome,
             Outcome::FallbackShifted | Outcome::FallbackStatic
         );
         self.metrics.tick(
-            &x,
+            &x_true,
             &x_des_now,
-            cost,
+            true_cost,
             plan.solve_time,
             plan.qp_iterations,
             fallback,
@@ -479,7 +532,7 @@ impl<'a> Simulation<'a> {
             plan,
             x_des,
             x_des_now,
-            running_cost: cost,
+            running_cost: true_cost,
         });
         Ok(())
     }
@@ -538,6 +591,9 @@ impl<'a> Simulation<'a> {
         );
         summary.critic = self.planner.critic().map(|c| c.into());
         summary.mismatch = self.scenario.mismatch.clone();
+        if !self.draws.is_nominal() || self.scenario.randomize.observation.is_on() {
+            summary.randomization = Some(self.draws.clone());
+        }
         self.planner.finish()?;
         self.sink.event(
             self.sim_time,

@@ -5,6 +5,11 @@
 //! name = "horizon"
 //! base = "../scenarios/trot.toml"      # relative to the study file
 //! seeds = [0]
+//! [set]                                # overrides of every case (optional)
+//! "randomize.command.vx" = 0.05
+//! [[variants]]                         # named override sets, an outer axis (optional)
+//! name = "fixed10"
+//! set = { "controller.kind" = "rql", "controller.critic.learn" = false }
 //! [grid]                               # any scenario keys; cases in sorted key order
 //! "controller.kind" = ["mpc", "rql"]
 //! "controller.horizon" = [2, 3, 4, 5]
@@ -88,10 +93,39 @@ struct StudyFile {
     base: PathBuf,
     #[serde(default)]
     seeds: Vec<u64>,
+    #[serde(default)]
     grid: toml::Table,
+    #[serde(default)]
+    set: toml::Table,
+    #[serde(default)]
+    variants: Vec<VariantFile>,
     out: Option<PathBuf>,
     #[serde(default)]
     plot: PlotSpec,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct VariantFile {
+    name: String,
+    set: toml::Table,
+}
+
+/// A named set of overrides: one value of the study's `variant` axis.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variant {
+    /// Name (the `variant` column of the tables).
+    pub name: String,
+    /// `key=value` overrides.
+    pub set: Vec<String>,
+}
+
+/// `key=value` overrides from a TOML table of dotted keys.
+fn overrides_of(table: &toml::Table) -> Vec<String> {
+    table
+        .iter()
+        .map(|(k, v)| format!("{k}={}", toml_literal(v)))
+        .collect()
 }
 
 /// `[plot]` of a study: one PNG per metric in `y`, against the grid key `x`, one line per
@@ -121,6 +155,10 @@ pub struct Study {
     pub name: String,
     /// The base scenario file.
     pub base: PathBuf,
+    /// Overrides applied to every case (`[set]`).
+    pub set: Vec<String>,
+    /// Named override sets, the outermost axis (`[[variants]]`; empty: no variant axis).
+    pub variants: Vec<Variant>,
     /// Grid axes: scenario key and its values (TOML literals), in sorted key order.
     pub axes: Vec<(String, Vec<String>)>,
     /// Seeds (innermost axis); `[0]` when none are given.
@@ -138,17 +176,17 @@ pub struct Case {
     pub index: usize,
     /// Folder-safe id, unique in the study.
     pub id: String,
-    /// `(key, value)` of every axis, then `("seed", s)`.
+    /// `(key, value)` of every axis (the variant first, as `("variant", "\"name\"")`), then
+    /// `("seed", s)`.
     pub values: Vec<(String, String)>,
+    /// The `--set` overrides: the study's `[set]`, the variant's, the grid's, the seed.
+    pub overrides: Vec<String>,
 }
 
 impl Case {
     /// The `--set` overrides of this case.
     pub fn overrides(&self) -> Vec<String> {
-        self.values
-            .iter()
-            .map(|(k, v)| format!("{k}={v}"))
-            .collect()
+        self.overrides.clone()
     }
 }
 
@@ -181,6 +219,25 @@ impl Study {
             }
             axes.push((key, values.iter().map(toml_literal).collect()));
         }
+        let variants: Vec<Variant> = file
+            .variants
+            .iter()
+            .map(|v| Variant {
+                name: v.name.clone(),
+                set: overrides_of(&v.set),
+            })
+            .collect();
+        for (i, v) in variants.iter().enumerate() {
+            if v.name.is_empty() || variants[..i].iter().any(|w| w.name == v.name) {
+                return Err(err(format!(
+                    "variant names must be unique and non-empty (`{}`)",
+                    v.name
+                )));
+            }
+        }
+        if axes.is_empty() && variants.is_empty() {
+            return Err(err("a study needs a [grid] or [[variants]]".into()));
+        }
         for y in &file.plot.y {
             if metrics::by_name(y).is_none() {
                 return Err(err(format!(
@@ -200,6 +257,8 @@ impl Study {
                 .unwrap_or_else(|| PathBuf::from("runs/studies").join(&name)),
             name,
             base: dir.join(file.base),
+            set: overrides_of(&file.set),
+            variants,
             axes,
             seeds: if file.seeds.is_empty() {
                 vec![0]
@@ -210,9 +269,17 @@ impl Study {
         })
     }
 
-    /// The cases: the Cartesian product of the axes (first axis outermost), seeds innermost.
+    /// The cases: the variants (outermost), then the Cartesian product of the axes (first
+    /// axis outer), seeds innermost.
     pub fn cases(&self) -> Vec<Case> {
-        let mut combos: Vec<Vec<(String, String)>> = vec![Vec::new()];
+        let mut combos: Vec<Vec<(String, String)>> = if self.variants.is_empty() {
+            vec![Vec::new()]
+        } else {
+            self.variants
+                .iter()
+                .map(|v| vec![("variant".to_string(), format!("\"{}\"", v.name))])
+                .collect()
+        };
         for (key, values) in &self.axes {
             combos = combos
                 .into_iter()
@@ -250,10 +317,21 @@ impl Study {
                         })
                         .collect::<String>()
                 );
+                let mut overrides = self.set.clone();
+                for (k, v) in &values {
+                    if k == "variant" {
+                        let name = v.trim_matches('"');
+                        let variant = self.variants.iter().find(|w| w.name == name);
+                        overrides.extend(variant.into_iter().flat_map(|w| w.set.clone()));
+                    } else {
+                        overrides.push(format!("{k}={v}"));
+                    }
+                }
                 cases.push(Case {
                     index: cases.len(),
                     id,
                     values,
+                    overrides,
                 });
             }
         }

@@ -12,6 +12,7 @@ mod mpc_rigid_body_standing;
 mod outputs;
 mod plant_errors;
 mod push_recovery;
+mod randomness;
 mod recording;
 mod rql_actor;
 mod rql_closed_loop;

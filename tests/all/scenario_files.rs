@@ -47,6 +47,7 @@ fn every_shipped_scenario_loads_and_runs_one_second() {
             "stand",
             "trot",
             "trot_in_place",
+            "trot_randomized",
             "turn"
         ]
     );

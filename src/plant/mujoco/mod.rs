@@ -316,6 +316,43 @@ impl MujocoPlant {
         wrench[3..].copy_from_slice(torque.as_slice());
     }
 
+    /// Moves the whole robot rigidly at rest-relative velocity: shifts the trunk by
+    /// `position` (world, m), turns it by `yaw` about the world z axis (rad), and adds
+    /// `velocity` (world, m/s) and `angular_velocity` (body frame, rad/s) to the trunk's
+    /// free-joint velocity; joint angles and rates are kept. Recomputes the state without
+    /// stepping time (used for seeded initial-state perturbations).
+    pub fn perturb_base(
+        &mut self,
+        position: Vector3<f64>,
+        yaw: f64,
+        velocity: Vector3<f64>,
+        angular_velocity: Vector3<f64>,
+    ) {
+        let (free, dof) = (self.free_qpos, self.trunk_dof);
+        let qpos = self.data.qpos_mut();
+        for k in 0..3 {
+            qpos[free + k] += position[k];
+        }
+        let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+            qpos[free + 3],
+            qpos[free + 4],
+            qpos[free + 5],
+            qpos[free + 6],
+        ));
+        let turned = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw) * q;
+        qpos[free + 3] = turned.w;
+        qpos[free + 4] = turned.i;
+        qpos[free + 5] = turned.j;
+        qpos[free + 6] = turned.k;
+        let qvel = self.data.qvel_mut();
+        for k in 0..3 {
+            qvel[dof + k] += velocity[k];
+            qvel[dof + 3 + k] += angular_velocity[k];
+        }
+        self.data.forward();
+        self.refresh_state();
+    }
+
     /// Overwrites the joint positions (leg-major) and base pose, keeping velocities, and
     /// recomputes the state without stepping time. For tests and tools.
     pub fn set_configuration(

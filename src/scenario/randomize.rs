@@ -1,0 +1,220 @@
+//! `[randomize]`: what `seed` changes. Everything is off (zero) unless a scenario turns it
+//! on; the same scenario and seed always draw the same values.
+//!
+//! ```toml
+//! [randomize.initial]            # standard deviations of the start state's perturbation
+//! position = [0.02, 0.02, 0.0]   # CoM x, y, z (m)
+//! yaw = 0.05                     # heading (rad)
+//! velocity = [0.05, 0.05, 0.0]   # CoM velocity, world frame (m/s)
+//! angular_velocity = [0.05, 0.05, 0.05]  # body frame (rad/s)
+//!
+//! [randomize.observation]        # noise on the state the controller sees (std per component)
+//! position = [0.002, 0.002, 0.002]       # m
+//! euler = [0.005, 0.005, 0.005]          # roll, pitch, yaw (rad)
+//! velocity = [0.02, 0.02, 0.02]          # m/s
+//! angular_velocity = [0.02, 0.02, 0.02]  # rad/s
+//!
+//! [randomize.command]            # one offset per command entry (std)
+//! vx = 0.05                      # m/s
+//! vy = 0.0                       # m/s
+//! yaw_rate = 0.0                 # rad/s
+//!
+//! [[randomize.pushes]]           # pushes drawn uniformly from ranges
+//! count = 1
+//! t = [4.0, 10.0]                # start (s)
+//! duration = [0.2, 0.2]          # s
+//! force = [20.0, 50.0]           # magnitude (N)
+//! azimuth_deg = [0.0, 360.0]     # direction in the horizontal plane (0 = +x, 90 = +y)
+//! ```
+
+use serde::{Deserialize, Serialize};
+
+/// Standard deviations of the initial-state perturbation.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct InitialNoise {
+    /// CoM position x, y, z (m).
+    pub position: [f64; 3],
+    /// Heading (rad).
+    pub yaw: f64,
+    /// CoM velocity, world frame (m/s).
+    pub velocity: [f64; 3],
+    /// Angular velocity, body frame (rad/s).
+    pub angular_velocity: [f64; 3],
+}
+
+/// Standard deviations of the noise on the state the controller sees (the plant, the
+/// termination check and the metrics use the exact state).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ObservationNoise {
+    /// CoM position (m).
+    pub position: [f64; 3],
+    /// Roll, pitch, yaw (rad).
+    pub euler: [f64; 3],
+    /// CoM velocity (m/s).
+    pub velocity: [f64; 3],
+    /// Body angular velocity (rad/s).
+    pub angular_velocity: [f64; 3],
+}
+
+impl ObservationNoise {
+    /// Whether any component is noisy.
+    pub fn is_on(&self) -> bool {
+        self.all().iter().any(|s| *s > 0.0)
+    }
+
+    /// The twelve standard deviations in state order `[p, Θ, v, ω]`.
+    pub fn all(&self) -> [f64; 12] {
+        let mut s = [0.0; 12];
+        s[..3].copy_from_slice(&self.position);
+        s[3..6].copy_from_slice(&self.euler);
+        s[6..9].copy_from_slice(&self.velocity);
+        s[9..].copy_from_slice(&self.angular_velocity);
+        s
+    }
+}
+
+/// Standard deviations of the per-entry command offsets.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CommandJitter {
+    /// Forward speed (m/s).
+    pub vx: f64,
+    /// Lateral speed (m/s).
+    pub vy: f64,
+    /// Yaw rate (rad/s).
+    pub yaw_rate: f64,
+}
+
+/// Pushes drawn uniformly from ranges `[low, high]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomPushes {
+    /// How many pushes.
+    #[serde(default = "one")]
+    pub count: usize,
+    /// Start time (s).
+    pub t: [f64; 2],
+    /// Duration (s).
+    pub duration: [f64; 2],
+    /// Force magnitude (N).
+    pub force: [f64; 2],
+    /// Direction in the horizontal plane (degrees; 0 = +x, 90 = +y).
+    #[serde(default = "full_circle")]
+    pub azimuth_deg: [f64; 2],
+}
+
+fn one() -> usize {
+    1
+}
+
+fn full_circle() -> [f64; 2] {
+    [0.0, 360.0]
+}
+
+/// `[randomize]`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Randomize {
+    /// The start state's perturbation.
+    pub initial: InitialNoise,
+    /// Noise on what the controller sees.
+    pub observation: ObservationNoise,
+    /// Command offsets.
+    pub command: CommandJitter,
+    /// Random pushes.
+    pub pushes: Vec<RandomPushes>,
+}
+
+/// A check failure: field (relative to `randomize.`), allowed range, value.
+type Failure = (String, &'static str, String);
+
+fn std_ok(v: f64) -> bool {
+    v.is_finite() && v >= 0.0
+}
+
+impl Randomize {
+    /// Checks every value: standard deviations finite and ≥ 0 (and small enough to keep the
+    /// robot on its feet), ranges ordered and finite.
+    pub fn check(&self) -> Result<(), Failure> {
+        let vec3 = |name: &str, v: &[f64; 3], max: f64, range: &'static str| {
+            if v.iter().all(|s| std_ok(*s) && *s <= max) {
+                Ok(())
+            } else {
+                Err((name.to_string(), range, format!("{v:?}")))
+            }
+        };
+        let i = &self.initial;
+        vec3("initial.position", &i.position, 0.05, "each in [0, 0.05] m")?;
+        if !(std_ok(i.yaw) && i.yaw <= std::f64::consts::PI) {
+            return Err(("initial.yaw".into(), "[0, π] rad", i.yaw.to_string()));
+        }
+        vec3("initial.velocity", &i.velocity, 1.0, "each in [0, 1] m/s")?;
+        vec3(
+            "initial.angular_velocity",
+            &i.angular_velocity,
+            2.0,
+            "each in [0, 2] rad/s",
+        )?;
+        let o = &self.observation;
+        vec3(
+            "observation.position",
+            &o.position,
+            0.1,
+            "each in [0, 0.1] m",
+        )?;
+        vec3("observation.euler", &o.euler, 0.5, "each in [0, 0.5] rad")?;
+        vec3(
+            "observation.velocity",
+            &o.velocity,
+            2.0,
+            "each in [0, 2] m/s",
+        )?;
+        vec3(
+            "observation.angular_velocity",
+            &o.angular_velocity,
+            5.0,
+            "each in [0, 5] rad/s",
+        )?;
+        let c = &self.command;
+        for (name, v, max) in [
+            ("vx", c.vx, 2.0),
+            ("vy", c.vy, 2.0),
+            ("yaw_rate", c.yaw_rate, 3.0),
+        ] {
+            if !(std_ok(v) && v <= max) {
+                return Err((
+                    format!("command.{name}"),
+                    "[0, 2] (m/s or rad/s: [0, 3])",
+                    v.to_string(),
+                ));
+            }
+        }
+        for (k, p) in self.pushes.iter().enumerate() {
+            let ordered = |r: &[f64; 2]| r.iter().all(|v| v.is_finite()) && r[0] <= r[1];
+            if !(1..=100).contains(&p.count) {
+                return Err((
+                    format!("pushes[{k}].count"),
+                    "[1, 100]",
+                    p.count.to_string(),
+                ));
+            }
+            for (name, r, ok) in [
+                ("t", &p.t, p.t[0] >= 0.0),
+                ("duration", &p.duration, p.duration[0] > 0.0),
+                ("force", &p.force, p.force[0] >= 0.0 && p.force[1] <= 1e4),
+                ("azimuth_deg", &p.azimuth_deg, true),
+            ] {
+                if !(ordered(r) && ok) {
+                    return Err((
+                        format!("pushes[{k}].{name}"),
+                        "[low, high], finite, low <= high (t >= 0, duration > 0, 0 <= force <= 10000 N)",
+                        format!("{r:?}"),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
