@@ -5,7 +5,7 @@ CARGO ?= cargo
 MUJOCO_LIB := .mujoco/lib/libmujoco.so.3.17.0
 DEMO_OUT ?= runs
 
-.PHONY: all mujoco build demo test bench lint clean
+.PHONY: all mujoco build demo test bench lint clean ablation
 
 all: build
 
@@ -26,6 +26,12 @@ test: $(MUJOCO_LIB)
 bench: build
 	$(CARGO) run --release --quiet -- bench
 	$(CARGO) bench
+
+# The MPC-vs-RQL ablation (7 variants × 5 horizons × 2 plants × 10 seeds; about a minute on
+# 2 cores) and its claims report: runs/studies/ablation/{aggregate.csv,report.md,*.png}.
+ablation: build
+	$(CARGO) run --release --quiet -- study studies/ablation.toml --out $(DEMO_OUT)/studies/ablation
+	python3 scripts/ablation_report.py $(DEMO_OUT)/studies/ablation
 
 lint: $(MUJOCO_LIB)
 	$(CARGO) fmt --check

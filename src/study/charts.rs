@@ -21,17 +21,46 @@ pub(super) fn write_plots(study: &Study, rows: &[Row]) -> Result<(), StudyError>
             .map(|(k, _)| k.clone())
     });
     let Some(x_key) = x_key else { return Ok(()) };
+    let value_of = |case: &super::Case, key: &str| {
+        case.values
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v.trim_matches('"').to_string())
+    };
+    // One group of charts per value of the split key (or one group of all rows).
+    let mut groups: Vec<(Option<String>, Vec<&Row>)> = Vec::new();
+    for row in rows {
+        let v = study.plot.split.as_deref().and_then(|k| value_of(row.0, k));
+        match groups.iter_mut().find(|(g, _)| *g == v) {
+            Some((_, members)) => members.push(row),
+            None => groups.push((v, vec![row])),
+        }
+    }
+    for (group, members) in &groups {
+        write_group(study, &x_key, group.as_deref(), members)?;
+    }
+    Ok(())
+}
+
+fn write_group(
+    study: &Study,
+    x_key: &str,
+    group: Option<&str>,
+    rows: &[&Row],
+) -> Result<(), StudyError> {
+    let numeric = |v: &str| v.parse::<f64>().ok();
+    let split = study.plot.split.as_deref();
     for metric in &study.plot.y {
         let Some(get) = metrics::by_name(metric) else {
             continue;
         };
-        // series label -> x -> values over seeds
-        let mut series: BTreeMap<String, BTreeMap<i64, (f64, Vec<f64>)>> = BTreeMap::new();
-        for (case, summary) in rows {
+        // series label -> x -> values over seeds, series in case order
+        let mut series: Vec<(String, BTreeMap<i64, (f64, Vec<f64>)>)> = Vec::new();
+        for (case, summary) in rows.iter().copied() {
             let Some(x) = case
                 .values
                 .iter()
-                .find(|(k, _)| k == &x_key)
+                .find(|(k, _)| k == x_key)
                 .and_then(|(_, v)| numeric(v))
             else {
                 continue;
@@ -39,13 +68,19 @@ pub(super) fn write_plots(study: &Study, rows: &[Row]) -> Result<(), StudyError>
             let label = case
                 .values
                 .iter()
-                .filter(|(k, _)| k != &x_key && k != "seed")
+                .filter(|(k, _)| k != x_key && k != "seed" && Some(k.as_str()) != split)
                 .map(|(_, v)| v.trim_matches('"').to_string())
                 .collect::<Vec<_>>()
                 .join(" ");
-            series
-                .entry(label)
-                .or_default()
+            let at = match series.iter().position(|(l, _)| *l == label) {
+                Some(i) => i,
+                None => {
+                    series.push((label, BTreeMap::new()));
+                    series.len() - 1
+                }
+            };
+            series[at]
+                .1
                 .entry((x * 1e6).round() as i64)
                 .or_insert((x, Vec::new()))
                 .1
@@ -69,12 +104,18 @@ pub(super) fn write_plots(study: &Study, rows: &[Row]) -> Result<(), StudyError>
             })
             .collect();
         let chart = plot::Chart {
-            title: format!("{}: {metric} (mean, 95% CI)", study.name),
-            x_label: x_key.clone(),
+            title: match group {
+                Some(g) => format!("{} {g}: {metric} (95% CI)", study.name),
+                None => format!("{}: {metric} (95% CI)", study.name),
+            },
+            x_label: x_key.to_string(),
             y_label: metric.clone(),
             lines,
         };
-        let path = study.out.join(format!("{metric}.png"));
+        let path = match group {
+            Some(g) => study.out.join(format!("{metric}_{g}.png")),
+            None => study.out.join(format!("{metric}.png")),
+        };
         if let Err(message) = plot::write_png(&chart, &path) {
             if message != "nothing to plot" {
                 return Err(StudyError::Write { path, message });

@@ -137,6 +137,8 @@ pub struct PlotSpec {
     pub x: Option<String>,
     /// Summary metrics to plot.
     pub y: Vec<String>,
+    /// A grid key whose values get separate charts (`<metric>_<value>.png`).
+    pub split: Option<String>,
 }
 
 impl Default for PlotSpec {
@@ -144,6 +146,7 @@ impl Default for PlotSpec {
         Self {
             x: None,
             y: vec!["accumulated_running_cost".into()],
+            split: None,
         }
     }
 }
@@ -246,9 +249,11 @@ impl Study {
                 )));
             }
         }
-        if let Some(x) = &file.plot.x {
-            if !axes.iter().any(|(k, _)| k == x) {
-                return Err(err(format!("[plot] x: `{x}` is not a grid key")));
+        for (what, key) in [("x", &file.plot.x), ("split", &file.plot.split)] {
+            if let Some(k) = key {
+                if !axes.iter().any(|(a, _)| a == k) && !(k == "variant" && !variants.is_empty()) {
+                    return Err(err(format!("[plot] {what}: `{k}` is not a grid key")));
+                }
             }
         }
         Ok(Self {

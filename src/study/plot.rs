@@ -33,7 +33,7 @@ const LEFT: usize = 100;
 const RIGHT: usize = 250;
 const TOP: usize = 60;
 const BOTTOM: usize = 70;
-const PALETTE: [[u8; 3]; 8] = [
+const PALETTE: [[u8; 3]; 10] = [
     [31, 119, 180],
     [214, 39, 40],
     [44, 160, 44],
@@ -42,6 +42,8 @@ const PALETTE: [[u8; 3]; 8] = [
     [140, 86, 75],
     [227, 119, 194],
     [23, 190, 207],
+    [188, 189, 34],
+    [60, 60, 60],
 ];
 
 /// 5×7 glyphs, one byte per row (bit 4 = left column).
