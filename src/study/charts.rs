@@ -10,6 +10,9 @@ use super::plot;
 use super::stats::spread;
 use super::{Study, StudyError};
 
+/// One series' values over seeds by x (keyed by x in millionths, to group equal x).
+type Points = BTreeMap<i64, (f64, Vec<f64>)>;
+
 /// Writes `OUT/<metric>.png` for every plotted metric.
 pub(super) fn write_plots(study: &Study, rows: &[Row]) -> Result<(), StudyError> {
     let numeric = |v: &str| v.parse::<f64>().ok();
@@ -55,7 +58,7 @@ fn write_group(
             continue;
         };
         // series label -> x -> values over seeds, series in case order
-        let mut series: Vec<(String, BTreeMap<i64, (f64, Vec<f64>)>)> = Vec::new();
+        let mut series: Vec<(String, Points)> = Vec::new();
         for (case, summary) in rows.iter().copied() {
             let Some(x) = case
                 .values

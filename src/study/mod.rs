@@ -251,7 +251,8 @@ impl Study {
         }
         for (what, key) in [("x", &file.plot.x), ("split", &file.plot.split)] {
             if let Some(k) = key {
-                if !axes.iter().any(|(a, _)| a == k) && !(k == "variant" && !variants.is_empty()) {
+                let is_variant = k == "variant" && !variants.is_empty();
+                if !is_variant && !axes.iter().any(|(a, _)| a == k) {
                     return Err(err(format!("[plot] {what}: `{k}` is not a grid key")));
                 }
             }
