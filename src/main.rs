@@ -103,6 +103,13 @@ enum Command {
 }
 
 fn main() {
+    // A closed stdout (`quadlab inspect … | head -1`) ends the program quietly, as for any
+    // Unix tool, instead of panicking in `println!`.
+    // SAFETY: restoring a signal's default disposition before any thread starts.
+    #[allow(unsafe_code)]
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     // Ctrl-C ends the run at its next step; summary and recording are still written.
     let stop = StopToken::new();
     let on_signal = stop.clone();
@@ -159,6 +166,10 @@ fn run(cli: Cli, stop: StopToken) -> Result<()> {
                 .transpose()?;
             let jobs =
                 jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            anyhow::ensure!(
+                (1..=1024).contains(&jobs),
+                "--jobs must be in 1..=1024, got {jobs}"
+            );
             let n = study.cases().len();
             println!(
                 "study `{}`: {n} cases into {}",
@@ -174,15 +185,20 @@ fn run(cli: Cli, stop: StopToken) -> Result<()> {
                 report.gathered,
                 study.out.display()
             );
+            anyhow::ensure!(
+                report.interrupted == 0,
+                "interrupted: {} cases not run (run the same command again to resume)",
+                report.interrupted
+            );
             Ok(())
         }
-        Command::Stand { mjcf, duration } => stand(&mjcf, duration),
+        Command::Stand { mjcf, duration } => stand(&mjcf, duration, &stop),
         Command::Bench {
             mjcf,
             scenario,
             duration,
             steps,
-        } => bench(&mjcf, &scenario, duration, steps),
+        } => bench(&mjcf, &scenario, duration, steps, &stop),
     }
 }
 
@@ -217,16 +233,17 @@ fn inspect(path: &PathBuf) -> Result<()> {
     Ok(())
 }
 
-fn stand(path: &PathBuf, duration: f64) -> Result<()> {
+fn stand(path: &PathBuf, duration: f64, stop: &StopToken) -> Result<()> {
     anyhow::ensure!(
-        duration > 0.0 && duration.is_finite(),
-        "--duration must be positive, got {duration}"
+        duration > 0.0 && duration <= 3600.0,
+        "--duration must be in (0, 3600] s, got {duration}"
     );
     let mut plant = MujocoPlant::load(path)?;
     let hold = JointHold::stand(*plant.torque_limits());
     let steps = (duration / plant.timestep()).round() as usize;
     let start = Instant::now();
     for _ in 0..steps {
+        anyhow::ensure!(!stop.requested(), "interrupted");
         let tau = hold.torques(plant.state());
         plant
             .step_torques(&tau)
@@ -257,9 +274,14 @@ fn bench(
     scenario: &std::path::Path,
     duration: f64,
     steps: usize,
+    stop: &StopToken,
 ) -> Result<()> {
+    anyhow::ensure!(
+        (1..=100_000_000).contains(&steps),
+        "--steps must be in 1..=100000000, got {steps}"
+    );
     let scenario = Scenario::load(scenario, &[format!("duration={duration}")])?;
-    let report = quadlab::sim::bench::bench(mjcf, steps, &scenario, &[5, 10, 20])?;
+    let report = quadlab::sim::bench::bench(mjcf, steps, &scenario, &[5, 10, 20], stop)?;
     let raw = report.raw_steps_per_s;
     println!("raw MuJoCo step ({}, PD hold, state extraction): {raw:.0} steps/s = {:.1} µs/step = {:.0}x real time",
         mjcf.display(), 1e6 / raw, raw * report.timestep);

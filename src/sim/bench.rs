@@ -5,6 +5,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use super::simulation::{run, RunError, SimOptions};
+use super::stop::StopToken;
 use crate::locomotion::joint_hold::JointHold;
 use crate::plant::mujoco::MujocoPlant;
 use crate::plant::PlantError;
@@ -58,11 +59,16 @@ pub fn bench(
     raw_steps: usize,
     scenario: &Scenario,
     horizons: &[usize],
+    stop: &StopToken,
 ) -> Result<BenchReport, RunError> {
+    let interrupted = || RunError::Timing("interrupted".into());
     let mut plant = MujocoPlant::load(mjcf)?;
     let hold = JointHold::stand(*plant.torque_limits());
     let start = Instant::now();
     for _ in 0..raw_steps {
+        if stop.requested() {
+            return Err(interrupted());
+        }
         let tau = hold.torques(plant.state());
         plant
             .step_torques(&tau)
@@ -72,13 +78,16 @@ pub fn bench(
     let timestep = plant.timestep();
     let options = SimOptions {
         mjcf: Some(mjcf.to_path_buf()),
-        ..SimOptions::default()
+        stop: stop.clone(),
     };
     let mut loops = Vec::new();
     for &n in horizons {
         let mut s = scenario.clone();
         s.controller.mpc.horizon = n;
         let summary = run(&s, &options, &mut ())?;
+        if summary.status == crate::sim::metrics::Status::Interrupted {
+            return Err(interrupted());
+        }
         let steps = summary.sim_time_s / timestep;
         loops.push(LoopRate {
             horizon: n,

@@ -229,6 +229,12 @@ impl Parts {
         let dt = plant.timestep();
         let settings = scenario.controller.mpc.clone();
         let every = steps_per_tick(settings.delta, dt)?;
+        if scenario.duration < dt {
+            return Err(RunError::Timing(format!(
+                "duration = {} s is shorter than one plant timestep ({dt} s)",
+                scenario.duration
+            )));
+        }
         let mut params = plant.srb_params().clone();
         if let Some(m) = scenario.mismatch.srb_mass {
             params.mass = m;

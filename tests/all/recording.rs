@@ -184,3 +184,40 @@ fn an_unwritable_path_fails_before_the_run() {
         "{err}"
     );
 }
+
+#[test]
+fn a_killed_run_leaves_a_readable_recording_up_to_its_last_flush() {
+    let path = temp("killed.rrd");
+    let _ = std::fs::remove_file(&path);
+    let root = env!("CARGO_MANIFEST_DIR");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_quadlab"))
+        .args([
+            "run",
+            &format!("{root}/scenarios/trot.toml"),
+            "--set",
+            &format!("plant.mjcf={root}/mjcf/scene_flat.xml"),
+            "--set",
+            "duration=600",
+            "--rrd",
+        ])
+        .arg(&path)
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait until a few batches of columns are on disk, then SIGKILL (no chance to finish).
+    let start = std::time::Instant::now();
+    while std::fs::metadata(&path).map_or(0, |m| m.len()) < 2_000_000 {
+        assert!(start.elapsed().as_secs() < 120, "the recording never grew");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let rec = read_recording(&path).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(rec.recordings, 1);
+    let pitch = &rec.scalars["plots/tracking/pitch"];
+    // At least one flush of 1000 ticks (30 s) made it, in time order from t = 0.
+    assert!(pitch.len() >= 1000, "{} rows", pitch.len());
+    assert_eq!(pitch[0].0, 0.0);
+    assert!(pitch.windows(2).all(|w| w[1].0 > w[0].0));
+    assert!(rec.events[0].1.starts_with("start: scenario `trot`"));
+}

@@ -115,11 +115,22 @@ impl MpcSettings {
                 format!("{:?}", self.force_weights),
             );
         }
-        if self.sqp_iterations == 0 {
-            return bad("sqp_iterations", ">= 1", "0".into());
+        if self.sqp_iterations == 0 || self.sqp_iterations > 100 {
+            return bad("sqp_iterations", "1..=100", self.sqp_iterations.to_string());
         }
-        if self.qp_max_iterations == 0 {
-            return bad("qp_max_iterations", ">= 1", "0".into());
+        if !(self.sqp_tolerance > 0.0 && self.sqp_tolerance.is_finite()) {
+            return bad(
+                "sqp_tolerance",
+                "> 0, finite",
+                self.sqp_tolerance.to_string(),
+            );
+        }
+        if self.qp_max_iterations == 0 || self.qp_max_iterations > 10_000 {
+            return bad(
+                "qp_max_iterations",
+                "1..=10000",
+                self.qp_max_iterations.to_string(),
+            );
         }
         if !(self.qp_tolerance > 0.0 && self.qp_tolerance < 1.0) {
             return bad("qp_tolerance", "(0, 1)", self.qp_tolerance.to_string());

@@ -94,6 +94,13 @@ impl MujocoPlant {
             path: path.clone(),
             message: one_line(&e.to_string()),
         })?;
+        let timestep = model.ffi().opt.timestep;
+        if !(timestep.is_finite() && timestep > 0.0 && timestep <= 0.1) {
+            return Err(PlantError::BadObject {
+                path: path.clone(),
+                message: format!("option timestep = {timestep} s must be in (0, 0.1]"),
+            });
+        }
         let trunk = model
             .name_to_id(MjtObjBase::mjOBJ_BODY, TRUNK)
             .ok_or_else(|| missing(&path, "body", TRUNK))?;

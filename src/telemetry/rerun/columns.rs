@@ -89,6 +89,7 @@ impl RerunSink {
             let path = format!("world/robot/{}", self.bodies[b]);
             self.send_columns(&path, poses.times, columns);
         }
+        self.flush_file();
     }
 
     fn send_columns(

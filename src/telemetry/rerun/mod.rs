@@ -48,8 +48,14 @@ pub const RERUN_VERSION: &str = "0.36.3";
 pub const TIMELINE: &str = "sim_time";
 /// The application id of recordings.
 pub const APP_ID: &str = "quadlab";
+/// How long the end of a streamed run waits for the viewer to take the data.
+const FLUSH_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(10);
+/// How long connecting to a viewer may take.
+const CONNECT_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(3);
+/// The default viewer address.
+const DEFAULT_VIEWER: &str = "rerun+http://127.0.0.1:9876/proxy";
 /// Ticks between flushes of the buffered columns.
-const FLUSH_TICKS: usize = 100;
+const FLUSH_TICKS: usize = 1000;
 /// Newtons per metre of GRF arrow.
 const ARROW_SCALE: f32 = 0.004;
 /// Fixed TUID time base (2026-01-01T00:00:00Z in ns): ids are `base << 64 | counter`.
@@ -80,10 +86,9 @@ pub struct RerunOptions {
 }
 
 enum Output {
-    /// Messages are kept until the end, then encoded (see [`write_stream`]).
+    /// Messages are streamed to the file as they are logged (see [`encode`]).
     File {
-        msgs: Vec<LogMsg>,
-        file: File,
+        writer: Box<encode::StreamWriter<BufWriter<File>>>,
         path: PathBuf,
     },
     Stream(RecordingStream),
@@ -122,6 +127,33 @@ pub struct RerunSink {
     solve_times: bool,
 }
 
+/// Checks that a viewer listens at `url` (`rerun+http://host:port/…`), within
+/// [`CONNECT_TIMEOUT`], so a wrong address fails at once instead of at the run's end.
+fn reachable(url: &str) -> Result<(), TelemetryError> {
+    use std::net::ToSocketAddrs as _;
+    let bad = |message: String| TelemetryError::Stream(format!("viewer {url}: {message}"));
+    let rest = url
+        .split_once("://")
+        .map(|(_, r)| r)
+        .ok_or_else(|| bad("expected rerun+http://HOST:PORT/proxy".into()))?;
+    let authority = rest.split('/').next().unwrap_or_default();
+    let addrs: Vec<_> = authority
+        .to_socket_addrs()
+        .map_err(|e| bad(format!("bad address `{authority}`: {e}")))?
+        .collect();
+    let mut last = None;
+    for addr in &addrs {
+        match std::net::TcpStream::connect_timeout(addr, CONNECT_TIMEOUT) {
+            Ok(_) => return Ok(()),
+            Err(e) => last = Some(e),
+        }
+    }
+    Err(bad(format!(
+        "no viewer reachable ({}); start one with `rerun` or use --rrd FILE",
+        last.map_or_else(|| "no address".to_string(), |e| e.to_string())
+    )))
+}
+
 fn sim_time(t: f64) -> TimePoint {
     TimePoint::default().with(Timeline::new_duration(TIMELINE), TimeInt::from_secs(t))
 }
@@ -154,21 +186,27 @@ impl RerunSink {
                     std::fs::create_dir_all(dir).map_err(|e| write_err(e.to_string()))?;
                 }
                 let file = File::create(path).map_err(|e| write_err(e.to_string()))?;
+                let writer = encode::StreamWriter::new(BufWriter::new(file)).map_err(write_err)?;
                 Output::File {
-                    msgs: Vec::new(),
-                    file,
+                    writer: Box::new(writer),
                     path: path.clone(),
                 }
             }
-            Target::Spawn | Target::Connect(_) => {
+            Target::Connect(url) => {
+                let url = url.as_deref().unwrap_or(DEFAULT_VIEWER);
+                reachable(url)?;
+                let rec = RecordingStreamBuilder::new(APP_ID)
+                    .recording_id(options.recording_id.as_str())
+                    .connect_grpc_opts(url.to_string())
+                    .map_err(|e| TelemetryError::Stream(e.to_string()))?;
+                Output::Stream(rec)
+            }
+            Target::Spawn => {
                 let builder =
                     RecordingStreamBuilder::new(APP_ID).recording_id(options.recording_id.as_str());
-                let rec = match target {
-                    Target::Spawn => builder.spawn(),
-                    Target::Connect(Some(url)) => builder.connect_grpc_opts(url.clone()),
-                    _ => builder.connect_grpc(),
-                }
-                .map_err(|e| TelemetryError::Stream(e.to_string()))?;
+                let rec = builder
+                    .spawn()
+                    .map_err(|e| TelemetryError::Stream(e.to_string()))?;
                 Output::Stream(rec)
             }
         };
@@ -208,8 +246,19 @@ impl RerunSink {
     }
 
     fn write_msg(&mut self, msg: LogMsg) {
-        if let Some(Output::File { msgs, .. }) = &mut self.out {
-            msgs.push(msg);
+        if let Some(Output::File { writer, .. }) = &mut self.out {
+            if let Err(e) = writer.append(&msg) {
+                self.fail(e);
+            }
+        }
+    }
+
+    /// Pushes the streamed messages to disk (after every batch of columns).
+    pub(super) fn flush_file(&mut self) {
+        if let Some(Output::File { writer, .. }) = &mut self.out {
+            if let Err(e) = writer.flush() {
+                self.fail(e);
+            }
         }
     }
 
@@ -248,7 +297,7 @@ impl RerunSink {
     }
 
     fn finish_file(&mut self, critic: bool) -> Result<(), TelemetryError> {
-        let Some(Output::File { msgs, file, path }) = self.out.take() else {
+        let Some(Output::File { mut writer, path }) = self.out.take() else {
             return Ok(());
         };
         let write_err = |e: &dyn std::fmt::Display| TelemetryError::Recording {
@@ -258,12 +307,12 @@ impl RerunSink {
         let (mut blueprint, activation) =
             blueprint::blueprint_log_msgs(critic).map_err(|e| write_err(&e))?;
         blueprint.push(LogMsg::BlueprintActivationCommand(activation));
-        let mut out = BufWriter::new(file);
-        let mut all = msgs;
-        all.extend(blueprint);
-        encode::write_stream(&mut out, &all).map_err(|e| write_err(&e))?;
-        use std::io::Write as _;
-        out.flush().map_err(|e| write_err(&e))?;
+        for msg in &blueprint {
+            writer.append(msg).map_err(|e| write_err(&e))?;
+        }
+        let out = writer.finish().map_err(|e| write_err(&e))?;
+        out.into_inner()
+            .map_err(|e| write_err(&e.error().to_string()))?;
         Ok(())
     }
 }
@@ -393,8 +442,12 @@ impl Sink for RerunSink {
                 let (msgs, activation) =
                     blueprint::blueprint_log_msgs(critic).map_err(TelemetryError::Stream)?;
                 rec.send_blueprint(msgs, activation);
-                rec.flush_blocking()
-                    .map_err(|e| TelemetryError::Stream(e.to_string()))?;
+                rec.flush_with_timeout(FLUSH_TIMEOUT).map_err(|e| {
+                    TelemetryError::Stream(format!(
+                        "the viewer did not take the recording within {} s: {e}",
+                        FLUSH_TIMEOUT.as_secs()
+                    ))
+                })?;
                 Ok(())
             }
             Some(out) => {
