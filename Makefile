@@ -5,7 +5,7 @@ CARGO ?= cargo
 MUJOCO_LIB := .mujoco/lib/libmujoco.so.3.17.0
 DEMO_OUT ?= runs
 
-.PHONY: all mujoco build demo test bench lint clean ablation
+.PHONY: all mujoco build demo test bench lint clean ablation fuzz
 
 all: build
 
@@ -32,6 +32,11 @@ bench: build
 ablation: build
 	$(CARGO) run --release --quiet -- study studies/ablation.toml --out $(DEMO_OUT)/studies/ablation
 	python3 scripts/ablation_report.py $(DEMO_OUT)/studies/ablation
+
+# In-process fuzzing of scenario texts, --set overrides, study files and MJCF mutations
+# (tests/all/fuzz.rs); QUADLAB_FUZZ_INPUTS sets the count (default 1,000,000).
+fuzz: $(MUJOCO_LIB)
+	$(CARGO) test --release --test all fuzz_many -- --ignored --nocapture
 
 lint: $(MUJOCO_LIB)
 	$(CARGO) fmt --check

@@ -151,6 +151,9 @@ impl Default for PlotSpec {
     }
 }
 
+/// The most cases one study may expand to.
+pub const MAX_CASES: usize = 100_000;
+
 /// A loaded study.
 #[derive(Clone, Debug)]
 pub struct Study {
@@ -196,13 +199,22 @@ impl Case {
 impl Study {
     /// Reads `path`.
     pub fn load(path: &Path) -> Result<Self, StudyError> {
+        let text = std::fs::read_to_string(path).map_err(|e| StudyError::File {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        Self::parse(&text, path)
+    }
+
+    /// Parses study `text` read from `path` (its base scenario resolves against the file's
+    /// folder; the base is read only when cases run).
+    pub fn parse(text: &str, path: &Path) -> Result<Self, StudyError> {
         let err = |message: String| StudyError::File {
             path: path.to_path_buf(),
             message,
         };
-        let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
         let file: StudyFile =
-            toml::from_str(&text).map_err(|e| err(e.to_string().replace('\n', " ")))?;
+            toml::from_str(text).map_err(|e| err(e.to_string().replace('\n', " ")))?;
         let dir = path.parent().unwrap_or(Path::new("."));
         let name = file.name.unwrap_or_else(|| {
             path.file_stem()
@@ -220,7 +232,10 @@ impl Study {
             if key == "seed" {
                 return Err(err("use `seeds = [...]` for seeds, not a grid key".into()));
             }
-            axes.push((key, values.iter().map(toml_literal).collect()));
+            axes.push((
+                key,
+                values.iter().map(toml_literal).collect::<Vec<String>>(),
+            ));
         }
         let variants: Vec<Variant> = file
             .variants
@@ -240,6 +255,17 @@ impl Study {
         }
         if axes.is_empty() && variants.is_empty() {
             return Err(err("a study needs a [grid] or [[variants]]".into()));
+        }
+        let count = axes
+            .iter()
+            .map(|(_, v)| v.len())
+            .chain([variants.len().max(1), file.seeds.len().max(1)])
+            .try_fold(1usize, |n, k| n.checked_mul(k))
+            .filter(|n| *n <= MAX_CASES);
+        if count.is_none() {
+            return Err(err(format!(
+                "the grid expands to more than {MAX_CASES} cases; split the study"
+            )));
         }
         for y in &file.plot.y {
             if metrics::by_name(y).is_none() {

@@ -1,10 +1,12 @@
 //! quadlab's behaviour tests, one module per behaviour, in one test binary (one link of
 //! MuJoCo and Rerun instead of one per file).
 
+mod bad_input;
 mod common;
 mod critic_learning;
 mod determinism;
 mod foot_jacobian;
+mod fuzz;
 mod mismatch;
 mod model_facts;
 mod mpc_planner;

@@ -130,3 +130,90 @@ fn run_writes_its_outputs_and_exit_codes_follow_the_status() {
         "{err}"
     );
 }
+
+#[test]
+fn a_closed_stdout_ends_the_program_quietly() {
+    use std::os::unix::process::ExitStatusExt as _;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_quadlab"))
+        .current_dir(ROOT)
+        .args(["inspect", "mjcf/scene_flat.xml"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.is_empty(), "{stderr}");
+    assert!(
+        out.status.success() || out.status.signal() == Some(13),
+        "{:?}",
+        out.status
+    );
+}
+
+#[test]
+fn an_unreachable_viewer_is_an_error_at_once() {
+    let out = quadlab(&[
+        "run",
+        "scenarios/trot.toml",
+        "--set",
+        "duration=0.5",
+        "--connect",
+        "rerun+http://127.0.0.1:9/proxy",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.starts_with(
+            "error: recording stream: viewer rerun+http://127.0.0.1:9/proxy: no viewer reachable"
+        ),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn ctrl_c_ends_a_run_with_its_summary_and_a_complete_recording() {
+    let dir = temp("sigint");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_quadlab"))
+        .current_dir(ROOT)
+        .args([
+            "run",
+            "scenarios/trot.toml",
+            "--set",
+            "duration=600",
+            "--out",
+        ])
+        .arg(&dir)
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let rrd = dir.join("recording.rrd");
+    let start = std::time::Instant::now();
+    while std::fs::metadata(&rrd).map_or(0, |m| m.len()) < 500_000 {
+        assert!(
+            start.elapsed().as_secs() < 120,
+            "the run never started recording"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    // SAFETY: sending SIGINT to our own child process.
+    #[allow(unsafe_code)]
+    unsafe {
+        libc::kill(child.id() as i32, libc::SIGINT);
+    }
+    let status = child.wait().unwrap();
+    assert!(status.success(), "{status:?}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "interrupted");
+    let t = summary["sim_time_s"].as_f64().unwrap();
+    assert!(t > 1.0 && t < 600.0, "{t}");
+    let rec = quadlab::telemetry::rerun::read_recording(&rrd).unwrap();
+    assert_eq!(rec.blueprints, 1, "the blueprint is written at the end");
+    assert!(
+        rec.events.last().unwrap().1.starts_with("end: Interrupted"),
+        "{:?}",
+        rec.events.last()
+    );
+}

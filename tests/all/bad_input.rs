@@ -1,0 +1,124 @@
+//! Refused inputs: every class of bad value gets one clear line naming the key (or the MJCF
+//! object) and the allowed range — at load, before anything runs — and never a panic.
+
+use quadlab::plant::mujoco::MujocoPlant;
+use quadlab::scenario::Scenario;
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+fn refused(overrides: &[&str]) -> String {
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    Scenario::load(format!("{ROOT}/scenarios/trot.toml"), &o)
+        .map(|_| String::from("accepted"))
+        .unwrap_or_else(|e| e.to_string())
+}
+
+#[test]
+fn out_of_range_and_non_finite_values_name_their_key() {
+    let cases: &[(&str, &str)] = &[
+        ("reference.max_acceleration=-1", "`reference.max_acceleration` = -1 is out of range (allowed: (0, 100] m/s²)"),
+        ("reference.max_lead=nan", "`reference.max_lead` = NaN is out of range (allowed: (0, 10] m)"),
+        ("controller.critic.buffer=9223372036854775807", "`controller.critic.buffer` = 9223372036854775807 is out of range (allowed: [2, 1000000])"),
+        ("controller.sqp_tolerance=nan", "`controller.sqp_tolerance` = NaN is out of range (allowed: > 0, finite)"),
+        ("commands=[{t = 0.0, vx = inf}]", "`commands[0].vx` = inf is out of range (allowed: [-5, 5] m/s)"),
+        ("commands=[{t = 0.0, yaw_rate = nan}]", "`commands[0].yaw_rate` = NaN is out of range (allowed: [-5, 5] rad/s)"),
+        ("pushes=[{t = 1.0, duration = 0.2, force = [nan, 0.0, 0.0]}]", "`pushes[0].force` = [NaN, 0.0, 0.0] is out of range (allowed: each finite, within ±10000 N)"),
+        ("pushes=[{t = 1.0, duration = 0.2, force = [1.0, 0.0, 0.0], point = [inf, 0.0, 0.0]}]", "`pushes[0].point` = [inf, 0.0, 0.0] is out of range (allowed: each finite, within ±1 m)"),
+        ("footholds.feedback_gain=nan", "`footholds.feedback_gain` = NaN is out of range (allowed: [0, 2] s)"),
+        ("footholds.max_reach=0", "`footholds.max_reach` = 0 is out of range (allowed: (0, 1] m)"),
+        ("swing.kp=-3", "`swing.kp` = -3 is out of range (allowed: [0, 10000] N/m)"),
+        ("gait.period=1e-9", "`gait.period` = 0.000000001 is out of range (allowed: [0.05, 10] s)"),
+        ("controller.sqp_iterations=0", "`controller.sqp_iterations` = 0 is out of range (allowed: 1..=100)"),
+        ("termination.min_height=inf", "`termination.min_height` = inf is out of range (allowed: [0, 1] m)"),
+    ];
+    for (o, expected) in cases {
+        let got = refused(&[o]);
+        assert!(
+            got.ends_with(expected),
+            "--set {o}:\n  got      {got}\n  expected …{expected}"
+        );
+        assert!(got.starts_with("scenario "), "{got}");
+    }
+}
+
+#[test]
+fn a_duration_shorter_than_one_step_is_refused_before_running() {
+    let s = Scenario::load(
+        format!("{ROOT}/scenarios/trot.toml"),
+        &[
+            "duration=0.001".into(),
+            format!("plant.mjcf={ROOT}/mjcf/scene_flat.xml"),
+        ],
+    )
+    .unwrap();
+    let e = quadlab::sim::run(&s, &Default::default(), &mut ())
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        "duration = 0.001 s is shorter than one plant timestep (0.002 s)"
+    );
+}
+
+/// The shipped robot with one textual change, as a file.
+fn mutated(name: &str, from: &str, to: &str) -> std::path::PathBuf {
+    let a1 = std::fs::read_to_string(format!("{ROOT}/mjcf/a1.xml")).unwrap();
+    let scene = std::fs::read_to_string(format!("{ROOT}/mjcf/scene_flat.xml")).unwrap();
+    assert!(
+        a1.contains(from) || scene.contains(from),
+        "`{from}` is not in the model"
+    );
+    let dir = std::env::temp_dir().join(format!("quadlab-bad-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("a1.xml"), a1.replacen(from, to, 1)).unwrap();
+    std::fs::write(dir.join("scene.xml"), scene.replacen(from, to, 1)).unwrap();
+    dir.join("scene.xml")
+}
+
+#[test]
+fn mjcf_properties_the_plant_relies_on_are_checked_at_load() {
+    let scene = std::fs::read_to_string(format!("{ROOT}/mjcf/scene_flat.xml")).unwrap();
+    let a1 = std::fs::read_to_string(format!("{ROOT}/mjcf/a1.xml")).unwrap();
+    let motor = a1
+        .lines()
+        .find(|l| l.contains("<motor"))
+        .unwrap()
+        .trim()
+        .to_string();
+    let check = |name: &str, from: &str, to: &str, expected: &str| {
+        let path = mutated(name, from, to);
+        let e = MujocoPlant::load(&path)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        assert!(e.contains(expected), "{name}: {e}");
+    };
+    if scene.contains("timestep=\"0.002\"") || a1.contains("timestep=\"0.002\"") {
+        check(
+            "ts0",
+            "timestep=\"0.002\"",
+            "timestep=\"0\"",
+            "option timestep = 0 s must be in (0, 0.1]",
+        );
+        check(
+            "tsneg",
+            "timestep=\"0.002\"",
+            "timestep=\"-0.002\"",
+            "must be in (0, 0.1]",
+        );
+    }
+    // A motor with its range removed: no torque limit at all.
+    let unlimited = motor.replace(
+        "ctrlrange=\"-33.5 33.5\" ctrllimited=\"true\"",
+        "ctrllimited=\"false\"",
+    );
+    assert_ne!(unlimited, motor);
+    check("unlimited", &motor, &unlimited, "has no torque limit");
+    // A negative gear gives a valid (reordered) range, not a panic.
+    if motor.contains("gear=") {
+        let path = mutated("gear", "gear=\"1\"", "gear=\"-1\"");
+        let plant = MujocoPlant::load(&path).unwrap();
+        let [lo, hi] = plant.torque_limits()[0];
+        assert!(lo < 0.0 && hi > 0.0 && lo < hi, "[{lo}, {hi}]");
+    }
+}
