@@ -16,7 +16,7 @@ use quadlab::telemetry::tee::Tee;
 use quadlab::telemetry::timeseries::TimeseriesSink;
 use quadlab::telemetry::Sink;
 
-const DEFAULT_SCENE: &str = "mjcf/scene_flat.xml";
+const DEFAULT_SCENE: &str = "<shipped>/scene_flat.xml";
 
 #[derive(Parser)]
 #[command(
@@ -33,12 +33,15 @@ struct Cli {
 enum Command {
     /// Print a model's facts: bodies, masses, composite inertia, joints, actuators, feet.
     Inspect {
-        /// The MJCF file (a scene or the robot alone).
+        /// The MJCF file (a scene or the robot alone); default: the shipped A1 scene.
+        #[arg(default_value = DEFAULT_SCENE)]
         mjcf: PathBuf,
     },
+    /// List the shipped scenarios (`quadlab run NAME` runs one from any directory).
+    Scenarios,
     /// Run a scenario and print its summary.
     Run {
-        /// The scenario file (TOML).
+        /// A scenario file (TOML), or the name of a shipped scenario (`quadlab scenarios`).
         scenario: PathBuf,
         /// Write DIR/summary.json.
         #[arg(long, value_name = "DIR")]
@@ -90,8 +93,8 @@ enum Command {
         /// The MJCF scene.
         #[arg(long, default_value = DEFAULT_SCENE)]
         mjcf: PathBuf,
-        /// The scenario run closed-loop (its horizon is overridden).
-        #[arg(long, default_value = "scenarios/trot.toml")]
+        /// The scenario run closed-loop (its horizon is overridden): a file or a shipped name.
+        #[arg(long, default_value = "trot")]
         scenario: PathBuf,
         /// Simulated seconds per closed-loop measurement.
         #[arg(long, default_value_t = 10.0)]
@@ -123,6 +126,15 @@ fn main() {
 fn run(cli: Cli, stop: StopToken) -> Result<()> {
     match cli.command {
         Command::Inspect { mjcf } => inspect(&mjcf),
+        Command::Scenarios => {
+            for (name, text) in quadlab::scenario::shipped::SCENARIOS {
+                println!(
+                    "{name:<16} {}",
+                    quadlab::scenario::shipped::description(text)
+                );
+            }
+            Ok(())
+        }
         Command::Run {
             scenario,
             out,
@@ -280,7 +292,7 @@ fn bench(
         (1..=100_000_000).contains(&steps),
         "--steps must be in 1..=100000000, got {steps}"
     );
-    let scenario = Scenario::load(scenario, &[format!("duration={duration}")])?;
+    let scenario = Scenario::locate(scenario, &[format!("duration={duration}")])?;
     let report = quadlab::sim::bench::bench(mjcf, steps, &scenario, &[5, 10, 20], stop)?;
     let raw = report.raw_steps_per_s;
     println!("raw MuJoCo step ({}, PD hold, state extraction): {raw:.0} steps/s = {:.1} µs/step = {:.0}x real time",
@@ -328,7 +340,7 @@ fn run_scenario(
     target: Option<Target>,
     stop: StopToken,
 ) -> Result<()> {
-    let scenario = Scenario::load(path, overrides)?;
+    let scenario = Scenario::locate(path, overrides)?;
     if let Some(dir) = out {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("cannot create output directory {}", dir.display()))?;

@@ -9,6 +9,7 @@ mod error;
 mod overrides;
 pub mod randomize;
 mod sections;
+pub mod shipped;
 mod validate;
 
 use std::path::{Path, PathBuf};
@@ -76,13 +77,37 @@ pub struct Scenario {
     /// What `seed` randomises (off unless turned on).
     #[serde(default)]
     pub randomize: randomize::Randomize,
-    /// Where the scenario was read from (relative paths inside resolve against the working
-    /// directory).
+    /// Where the scenario was read from (relative paths inside resolve against its folder).
     #[serde(skip)]
     pub source: PathBuf,
 }
 
 impl Scenario {
+    /// Finds a scenario by path or by name: an existing file `arg` is read; otherwise `arg`
+    /// (with or without `.toml`) names a shipped scenario ([`shipped::SCENARIOS`]).
+    pub fn locate(arg: impl AsRef<Path>, overrides: &[String]) -> Result<Self, ScenarioError> {
+        let arg = arg.as_ref();
+        if arg.is_file() {
+            return Self::load(arg, overrides);
+        }
+        let name = arg.to_str().unwrap_or_default();
+        let name = name.strip_prefix(shipped::PREFIX).unwrap_or(name);
+        match shipped::text(name) {
+            Some(text) if !name.contains('/') => {
+                let stem = name.strip_suffix(".toml").unwrap_or(name);
+                let path = PathBuf::from(format!("{}{stem}.toml", shipped::PREFIX));
+                Self::parse(text, &path, overrides)
+            }
+            _ => Err(ScenarioError::Read {
+                path: arg.to_path_buf(),
+                message: format!(
+                    "no such file, and no shipped scenario of that name (shipped: {})",
+                    shipped::names()
+                ),
+            }),
+        }
+    }
+
     /// Reads and validates `path`, applying `overrides` (`key.path=value`).
     pub fn load(path: impl AsRef<Path>, overrides: &[String]) -> Result<Self, ScenarioError> {
         let path = path.as_ref();
@@ -118,6 +143,7 @@ impl Scenario {
                 .map_err(|e| parse_err(format!("after overrides {overrides:?}: {}", e.message())))?
         };
         scenario.source = path.to_path_buf();
+        scenario.resolve_paths();
         if scenario.name.is_empty() {
             scenario.name = path
                 .file_stem()
@@ -126,6 +152,35 @@ impl Scenario {
         }
         scenario.validate()?;
         Ok(scenario)
+    }
+
+    /// Makes the relative paths of the file (model, critic weights, recording) relative to
+    /// the file's folder; shipped models (`<shipped>/…`) and paths of a shipped scenario stay.
+    fn resolve_paths(&mut self) {
+        let Some(dir) = self
+            .source
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty() && !d.starts_with("<shipped>"))
+            .map(Path::to_path_buf)
+        else {
+            return;
+        };
+        let fix = |p: &mut PathBuf| {
+            if p.is_relative() && !p.starts_with("<shipped>") {
+                *p = dir.join(&*p);
+            }
+        };
+        fix(&mut self.plant.mjcf);
+        for p in [
+            &mut self.controller.critic.load,
+            &mut self.controller.critic.save,
+            &mut self.output.rrd,
+        ]
+        .into_iter()
+        .flatten()
+        {
+            fix(p);
+        }
     }
 }
 

@@ -36,7 +36,7 @@ impl Default for PlantConfig {
     fn default() -> Self {
         Self {
             kind: PlantKind::Mujoco,
-            mjcf: PathBuf::from("mjcf/scene_flat.xml"),
+            mjcf: crate::plant::mujoco::shipped::default_scene(),
             rigid_body_friction: 0.8,
         }
     }

@@ -42,7 +42,7 @@ pub fn run(
     // Parse every case up front: a bad key fails before anything runs.
     let mut scenarios = Vec::new();
     for case in &todo {
-        let s = Scenario::load(&study.base, &case.overrides()).map_err(|source| {
+        let s = Scenario::locate(&study.base, &case.overrides()).map_err(|source| {
             StudyError::Scenario {
                 case: case.id.clone(),
                 source,

@@ -288,7 +288,12 @@ impl Study {
                 .out
                 .unwrap_or_else(|| PathBuf::from("runs/studies").join(&name)),
             name,
-            base: dir.join(file.base),
+            // A bare name that is no file next to the study names a shipped scenario.
+            base: if file.base.components().count() == 1 && !dir.join(&file.base).is_file() {
+                file.base
+            } else {
+                dir.join(file.base)
+            },
             set: overrides_of(&file.set),
             variants,
             axes,

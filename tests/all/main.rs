@@ -7,6 +7,7 @@ mod critic_learning;
 mod determinism;
 mod foot_jacobian;
 mod fuzz;
+mod lookup;
 mod mismatch;
 mod model_facts;
 mod mpc_planner;

@@ -21,6 +21,7 @@ use nalgebra::{Matrix3, Vector3};
 mod edit;
 mod geometry;
 mod inspect;
+pub mod shipped;
 mod state;
 
 pub use inspect::ModelInfo;
@@ -85,15 +86,34 @@ const WARNING_NAMES: [&str; mjtWarning::mjNWARNING as usize] = [
 
 impl MujocoPlant {
     /// Loads `path`, binds every object by name and resets to the `stand` keyframe.
+    ///
+    /// A path `<shipped>/NAME` names a model compiled into the binary ([`shipped::FILES`]).
     pub fn load(path: impl AsRef<Path>) -> Result<Self, PlantError> {
         let path = path.as_ref().to_path_buf();
-        if !path.is_file() {
-            return Err(PlantError::FileNotFound { path });
-        }
-        let model = MjModel::from_xml(&path).map_err(|e| PlantError::Load {
-            path: path.clone(),
-            message: one_line(&e.to_string()),
-        })?;
+        let builtin = path
+            .to_str()
+            .and_then(|p| p.strip_prefix(shipped::PREFIX))
+            .map(str::to_string);
+        let model = match builtin {
+            Some(name) => {
+                if !shipped::FILES.iter().any(|(f, _)| *f == name) {
+                    return Err(PlantError::FileNotFound { path });
+                }
+                shipped::load(&name).map_err(|e| PlantError::Load {
+                    path: path.clone(),
+                    message: one_line(&e),
+                })?
+            }
+            None => {
+                if !path.is_file() {
+                    return Err(PlantError::FileNotFound { path });
+                }
+                MjModel::from_xml(&path).map_err(|e| PlantError::Load {
+                    path: path.clone(),
+                    message: one_line(&e.to_string()),
+                })?
+            }
+        };
         let timestep = model.ffi().opt.timestep;
         if !(timestep.is_finite() && timestep > 0.0 && timestep <= 0.1) {
             return Err(PlantError::BadObject {

@@ -1,0 +1,35 @@
+//! The shipped A1 model, compiled into the binary and loaded through MuJoCo's virtual file
+//! system, so the shipped scenarios run from any directory (and from an installed binary).
+
+use mujoco_rs::prelude::*;
+use mujoco_rs::wrappers::MjVfs;
+
+/// The shipped MJCF files: name and text.
+pub const FILES: [(&str, &str); 2] = [
+    ("a1.xml", include_str!("../../../mjcf/a1.xml")),
+    (
+        "scene_flat.xml",
+        include_str!("../../../mjcf/scene_flat.xml"),
+    ),
+];
+
+/// The scene the shipped scenarios run in.
+pub const DEFAULT_SCENE: &str = "scene_flat.xml";
+
+/// How shipped models are named in paths, messages and summaries.
+pub const PREFIX: &str = "<shipped>/";
+
+/// The path of the shipped default scene.
+pub fn default_scene() -> std::path::PathBuf {
+    format!("{PREFIX}{DEFAULT_SCENE}").into()
+}
+
+/// Loads shipped scene `name` (with the files it includes) from memory.
+pub(super) fn load(name: &str) -> Result<MjModel, String> {
+    let mut vfs = MjVfs::new();
+    for (file, text) in FILES {
+        vfs.add_from_buffer(file, text.as_bytes())
+            .map_err(|e| format!("{file}: {e}"))?;
+    }
+    MjModel::from_xml_vfs(name, &vfs).map_err(|e| e.to_string())
+}
