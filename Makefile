@@ -18,7 +18,11 @@ build: $(MUJOCO_LIB)
 	$(CARGO) build --release
 
 demo: build
-	$(CARGO) run --release --quiet -- run scenarios/trot.toml --out $(DEMO_OUT)/trot
+	$(CARGO) run --release --quiet -- run trot --out $(DEMO_OUT)/trot
+	@echo
+	@echo "summary:   $(DEMO_OUT)/trot/summary.json"
+	@echo "recording: $(DEMO_OUT)/trot/recording.rrd"
+	@echo "open it:   rerun $(DEMO_OUT)/trot/recording.rrd   (viewer: pip install rerun-sdk==0.36.3)"
 
 test: $(MUJOCO_LIB)
 	$(CARGO) test --release

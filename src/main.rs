@@ -1,5 +1,6 @@
 //! The `quadlab` command line.
 
+use std::io::IsTerminal as _;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -188,8 +189,31 @@ fn run(cli: Cli, stop: StopToken) -> Result<()> {
                 study.name,
                 study.out.display()
             );
-            let report =
-                quadlab::study::run(&study, jobs, shard, &stop, &|line| println!("{line}"))?;
+            // On a terminal: one bar with ETA; piped: one plain line per finished case.
+            let bar = std::io::stdout().is_terminal().then(|| {
+                let todo = shard.map_or(n, |(i, k)| {
+                    quadlab::study::shard(&study.cases(), i, k).len()
+                });
+                let bar = indicatif::ProgressBar::new(todo as u64);
+                bar.set_style(
+                    indicatif::ProgressStyle::with_template(
+                        "{bar:40} {pos}/{len} cases, {elapsed} elapsed, ETA {eta}  {msg}",
+                    )
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+                );
+                bar
+            });
+            let report = quadlab::study::run(&study, jobs, shard, &stop, &|line| match &bar {
+                Some(bar) => {
+                    bar.inc(1);
+                    bar.set_message(line.split_once("] ").map_or(line, |(_, l)| l).to_string());
+                }
+                None => println!("{line}"),
+            });
+            if let Some(bar) = &bar {
+                bar.finish_and_clear();
+            }
+            let report = report?;
             println!(
                 "ran {}, skipped {} (done before); results of {} cases in {}/results.csv and results.json",
                 report.ran,
@@ -376,16 +400,51 @@ fn run_scenario(
         mjcf: mjcf.map(std::path::Path::to_path_buf),
         stop,
     };
-    let summary = match timeseries.as_mut() {
-        Some(ts) => quadlab::sim::run(&scenario, &options, &mut Tee(recorder, ts))?,
-        None => quadlab::sim::run(&scenario, &options, recorder)?,
+    // A progress bar for runs that take more than a moment, on a terminal only.
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let bar = indicatif::ProgressBar::with_draw_target(
+            Some((scenario.duration * 1000.0).round() as u64),
+            indicatif::ProgressDrawTarget::hidden(),
+        );
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {msg} simulated, {elapsed} elapsed, ETA {eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar
+    });
+    let started = Instant::now();
+    let mut progress = |t: f64| {
+        if let Some(bar) = &bar {
+            if bar.is_hidden() && started.elapsed().as_secs_f64() > 2.0 {
+                bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+            }
+            bar.set_position((t * 1000.0) as u64);
+            bar.set_message(format!("{t:.1} / {} s", scenario.duration));
+        }
     };
+    let summary = match timeseries.as_mut() {
+        Some(ts) => quadlab::sim::run_with_progress(
+            &scenario,
+            &options,
+            &mut Tee(recorder, ts),
+            &mut progress,
+        ),
+        None => quadlab::sim::run_with_progress(&scenario, &options, recorder, &mut progress),
+    };
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    let summary = summary?;
     if let Some(Target::File(file)) = &target {
         let size = std::fs::metadata(file).map(|m| m.len()).unwrap_or(0);
         println!(
-            "recording written to {} ({:.1} MB)",
+            "recording written to {} ({:.1} MB); open it with `rerun {}` (viewer: pip install rerun-sdk=={})",
             file.display(),
-            size as f64 / 1e6
+            size as f64 / 1e6,
+            file.display(),
+            quadlab::telemetry::rerun::RERUN_VERSION
         );
     }
     print_summary(&scenario, &summary);

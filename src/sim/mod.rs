@@ -12,5 +12,7 @@ pub mod stop;
 pub mod termination;
 pub mod timeline;
 
-pub use simulation::{run, PlannerTick, Progress, RunError, SimOptions, Simulation};
+pub use simulation::{
+    run, run_with_progress, PlannerTick, Progress, RunError, SimOptions, Simulation,
+};
 pub use stop::StopToken;

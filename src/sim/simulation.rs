@@ -620,6 +620,16 @@ pub fn run(
     options: &SimOptions,
     sink: &mut dyn Sink,
 ) -> Result<Summary, RunError> {
+    run_with_progress(scenario, options, sink, &mut |_| {})
+}
+
+/// [`run`], calling `progress` with the simulation time after every planner tick.
+pub fn run_with_progress(
+    scenario: &Scenario,
+    options: &SimOptions,
+    sink: &mut dyn Sink,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Summary, RunError> {
     let parts = match Parts::build(scenario, options) {
         Ok(parts) => parts,
         Err(e) => {
@@ -629,7 +639,19 @@ pub fn run(
         }
     };
     let mut sim = Simulation::start(parts, options, sink);
-    if let Err(e) = sim.run_to_end() {
+    let every = sim.every;
+    let result = loop {
+        match sim.step() {
+            Ok(Progress::Running) => {
+                if sim.k.is_multiple_of(every) {
+                    progress(sim.sim_time);
+                }
+            }
+            Ok(Progress::Ended(status)) => break Ok(status),
+            Err(e) => break Err(e),
+        }
+    };
+    if let Err(e) = result {
         sim.sink.event(0.0, &Event::Error(e.to_string()));
         let _ = sim.sink.finish();
         return Err(e);

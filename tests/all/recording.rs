@@ -77,6 +77,23 @@ fn a_recording_decodes_with_the_run_in_it() {
     let acc = &rec.scalars["plots/cost/accumulated"];
     assert_eq!(acc.len(), summary.mpc_ticks);
     assert_eq!(rec.scalars["plots/tracking/x"].len(), summary.mpc_ticks);
+    // Planned normal forces per leg: non-negative, together about m g while standing.
+    let fz: Vec<&Vec<(f64, f64)>> = ["FR", "FL", "RR", "RL"]
+        .iter()
+        .map(|l| &rec.scalars[&format!("plots/forces/{l}")])
+        .collect();
+    assert!(fz.iter().all(|s| s.len() == summary.mpc_ticks));
+    assert!(fz.iter().all(|s| s.iter().all(|(_, f)| *f >= -1e-6)));
+    let first: f64 = fz.iter().map(|s| s[0].1).sum();
+    assert!(
+        (first - 12.45 * 9.81).abs() < 15.0,
+        "Σ fz at t = 0: {first:.1} N"
+    );
+    // The recording's name, for the viewer's source list.
+    assert!(
+        rec.chunks.iter().any(|(e, _)| e == "__properties"),
+        "no recording properties"
+    );
     let solve = &rec.scalars["plots/solver/solve_ms"];
     let max = solve.iter().map(|(_, v)| *v).fold(0.0, f64::max);
     assert!(

@@ -11,8 +11,9 @@ use rerun::{components, datatypes, AsComponents};
 
 use super::{Ids, APP_ID};
 
-/// The default blueprint: the 3D view beside tabs of plots grouped by kind, and the
-/// event log.
+/// The default blueprint: the 3D view (its eye tracking the trunk) above the event log,
+/// beside a grid of plots, one per unit: position, orientation, linear and angular velocity
+/// errors, planned normal forces, joint torques, cost, solver (and the critic for RQL).
 fn blueprint_messages(critic: bool) -> Vec<(String, Box<dyn AsComponents>)> {
     use rerun::blueprint::components as bpc;
     use rerun::external::re_sdk_types::blueprint::archetypes as bp;
@@ -52,20 +53,64 @@ fn blueprint_messages(critic: bool) -> Vec<(String, Box<dyn AsComponents>)> {
         path
     };
     let world = view("robot", "3D", "/world", &["/world/**"]);
-    let mut plot_groups = vec![
-        ("tracking errors", "/plots/tracking"),
-        ("running cost", "/plots/cost"),
-        ("solver", "/plots/solver"),
-        ("joint torques", "/plots/torques"),
+    let tracking = |names: [&str; 3]| names.map(|n| format!("/plots/tracking/{n}"));
+    let mut plot_groups: Vec<(&str, &str, Vec<String>)> = vec![
+        (
+            "position error (m)",
+            "/plots/tracking",
+            tracking(["x", "y", "z"]).to_vec(),
+        ),
+        (
+            "orientation error (rad)",
+            "/plots/tracking",
+            tracking(["roll", "pitch", "yaw"]).to_vec(),
+        ),
+        (
+            "velocity error (m/s)",
+            "/plots/tracking",
+            tracking(["vx", "vy", "vz"]).to_vec(),
+        ),
+        (
+            "angular velocity error (rad/s)",
+            "/plots/tracking",
+            tracking(["wx", "wy", "wz"]).to_vec(),
+        ),
+        (
+            "planned normal force (N)",
+            "/plots/forces",
+            vec!["$origin/**".into()],
+        ),
+        (
+            "joint torque (N m)",
+            "/plots/torques",
+            vec!["$origin/**".into()],
+        ),
+        ("running cost", "/plots/cost", vec!["$origin/**".into()]),
+        ("solver", "/plots/solver", vec!["$origin/**".into()]),
     ];
     if critic {
-        plot_groups.push(("critic", "/plots/critic"));
+        plot_groups.push(("critic", "/plots/critic", vec!["$origin/**".into()]));
     }
     let plots: Vec<String> = plot_groups
         .iter()
-        .map(|(name, origin)| view(name, "TimeSeries", origin, &["$origin/**"]))
+        .map(|(name, origin, contents)| {
+            let contents: Vec<&str> = contents.iter().map(String::as_str).collect();
+            view(name, "TimeSeries", origin, &contents)
+        })
         .collect();
     let log = view("events", "TextLog", "/log", &["/log"]);
+    // The eye starts behind and to the right of the robot and follows the trunk.
+    out.push((
+        format!("{world}/EyeControls3D"),
+        Box::new(
+            bp::EyeControls3D::new()
+                .with_kind(bpc::Eye3DKind::Orbital)
+                .with_position([-0.9f32, -1.3, 0.75])
+                .with_look_target([0.0f32, 0.0, 0.25])
+                .with_eye_up([0.0f32, 0.0, 1.0])
+                .with_tracking_entity("/world/robot/trunk"),
+        ),
+    ));
     let mut container =
         |name: &str, kind: bpc::ContainerKind, children: &[String], shares: Option<[f32; 2]>| {
             let mut c = bp::ContainerBlueprint::new(kind)
@@ -86,7 +131,7 @@ fn blueprint_messages(critic: bool) -> Vec<(String, Box<dyn AsComponents>)> {
             out.push((container_path(name), Box::new(c)));
             container_path(name)
         };
-    let tabs = container("plots", bpc::ContainerKind::Tabs, &plots, None);
+    let tabs = container("plots", bpc::ContainerKind::Grid, &plots, None);
     let left = container(
         "left",
         bpc::ContainerKind::Vertical,

@@ -319,6 +319,16 @@ impl RerunSink {
 
 impl Sink for RerunSink {
     fn start(&mut self, info: &RunInfo) {
+        // The name the viewer lists the recording under.
+        let name = format!(
+            "{} — {:?} N = {}",
+            info.scenario, info.controller, info.horizon
+        );
+        self.log(
+            "__properties",
+            None,
+            &archetypes::RecordingInfo::update_fields().with_name(name),
+        );
         self.log_geometry(info);
         self.critic_plots = info.controller == ControllerKind::Rql;
     }
@@ -363,6 +373,14 @@ impl Sink for RerunSink {
             t,
             (r.plan.outcome == crate::control::mpc::Outcome::Optimal) as u8 as f64,
         );
+        let planned = r.plan.forces.first().copied().unwrap_or_default();
+        for (leg, name) in LEG_NAMES.iter().enumerate() {
+            self.scalar(
+                format!("plots/forces/{name}"),
+                t,
+                srb::leg_force(&planned, leg).z,
+            );
+        }
         for (leg, name) in LEG_NAMES.iter().enumerate() {
             for (k, joint) in JOINT_SUFFIXES.iter().enumerate() {
                 self.scalar(
