@@ -73,9 +73,17 @@ enum Command {
         /// Runs at a time (default: the number of cores).
         #[arg(long)]
         jobs: Option<usize>,
-        /// Run only shard i of n (`--shard 1/2`); results gather every finished case.
+        /// Run only shard i of n (`--shard 1/2`); results gather every finished case. Without
+        /// it, a Slurm array task or a Kubernetes Indexed Job picks its shard from the
+        /// environment (SLURM_ARRAY_TASK_ID…, JOB_COMPLETION_INDEX).
         #[arg(long, value_name = "i/n")]
         shard: Option<String>,
+        /// The number of shards for JOB_COMPLETION_INDEX (or QUADLAB_SHARD_COUNT).
+        #[arg(long, value_name = "N")]
+        shard_count: Option<usize>,
+        /// Run nothing: write the tables and plots from the cases finished in the output folder.
+        #[arg(long)]
+        gather: bool,
         /// Output folder (default: the study's `out`, else runs/studies/<name>).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -167,16 +175,35 @@ fn run(cli: Cli, stop: StopToken) -> Result<()> {
             study,
             jobs,
             shard,
+            shard_count,
+            gather,
             out,
         } => {
             let mut study = quadlab::study::Study::load(&study)?;
             if let Some(out) = out {
                 study.out = out;
             }
-            let shard = shard
-                .as_deref()
-                .map(quadlab::study::parse_shard)
-                .transpose()?;
+            if gather {
+                let all = study.cases();
+                let done = quadlab::study::gather(&study, &all)?;
+                println!(
+                    "gathered {done} of {} cases of study `{}` into {}/results.csv, results.json and aggregate.csv",
+                    all.len(),
+                    study.name,
+                    study.out.display()
+                );
+                return Ok(());
+            }
+            let shard = match shard.as_deref() {
+                Some(text) => Some(quadlab::study::parse_shard(text)?),
+                None => {
+                    let env = quadlab::study::from_env(&|k| std::env::var(k).ok(), shard_count)?;
+                    env.map(|s| {
+                        println!("shard {}/{} (from {})", s.index, s.count, s.why);
+                        (s.index, s.count)
+                    })
+                }
+            };
             let jobs =
                 jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
             anyhow::ensure!(

@@ -37,7 +37,7 @@ pub mod stats;
 
 pub use execute::{run, StudyReport};
 pub use gather::gather;
-pub use shard::{parse_shard, shard};
+pub use shard::{from_env, parse_shard, shard, EnvShard};
 
 use crate::scenario::{parse_literal, ScenarioError};
 use crate::sim::record::RecordError;

@@ -199,3 +199,37 @@ fn a_plotted_metric_that_does_not_exist_is_an_error_at_load() {
         "{err}"
     );
 }
+
+#[test]
+fn a_sharded_study_gathers_the_same_results_as_a_local_run() {
+    let path = study_file(
+        "shards",
+        "\"duration\" = [0.4]\n\"controller.horizon\" = [4, 6, 8]\n",
+    );
+    let local = Study::load(&path).unwrap();
+    let mut sharded = local.clone();
+    sharded.out = local.out.with_file_name("sharded");
+    let _ = std::fs::remove_dir_all(&local.out);
+    let _ = std::fs::remove_dir_all(&sharded.out);
+    run(&local, 2, None, &StopToken::new(), &|_| {}).unwrap();
+    for i in 1..=3 {
+        let r = run(&sharded, 1, Some((i, 3)), &StopToken::new(), &|_| {}).unwrap();
+        assert_eq!(r.ran, 2, "shard {i}/3 runs 2 of the 6 cases");
+    }
+    let table = |dir: &std::path::Path| -> Vec<Vec<String>> {
+        let mut csv = csv::Reader::from_path(dir.join("results.csv")).unwrap();
+        let header = csv.headers().unwrap().clone();
+        let keep: Vec<usize> = (0..header.len())
+            .filter(|&i| !["wall_time_s", "mpc_solve_ms_mean"].contains(&&header[i]))
+            .collect();
+        csv.records()
+            .map(|r| {
+                let r = r.unwrap();
+                keep.iter().map(|&i| r[i].to_string()).collect()
+            })
+            .collect()
+    };
+    let (a, b) = (table(&local.out), table(&sharded.out));
+    assert_eq!(a.len(), 6);
+    assert_eq!(a, b);
+}
