@@ -53,7 +53,11 @@ pub fn run(
     let done = Mutex::new(0usize);
     let report = Mutex::new(StudyReport::default());
     let total = todo.len();
-    let results = map_parallel(total, jobs, |i| {
+    // Longest cases first, so no core idles at the end waiting for one long case.
+    let mut order: Vec<usize> = (0..total).collect();
+    order.sort_by(|&a, &b| work(&scenarios[b]).total_cmp(&work(&scenarios[a])));
+    let results = map_parallel(total, jobs, |k| {
+        let i = order[k];
         let case = &todo[i];
         let dir = study.out.join("cases").join(&case.id);
         let file = dir.join("summary.json");
@@ -91,6 +95,16 @@ pub fn run(
     let mut report = report.into_inner().expect("report");
     report.gathered = gather(study, &all)?;
     Ok(report)
+}
+
+/// A case's expected cost, for scheduling: simulated time × (horizon + 2), the rigid-body
+/// plant at a third of MuJoCo's step cost.
+fn work(s: &Scenario) -> f64 {
+    let plant = match s.plant.kind {
+        crate::scenario::PlantKind::Mujoco => 1.0,
+        crate::scenario::PlantKind::RigidBody => 0.33,
+    };
+    s.duration * (s.controller.mpc.horizon as f64 + 2.0) * plant
 }
 
 /// Runs one case and writes its record; `None` when it was interrupted.
