@@ -127,109 +127,105 @@ impl Scenario {
                 "(0, 180]",
             ));
         }
-        let r = &self.reference;
-        for (name, v, range, ok) in [
+        let (r, f, w) = (&self.reference, &self.footholds, &self.swing);
+        // (key, value, low, high, low excluded, the range as printed); high is included.
+        let rows: [(&str, f64, f64, f64, bool, &str); 14] = [
             (
-                "max_acceleration",
+                "reference.max_acceleration",
                 r.max_acceleration,
+                0.0,
+                100.0,
+                true,
                 "(0, 100] m/s²",
-                positive(r.max_acceleration) && r.max_acceleration <= 100.0,
             ),
             (
-                "max_yaw_acceleration",
+                "reference.max_yaw_acceleration",
                 r.max_yaw_acceleration,
+                0.0,
+                100.0,
+                true,
                 "(0, 100] rad/s²",
-                positive(r.max_yaw_acceleration) && r.max_yaw_acceleration <= 100.0,
             ),
             (
-                "max_height_rate",
+                "reference.max_height_rate",
                 r.max_height_rate,
+                0.0,
+                10.0,
+                true,
                 "(0, 10] m/s",
-                positive(r.max_height_rate) && r.max_height_rate <= 10.0,
             ),
             (
-                "max_lead",
+                "reference.max_lead",
                 r.max_lead,
+                0.0,
+                10.0,
+                true,
                 "(0, 10] m",
-                positive(r.max_lead) && r.max_lead <= 10.0,
             ),
             (
-                "max_lateral_lead",
+                "reference.max_lateral_lead",
                 r.max_lateral_lead,
+                0.0,
+                10.0,
+                true,
                 "(0, 10] m",
-                positive(r.max_lateral_lead) && r.max_lateral_lead <= 10.0,
             ),
             (
-                "max_yaw_lead",
+                "reference.max_yaw_lead",
                 r.max_yaw_lead,
+                0.0,
+                std::f64::consts::PI,
+                true,
                 "(0, π] rad",
-                positive(r.max_yaw_lead) && r.max_yaw_lead <= std::f64::consts::PI,
             ),
-        ] {
-            if !ok {
-                return Err(self.range(&format!("reference.{name}"), v, range));
-            }
-        }
-        let f = &self.footholds;
-        for (name, v, range, ok) in [
             (
-                "feedback_gain",
+                "footholds.feedback_gain",
                 f.feedback_gain,
+                0.0,
+                2.0,
+                false,
                 "[0, 2] s",
-                non_negative(f.feedback_gain) && f.feedback_gain <= 2.0,
             ),
             (
-                "max_reach",
+                "footholds.max_reach",
                 f.max_reach,
+                0.0,
+                1.0,
+                true,
                 "(0, 1] m",
-                positive(f.max_reach) && f.max_reach <= 1.0,
             ),
             (
-                "ground_height",
+                "footholds.ground_height",
                 f.ground_height,
+                -1.0,
+                1.0,
+                false,
                 "[-1, 1] m",
-                f.ground_height.is_finite() && f.ground_height.abs() <= 1.0,
             ),
             (
-                "foot_radius",
+                "footholds.foot_radius",
                 f.foot_radius,
+                0.0,
+                0.1,
+                false,
                 "[0, 0.1] m",
-                non_negative(f.foot_radius) && f.foot_radius <= 0.1,
             ),
-        ] {
-            if !ok {
-                return Err(self.range(&format!("footholds.{name}"), v, range));
-            }
-        }
-        let w = &self.swing;
-        for (name, v, range, ok) in [
+            ("swing.height", w.height, 0.0, 0.3, false, "[0, 0.3] m"),
+            ("swing.kp", w.kp, 0.0, 1e4, false, "[0, 10000] N/m"),
+            ("swing.kd", w.kd, 0.0, 1e3, false, "[0, 1000] N s/m"),
             (
-                "height",
-                w.height,
-                "[0, 0.3] m",
-                non_negative(w.height) && w.height <= 0.3,
-            ),
-            (
-                "kp",
-                w.kp,
-                "[0, 10000] N/m",
-                non_negative(w.kp) && w.kp <= 1e4,
-            ),
-            (
-                "kd",
-                w.kd,
-                "[0, 1000] N s/m",
-                non_negative(w.kd) && w.kd <= 1e3,
-            ),
-            (
-                "touchdown_depth",
+                "swing.touchdown_depth",
                 w.touchdown_depth,
+                0.0,
+                0.1,
+                false,
                 "[0, 0.1] m",
-                non_negative(w.touchdown_depth) && w.touchdown_depth <= 0.1,
             ),
-        ] {
-            if !ok {
-                return Err(self.range(&format!("swing.{name}"), v, range));
+        ];
+        for (key, v, lo, hi, lo_excluded, range) in rows {
+            let above = if lo_excluded { v > lo } else { v >= lo };
+            if !(v.is_finite() && above && v <= hi) {
+                return Err(self.range(key, v, range));
             }
         }
         if !(positive(self.output.frame_rate) && self.output.frame_rate <= 1000.0) {
