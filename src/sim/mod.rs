@@ -2,6 +2,7 @@
 //! disturbances, termination check), its metrics and the record a run writes.
 
 pub mod bench;
+mod build;
 pub mod disturbance;
 pub mod metrics;
 pub mod parallel;

@@ -1,0 +1,135 @@
+//! Building a simulation's parts from a scenario — the plant (with seeded start offsets and
+//! the latency wrapper), the force planner, the leg stack, the body reference — before
+//! anything reports to a sink: building can fail (a bad model, bad settings), starting cannot.
+
+use super::random::Draws;
+use super::simulation::{RunError, SimOptions};
+use crate::control::mpc::Mpc;
+use crate::control::rql::Rql;
+use crate::control::ForcePlanner;
+use crate::locomotion::planner::LegPlanner;
+use crate::locomotion::reference::{Command, Reference};
+use crate::plant::latency::Delayed;
+use crate::plant::mujoco::MujocoPlant;
+use crate::plant::rigid_body::RigidBodyPlant;
+use crate::plant::Plant;
+use crate::scenario::{ControllerKind, PlantKind, Scenario};
+
+/// Motor ranges `[min, max]` per joint, leg-major (N·m).
+type TorqueLimits = [[f64; 2]; crate::plant::NJOINTS];
+
+/// The plant a scenario names, with `options.mjcf` as its model if given, and the motor
+/// ranges of that model (what the leg stack clamps to).
+fn build_plant(
+    scenario: &Scenario,
+    options: &SimOptions,
+    draws: &Draws,
+) -> Result<(Box<dyn Plant>, TorqueLimits), RunError> {
+    let path = options.mjcf.as_ref().unwrap_or(&scenario.plant.mjcf);
+    let mut mujoco = MujocoPlant::load_with(path, &scenario.mismatch)?;
+    if draws.initial != Default::default() {
+        let (p, yaw, v, w) = draws.initial_vectors();
+        mujoco.perturb_base(p, yaw, v, w);
+    }
+    let limits = *mujoco.model_torque_limits();
+    let plant: Box<dyn Plant> = match scenario.plant.kind {
+        PlantKind::Mujoco => Box::new(mujoco),
+        PlantKind::RigidBody => {
+            let state = mujoco.state();
+            let feet = std::array::from_fn(|i| state.feet[i].position);
+            // The rigid body is the changed robot (payload, link masses); the controller
+            // still plans with the nominal parameters.
+            Box::new(RigidBodyPlant::new(
+                mujoco.actual_srb_params(),
+                state.srb_state(),
+                feet,
+                mujoco.timestep(),
+                scenario.plant.rigid_body_friction,
+            )?)
+        }
+    };
+    Ok((plant, limits))
+}
+
+/// Physics steps per planner tick: δ must be a whole multiple of the timestep.
+fn steps_per_tick(delta: f64, dt: f64) -> Result<usize, RunError> {
+    let ratio = delta / dt;
+    let every = ratio.round() as usize;
+    if every == 0 || (ratio - every as f64).abs() > 1e-6 {
+        return Err(RunError::Timing(format!(
+            "controller.delta = {delta} s must be a whole multiple of the plant timestep {dt} s"
+        )));
+    }
+    Ok(every)
+}
+
+/// Everything a simulation is built from before it reports to a sink: building can fail
+/// (a bad model, bad settings), starting cannot.
+pub(super) struct Parts {
+    pub(super) scenario: Scenario,
+    pub(super) draws: Draws,
+    pub(super) plant: Delayed<Box<dyn Plant>>,
+    pub(super) planner: Box<dyn ForcePlanner>,
+    pub(super) legs: LegPlanner,
+    pub(super) reference: Reference,
+    pub(super) rest: Command,
+    pub(super) dt: f64,
+    pub(super) every: usize,
+}
+
+impl Parts {
+    pub(super) fn build(scenario: &Scenario, options: &SimOptions) -> Result<Self, RunError> {
+        let draws = Draws::new(scenario.seed, &scenario.randomize, &scenario.commands);
+        let (plant, torque_limits) = build_plant(scenario, options, &draws)?;
+        let plant = Delayed::new(plant, scenario.mismatch.latency_ticks);
+        let dt = plant.timestep();
+        let settings = scenario.controller.mpc.clone();
+        let every = steps_per_tick(settings.delta, dt)?;
+        if scenario.duration < dt {
+            return Err(RunError::Timing(format!(
+                "duration = {} s is shorter than one plant timestep ({dt} s)",
+                scenario.duration
+            )));
+        }
+        let mut params = plant.srb_params().clone();
+        if let Some(m) = scenario.mismatch.srb_mass {
+            params.mass = m;
+        }
+        params.inertia *= scenario.mismatch.srb_inertia_scale;
+        let planner: Box<dyn ForcePlanner> = match scenario.controller.kind {
+            ControllerKind::Mpc => Box::new(Mpc::new(params, settings)?),
+            ControllerKind::Rql => Box::new(Rql::new(
+                params,
+                settings,
+                scenario.controller.critic.clone(),
+            )?),
+        };
+        let state0 = plant.state().clone();
+        let legs = LegPlanner::new(
+            scenario.gait.resolve()?,
+            scenario.gait.start,
+            scenario.footholds.clone(),
+            scenario.swing.clone(),
+            torque_limits,
+            &state0,
+        );
+        let rest = Command {
+            vx: 0.0,
+            vy: 0.0,
+            yaw_rate: 0.0,
+            height: state0.com_position.z,
+        };
+        let reference = Reference::new(scenario.reference.clone(), &state0.srb_state(), rest);
+        Ok(Self {
+            scenario: scenario.clone(),
+            draws,
+            plant,
+            planner,
+            legs,
+            reference,
+            rest,
+            dt,
+            every,
+        })
+    }
+}
