@@ -14,8 +14,11 @@ stop() {
   for d in slurmd slurmctld munged; do
     if [ -f "$dir/$d.pid" ]; then
       pid="$(cat "$dir/$d.pid")"
-      kill "$pid" 2>/dev/null || true
-      for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+      # Only our daemon: a stale file's PID may belong to another process by now.
+      if [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = "$d" ]; then
+        kill "$pid" 2>/dev/null || true
+        for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+      fi
       rm -f "$dir/$d.pid"
     fi
   done
