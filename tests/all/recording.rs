@@ -221,9 +221,10 @@ fn a_killed_run_leaves_a_readable_recording_up_to_its_last_flush() {
         .stdout(std::process::Stdio::null())
         .spawn()
         .unwrap();
-    // Wait until a few batches of columns are on disk, then SIGKILL (no chance to finish).
+    // Wait until the first batch of columns (~2.4 MB) is wholly on disk, then SIGKILL (no
+    // chance to finish; the second batch may be half written).
     let start = std::time::Instant::now();
-    while std::fs::metadata(&path).map_or(0, |m| m.len()) < 2_000_000 {
+    while std::fs::metadata(&path).map_or(0, |m| m.len()) < 4_000_000 {
         assert!(start.elapsed().as_secs() < 120, "the recording never grew");
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
