@@ -61,7 +61,7 @@ pub fn bench(
     horizons: &[usize],
     stop: &StopToken,
 ) -> Result<BenchReport, RunError> {
-    let interrupted = || RunError::Timing("interrupted".into());
+    let interrupted = || RunError::Interrupted;
     let mut plant = MujocoPlant::load(mjcf)?;
     let hold = JointHold::stand(*plant.torque_limits());
     let start = Instant::now();

@@ -68,6 +68,9 @@ pub enum RunError {
     /// A sink could not write its output.
     #[error(transparent)]
     Telemetry(#[from] TelemetryError),
+    /// Stopped on request before a measurement finished (`quadlab bench`).
+    #[error("interrupted")]
+    Interrupted,
 }
 
 /// How a simulation is built, besides its scenario.
