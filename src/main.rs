@@ -221,14 +221,11 @@ fn run(cli: Cli, stop: StopToken) -> Result<()> {
                 let todo = shard.map_or(n, |(i, k)| {
                     quadlab::study::shard(&study.cases(), i, k).len()
                 });
-                let bar = indicatif::ProgressBar::new(todo as u64);
-                bar.set_style(
-                    indicatif::ProgressStyle::with_template(
-                        "{bar:40} {pos}/{len} cases, {elapsed} elapsed, ETA {eta}  {msg}",
-                    )
-                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-                );
-                bar
+                progress_bar(
+                    todo as u64,
+                    "{bar:40} {pos}/{len} cases, {elapsed} elapsed, ETA {eta}  {msg}",
+                    indicatif::ProgressDrawTarget::stderr(),
+                )
             });
             let report = quadlab::study::run(&study, jobs, shard, &stop, &|line| match &bar {
                 Some(bar) => {
@@ -429,17 +426,11 @@ fn run_scenario(
     };
     // A progress bar for runs that take more than a moment, on a terminal only.
     let bar = std::io::stderr().is_terminal().then(|| {
-        let bar = indicatif::ProgressBar::with_draw_target(
-            Some((scenario.duration * 1000.0).round() as u64),
+        progress_bar(
+            (scenario.duration * 1000.0).round() as u64,
+            "{bar:40} {msg} simulated, {elapsed} elapsed, ETA {eta}",
             indicatif::ProgressDrawTarget::hidden(),
-        );
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:40} {msg} simulated, {elapsed} elapsed, ETA {eta}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        bar
+        )
     });
     let started = Instant::now();
     let mut progress = |t: f64| {
@@ -487,6 +478,20 @@ fn run_scenario(
         );
     }
     Ok(())
+}
+
+/// A progress bar of `len` steps drawn with `template` to `target`.
+fn progress_bar(
+    len: u64,
+    template: &str,
+    target: indicatif::ProgressDrawTarget,
+) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::with_draw_target(Some(len), target);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(template)
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
 }
 
 fn print_summary(scenario: &Scenario, s: &Summary) {

@@ -160,13 +160,13 @@ impl Scenario {
         let Some(dir) = self
             .source
             .parent()
-            .filter(|d| !d.as_os_str().is_empty() && !d.starts_with("<shipped>"))
+            .filter(|d| !d.as_os_str().is_empty() && !d.starts_with(shipped::PREFIX))
             .map(Path::to_path_buf)
         else {
             return;
         };
         let fix = |p: &mut PathBuf| {
-            if p.is_relative() && !p.starts_with("<shipped>") {
+            if p.is_relative() && !p.starts_with(shipped::PREFIX) {
                 *p = dir.join(&*p);
             }
         };

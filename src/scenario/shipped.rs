@@ -19,8 +19,8 @@ pub const SCENARIOS: [(&str, &str); 8] = [
     ("turn", include_str!("../../scenarios/turn.toml")),
 ];
 
-/// How shipped scenarios are named in paths and messages.
-pub const PREFIX: &str = "<shipped>/";
+/// How shipped scenarios (like shipped models) are named in paths and messages.
+pub const PREFIX: &str = crate::plant::mujoco::shipped::PREFIX;
 
 /// The text of shipped scenario `name` (`trot` or `trot.toml`).
 pub fn text(name: &str) -> Option<&'static str> {

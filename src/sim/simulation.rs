@@ -141,6 +141,8 @@ pub struct Simulation<'a> {
     forces: Forces,
     last_tick: Option<PlannerTick>,
     frame_period: Option<f64>,
+    /// Whether the sink wants tick records.
+    ticks_wanted: bool,
     next_frame: f64,
     ended: Option<(Status, Option<String>)>,
     wall: Instant,
@@ -196,6 +198,7 @@ impl<'a> Simulation<'a> {
             visual: &visual,
         });
         let frame_period = sink.frame_period();
+        let ticks_wanted = sink.wants_ticks();
         sink.event(
             0.0,
             &Event::Start {
@@ -239,6 +242,7 @@ impl<'a> Simulation<'a> {
             forces: Forces::zeros(),
             last_tick: None,
             frame_period,
+            ticks_wanted,
             next_frame: 0.0,
             ended: None,
             wall: Instant::now(),
@@ -291,12 +295,8 @@ impl<'a> Simulation<'a> {
         self.yaw = unwrap_near(truth.euler.z, self.yaw);
         truth.euler.z = self.yaw;
         // What the controller sees: the exact state, or the state with observation noise.
-        let noise = self.observer.noise();
-        let seen = match &noise {
-            Some(n) => observed(&truth, n),
-            None => truth.clone(),
-        };
-        let state = &seen;
+        let seen = self.observer.noise().map(|n| observed(&truth, &n));
+        let state = seen.as_ref().unwrap_or(&truth);
 
         self.telemetry_frame(t);
         if self.stop.requested() {
@@ -313,7 +313,7 @@ impl<'a> Simulation<'a> {
             self.planner_tick(t, state, &truth)?;
         }
         let command = self.legs.command(state, &self.forces, t, self.dt);
-        if planned {
+        if planned && self.ticks_wanted {
             self.telemetry_tick(t, &truth, &command.stance, &command.torques);
         }
         match self.plant.step(&command) {
@@ -338,11 +338,15 @@ impl<'a> Simulation<'a> {
         }
     }
 
-    /// Steps until the run ends.
-    pub fn run_to_end(&mut self) -> Result<Status, RunError> {
+    /// Steps until the run ends, calling `progress` with the simulation time after every
+    /// planner tick.
+    pub fn run_to_end(&mut self, progress: &mut dyn FnMut(f64)) -> Result<Status, RunError> {
         loop {
             if let Progress::Ended(status) = self.step()? {
                 return Ok(status);
+            }
+            if self.k.is_multiple_of(self.every) {
+                progress(self.sim_time);
             }
         }
     }
@@ -459,14 +463,13 @@ impl<'a> Simulation<'a> {
 
     /// Ends the run (if it has not ended) and returns its summary; the sink is finished.
     pub fn finish(mut self) -> Result<Summary, RunError> {
-        let result = self.summarise();
-        if let Err(e) = &result {
-            self.sink.event(0.0, &Event::Error(e.to_string()));
+        match self.summarise() {
+            Ok(summary) => {
+                self.sink.finish()?;
+                Ok(summary)
+            }
+            Err(e) => Err(abandon(self.sink, e)),
         }
-        let finished = self.sink.finish();
-        let summary = result?;
-        finished?;
-        Ok(summary)
     }
 
     fn summarise(&mut self) -> Result<Summary, RunError> {
@@ -514,29 +517,19 @@ pub fn run_with_progress(
 ) -> Result<Summary, RunError> {
     let parts = match Parts::build(scenario, options) {
         Ok(parts) => parts,
-        Err(e) => {
-            sink.event(0.0, &Event::Error(e.to_string()));
-            let _ = sink.finish();
-            return Err(e);
-        }
+        Err(e) => return Err(abandon(sink, e)),
     };
     let mut sim = Simulation::start(parts, options, sink);
-    let every = sim.every;
-    let result = loop {
-        match sim.step() {
-            Ok(Progress::Running) => {
-                if sim.k.is_multiple_of(every) {
-                    progress(sim.sim_time);
-                }
-            }
-            Ok(Progress::Ended(status)) => break Ok(status),
-            Err(e) => break Err(e),
-        }
-    };
-    if let Err(e) = result {
-        sim.sink.event(0.0, &Event::Error(e.to_string()));
-        let _ = sim.sink.finish();
-        return Err(e);
+    match sim.run_to_end(progress) {
+        Ok(_) => sim.finish(),
+        Err(e) => Err(abandon(sim.sink, e)),
     }
-    sim.finish()
+}
+
+/// Logs `error` to `sink` and finishes it (the run's error wins over the sink's), for a run
+/// that cannot go on.
+fn abandon(sink: &mut dyn Sink, error: RunError) -> RunError {
+    sink.event(0.0, &Event::Error(error.to_string()));
+    let _ = sink.finish();
+    error
 }

@@ -24,23 +24,17 @@ pub(super) fn write_plots(study: &Study, rows: &[Row]) -> Result<(), StudyError>
             .map(|(k, _)| k.clone())
     });
     let Some(x_key) = x_key else { return Ok(()) };
-    let value_of = |case: &super::Case, key: &str| {
-        case.values
-            .iter()
-            .find(|(k, _)| k == key)
-            .map(|(_, v)| v.trim_matches('"').to_string())
-    };
     // One group of charts per value of the split key (or one group of all rows).
-    let mut groups: Vec<(Option<String>, Vec<&Row>)> = Vec::new();
+    let mut groups: Vec<(Option<&str>, Vec<&Row>)> = Vec::new();
     for row in rows {
-        let v = study.plot.split.as_deref().and_then(|k| value_of(row.0, k));
+        let v = study.plot.split.as_deref().and_then(|k| row.0.value(k));
         match groups.iter_mut().find(|(g, _)| *g == v) {
             Some((_, members)) => members.push(row),
             None => groups.push((v, vec![row])),
         }
     }
     for (group, members) in &groups {
-        write_group(study, &x_key, group.as_deref(), members)?;
+        write_group(study, &x_key, *group, members)?;
     }
     Ok(())
 }
@@ -60,12 +54,7 @@ fn write_group(
         // series label -> x -> values over seeds, series in case order
         let mut series: Vec<(String, Points)> = Vec::new();
         for (case, summary) in rows.iter().copied() {
-            let Some(x) = case
-                .values
-                .iter()
-                .find(|(k, _)| k == x_key)
-                .and_then(|(_, v)| numeric(v))
-            else {
+            let Some(x) = case.value(x_key).and_then(numeric) else {
                 continue;
             };
             let label = case

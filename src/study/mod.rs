@@ -39,7 +39,7 @@ pub use execute::{run, StudyReport};
 pub use gather::gather;
 pub use shard::{from_env, parse_shard, shard, EnvShard};
 
-use crate::scenario::{parse_literal, ScenarioError};
+use crate::scenario::ScenarioError;
 use crate::sim::record::RecordError;
 use crate::sim::RunError;
 
@@ -385,12 +385,13 @@ fn toml_literal(v: &toml::Value) -> String {
 }
 
 impl Case {
-    /// The value of grid key `key` in this case, as a TOML value.
-    pub fn value(&self, key: &str) -> Option<toml::Value> {
+    /// The value of grid key `key` in this case, as written in the tables (a string without
+    /// its quotes).
+    pub fn value(&self, key: &str) -> Option<&str> {
         self.values
             .iter()
             .find(|(k, _)| k == key)
-            .map(|(_, v)| parse_literal(v))
+            .map(|(_, v)| v.trim_matches('"'))
     }
 
     /// The grid cell: every value but the seed.

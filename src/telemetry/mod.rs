@@ -100,6 +100,11 @@ pub trait Sink {
     fn frame_period(&self) -> Option<f64> {
         None
     }
+    /// Whether the sink wants [`Sink::tick`] (the simulation skips assembling tick records,
+    /// swing paths included, for sinks that keep nothing of them).
+    fn wants_ticks(&self) -> bool {
+        true
+    }
     /// The robot's pose, at the frame period.
     fn frame(&mut self, frame: &FrameRecord) {
         let _ = frame;
@@ -118,4 +123,8 @@ pub trait Sink {
     }
 }
 
-impl Sink for () {}
+impl Sink for () {
+    fn wants_ticks(&self) -> bool {
+        false
+    }
+}

@@ -11,6 +11,10 @@ impl Sink for Tee<'_> {
         self.1.start(info);
     }
 
+    fn wants_ticks(&self) -> bool {
+        self.0.wants_ticks() || self.1.wants_ticks()
+    }
+
     fn frame_period(&self) -> Option<f64> {
         match (self.0.frame_period(), self.1.frame_period()) {
             (Some(a), Some(b)) => Some(a.min(b)),
