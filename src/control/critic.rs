@@ -309,6 +309,11 @@ impl Critic {
             .map(|(s, next)| (&s.phi, s.cost, &next.phi))
     }
 
+    /// RMS TD residual over the buffer, `√(2 · td_loss / M)`.
+    fn td_rms(&self, w: &[f64; NZ], w_target: &[f64; NZ]) -> f64 {
+        (2.0 * self.td_loss(w, w_target) / self.transitions() as f64).sqrt()
+    }
+
     /// `½ Σ e_k(w)²` with the target built from `w_target`.
     pub fn td_loss(&self, w: &[f64; NZ], w_target: &[f64; NZ]) -> f64 {
         let g = self.settings.gamma;
@@ -329,7 +334,7 @@ impl Critic {
         let g = self.settings.gamma;
         let w_prev = self.w;
         if self.updates == 0 {
-            self.td_residual_first = (2.0 * self.td_loss(&w_prev, &w_prev) / m as f64).sqrt();
+            self.td_residual_first = self.td_rms(&w_prev, &w_prev);
         }
         // Normal equations: H = Σ φ φᵀ + λ' 1, b = Σ φ (r + γ φ'ᵀ w_prev) + λ' w_prev.
         let mut h = DMatrix::<f64>::zeros(n, n);
@@ -374,7 +379,7 @@ impl Critic {
             self.w[i] = w[i];
         }
         self.updates += 1;
-        self.td_residual = (2.0 * self.td_loss(&self.w, &w_prev) / m as f64).sqrt();
+        self.td_residual = self.td_rms(&self.w, &w_prev);
         true
     }
 }
