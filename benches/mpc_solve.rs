@@ -1,9 +1,10 @@
-//! One full MPC tick (linearise, update the Clarabel data, solve) for N ∈ {5, 10, 20, 30}
-//! on a trotting schedule, with the friction pyramid and the friction cone.
+//! One full MPC tick (linearise, pose the QP, solve) for N ∈ {5, 10, 20, 30} on a trotting
+//! schedule: Clarabel on the sparse formulation (the baseline) and the Riccati interior
+//! point, with the friction pyramid; and Clarabel with the cone.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use nalgebra::{Matrix3, Vector3};
-use quadlab::control::mpc::{FrictionModel, Mpc, MpcInput, MpcSettings};
+use quadlab::control::mpc::{FrictionModel, Mpc, MpcInput, MpcSettings, QpMethod};
 use quadlab::model::params::SrbParams;
 use quadlab::model::srb::{self, Levers, State};
 
@@ -39,10 +40,14 @@ fn problem(n: usize, delta: f64) -> (State, Vec<State>, Vec<Levers>, Vec<[bool; 
         Vector3::new(-0.17, -0.13, 0.0),
         Vector3::new(-0.17, 0.13, 0.0),
     ];
+    // Each foot is placed, at the start of its stance, under the hip at mid-stance: the
+    // levers stay hip-sized at every horizon, as in a real tick.
     let levers = (0..n)
         .map(|i| {
             let p = Vector3::new(0.5 * i as f64 * delta, 0.0, 0.26);
-            std::array::from_fn(|leg| feet[leg] - p)
+            let touchdown = (i / 5) * 5;
+            let placed = Vector3::new(0.5 * (touchdown as f64 + 2.5) * delta, 0.0, 0.0);
+            std::array::from_fn(|leg| feet[leg] + placed - p)
         })
         .collect();
     // Trot at 0.3 s period: 5 steps per pair of legs at δ = 0.03 s.
@@ -60,11 +65,21 @@ fn problem(n: usize, delta: f64) -> (State, Vec<State>, Vec<Levers>, Vec<[bool; 
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("mpc_tick");
-    for friction in [FrictionModel::Pyramid, FrictionModel::Cone] {
-        for n in [5usize, 10, 20, 30] {
+    let cases = [
+        (
+            QpMethod::Clarabel,
+            FrictionModel::Pyramid,
+            &[5usize, 10, 20, 30][..],
+        ),
+        (QpMethod::Riccati, FrictionModel::Pyramid, &[5, 10, 20, 30]),
+        (QpMethod::Clarabel, FrictionModel::Cone, &[10]),
+    ];
+    for (solver, friction, horizons) in cases {
+        for &n in horizons {
             let settings = MpcSettings {
                 horizon: n,
                 friction,
+                solver,
                 ..MpcSettings::default()
             };
             let (x0, x_des, levers, contacts) = problem(n, settings.delta);
@@ -75,9 +90,23 @@ fn bench(c: &mut Criterion) {
                 levers: &levers,
                 contacts: &contacts,
             };
-            mpc.solve(&input).unwrap();
-            group.bench_with_input(BenchmarkId::new(format!("{friction:?}"), n), &n, |b, _| {
-                b.iter(|| mpc.solve(&input).unwrap())
+            // Every sample plans the same tick from the same start (no warm start carried
+            // over: re-solving one input with its own shifted plan is no real tick).
+            mpc.forget_plan();
+            let out = mpc.solve(&input).unwrap();
+            assert_eq!(
+                mpc.riccati_fallbacks(),
+                0,
+                "{solver:?} N = {n}: {:?}",
+                out.status
+            );
+            let id = BenchmarkId::new(format!("{solver:?}/{friction:?}"), n);
+            let mut out = out;
+            group.bench_with_input(id, &n, |b, _| {
+                b.iter(|| {
+                    mpc.forget_plan();
+                    mpc.solve_into(&input, &mut out).unwrap()
+                })
             });
         }
     }

@@ -25,7 +25,7 @@
 
 use std::collections::VecDeque;
 
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::model::srb::{leg_force, Forces, State, NLEGS, NX};
@@ -336,9 +336,10 @@ impl Critic {
         if self.updates == 0 {
             self.td_residual_first = self.td_rms(&w_prev, &w_prev);
         }
-        // Normal equations: H = Σ φ φᵀ + λ' 1, b = Σ φ (r + γ φ'ᵀ w_prev) + λ' w_prev.
-        let mut h = DMatrix::<f64>::zeros(n, n);
-        let mut b = DVector::<f64>::zeros(n);
+        // Normal equations: H = Σ φ φᵀ + λ' 1, b = Σ φ (r + γ φ'ᵀ w_prev) + λ' w_prev,
+        // on the first n features (fixed-size: an update allocates nothing).
+        let mut h = SMatrix::<f64, NZ, NZ>::zeros();
+        let mut b = SVector::<f64, NZ>::zeros();
         for (p, r, pn) in self.pairs() {
             let target = r + g * dot(pn, &w_prev);
             for i in 0..n {
@@ -357,26 +358,28 @@ impl Critic {
             h[(i, i)] += reg;
             b[i] += reg * w_prev[i];
         }
-        let s = DVector::from_fn(n, |i, _| h[(i, i)].sqrt().max(1e-150));
-        let hs = DMatrix::from_fn(n, n, |i, j| h[(i, j)] / (s[i] * s[j]));
-        let bs = DVector::from_fn(n, |i, _| b[i] / s[i]);
-        let lo = DVector::from_fn(n, |i, _| self.lower[i] * s[i]);
-        let hi = DVector::from_fn(n, |i, _| self.settings.w_max * s[i]);
-        let start = DVector::from_fn(n, |i, _| w_prev[i] * s[i]);
-        let ws = bounded_quadratic_min(&hs, &bs, &lo, &hi, start.clone());
+        // Unused features: a unit diagonal and a box pinned at their weight.
+        for i in n..NZ {
+            h[(i, i)] = 1.0;
+        }
+        let s = SVector::<f64, NZ>::from_fn(|i, _| h[(i, i)].sqrt().max(1e-150));
+        let hs = SMatrix::<f64, NZ, NZ>::from_fn(|i, j| h[(i, j)] / (s[i] * s[j]));
+        let bs = SVector::<f64, NZ>::from_fn(|i, _| b[i] / s[i]);
+        let pinned = |i: usize, bound: f64| if i < n { bound } else { w_prev[i] };
+        let lo = SVector::<f64, NZ>::from_fn(|i, _| pinned(i, self.lower[i]) * s[i]);
+        let hi = SVector::<f64, NZ>::from_fn(|i, _| pinned(i, self.settings.w_max) * s[i]);
+        let start = SVector::<f64, NZ>::from_fn(|i, _| w_prev[i] * s[i]);
+        let ws = bounded_quadratic_min(&hs, &bs, &lo, &hi, start);
         // The solution is exact up to round-off; never accept a worse objective than the
         // previous weights (which are feasible).
-        let objective = |v: &DVector<f64>| 0.5 * v.dot(&(&hs * v)) - bs.dot(v);
+        let objective = |v: &SVector<f64, NZ>| 0.5 * v.dot(&(hs * v)) - bs.dot(v);
         let ws = if objective(&ws) <= objective(&start) {
             ws
         } else {
             start
         };
-        let w = DVector::from_fn(n, |i, _| {
-            (ws[i] / s[i]).clamp(self.lower[i], self.settings.w_max)
-        });
         for i in 0..n {
-            self.w[i] = w[i];
+            self.w[i] = (ws[i] / s[i]).clamp(self.lower[i], self.settings.w_max);
         }
         self.updates += 1;
         self.td_residual = self.td_rms(&self.w, &w_prev);
@@ -392,40 +395,40 @@ fn dot(a: &[f64; NZ], b: &[f64; NZ]) -> f64 {
 /// definite): a primal active-set method. Each iteration solves the equality-constrained
 /// problem on the free set, steps toward it until a bound is hit, and frees the bound
 /// variables whose multipliers have the wrong sign; it ends at the KKT point.
-pub fn bounded_quadratic_min(
-    h: &DMatrix<f64>,
-    b: &DVector<f64>,
-    lo: &DVector<f64>,
-    hi: &DVector<f64>,
-    start: DVector<f64>,
-) -> DVector<f64> {
-    let n = b.len();
-    let mut w = DVector::from_fn(n, |i, _| start[i].clamp(lo[i], hi[i]));
+pub fn bounded_quadratic_min<const D: usize>(
+    h: &SMatrix<f64, D, D>,
+    b: &SVector<f64, D>,
+    lo: &SVector<f64, D>,
+    hi: &SVector<f64, D>,
+    start: SVector<f64, D>,
+) -> SVector<f64, D> {
+    let mut w = SVector::<f64, D>::from_fn(|i, _| start[i].clamp(lo[i], hi[i]));
     // Active set: variables held at a bound.
-    let mut fixed: Vec<bool> = (0..n).map(|i| w[i] <= lo[i] || w[i] >= hi[i]).collect();
-    for _ in 0..(10 * n + 10) {
-        let free: Vec<usize> = (0..n).filter(|&i| !fixed[i]).collect();
-        // Newton point on the free set with the fixed ones held.
-        let mut target = w.clone();
-        if !free.is_empty() {
-            let hff = DMatrix::from_fn(free.len(), free.len(), |r, c| h[(free[r], free[c])]);
-            let rhs = DVector::from_fn(free.len(), |r, _| {
-                let i = free[r];
-                b[i] - (0..n)
+    let mut fixed: [bool; D] = std::array::from_fn(|i| w[i] <= lo[i] || w[i] >= hi[i]);
+    for _ in 0..(10 * D + 10) {
+        // Newton point on the free set with the fixed ones held: the free block of H with
+        // an identity on the fixed rows (block diagonal, so the free part is exact).
+        let hff = SMatrix::<f64, D, D>::from_fn(|r, c| match (fixed[r], fixed[c]) {
+            (false, false) => h[(r, c)],
+            (true, true) if r == c => 1.0,
+            _ => 0.0,
+        });
+        let rhs = SVector::<f64, D>::from_fn(|i, _| {
+            if fixed[i] {
+                w[i]
+            } else {
+                b[i] - (0..D)
                     .filter(|&j| fixed[j])
                     .map(|j| h[(i, j)] * w[j])
                     .sum::<f64>()
-            });
-            let Some(chol) = hff.cholesky() else { return w };
-            let sol = chol.solve(&rhs);
-            for (r, &i) in free.iter().enumerate() {
-                target[i] = sol[r];
             }
-        }
+        });
+        let Some(chol) = hff.cholesky() else { return w };
+        let target = chol.solve(&rhs);
         // Step toward the Newton point, stopping at the first bound.
         let mut alpha: f64 = 1.0;
         let mut blocking = None;
-        for &i in &free {
+        for i in (0..D).filter(|&i| !fixed[i]) {
             let d = target[i] - w[i];
             let limit = if d < 0.0 {
                 (lo[i] - w[i]) / d
@@ -439,7 +442,7 @@ pub fn bounded_quadratic_min(
                 blocking = Some(i);
             }
         }
-        for &i in &free {
+        for i in (0..D).filter(|&i| !fixed[i]) {
             w[i] += alpha * (target[i] - w[i]);
         }
         if let Some(i) = blocking {
@@ -452,8 +455,8 @@ pub fn bounded_quadratic_min(
             continue;
         }
         // At the free-set optimum: release a bound whose gradient points inside.
-        let grad = h * &w - b;
-        let release = (0..n)
+        let grad = h * w - b;
+        let release = (0..D)
             .filter(|&i| fixed[i])
             .filter(|&i| (w[i] <= lo[i] && grad[i] < 0.0) || (w[i] >= hi[i] && grad[i] > 0.0))
             .max_by(|&i, &j| grad[i].abs().total_cmp(&grad[j].abs()));
@@ -472,10 +475,10 @@ mod tests {
     #[test]
     fn box_qp_matches_brute_force_on_a_small_problem() {
         // min ½ wᵀ H w − bᵀ w on [0, 1]²: compare with a fine grid.
-        let h = DMatrix::from_row_slice(2, 2, &[2.0, 0.5, 0.5, 1.0]);
-        let b = DVector::from_row_slice(&[3.0, -0.5]);
-        let (lo, hi) = (DVector::from_element(2, 0.0), DVector::from_element(2, 1.0));
-        let w = bounded_quadratic_min(&h, &b, &lo, &hi, DVector::from_row_slice(&[0.5, 0.5]));
+        let h = nalgebra::Matrix2::new(2.0, 0.5, 0.5, 1.0);
+        let b = nalgebra::Vector2::new(3.0, -0.5);
+        let (lo, hi) = (nalgebra::Vector2::zeros(), nalgebra::Vector2::repeat(1.0));
+        let w = bounded_quadratic_min(&h, &b, &lo, &hi, nalgebra::Vector2::new(0.5, 0.5));
         let f = |x: f64, y: f64| 0.5 * (2.0 * x * x + x * y + y * y) - 3.0 * x + 0.5 * y;
         let mut best = (f64::INFINITY, 0.0, 0.0);
         for i in 0..=1000 {

@@ -4,6 +4,7 @@ pub mod cost;
 pub mod critic;
 pub mod mpc;
 pub mod qp;
+pub mod riccati;
 pub mod rql;
 
 use self::cost::RunningCost;
@@ -13,8 +14,8 @@ use crate::model::srb::{Forces, State};
 
 /// A force planner the runner calls every δ: MPC or RQL.
 pub trait ForcePlanner {
-    /// Plans forces over the horizon.
-    fn plan(&mut self, input: &MpcInput) -> Result<MpcOutput, MpcError>;
+    /// Plans forces over the horizon into `out` (its vectors are reused).
+    fn plan(&mut self, input: &MpcInput, out: &mut MpcOutput) -> Result<(), MpcError>;
     /// Reports the tick's outcome `(x_k, x_des,k, u_k, r_k)` (RQL learns from it).
     fn learn(&mut self, x: &State, x_des: &State, u: &Forces, cost: f64) {
         let _ = (x, x_des, u, cost);
@@ -34,8 +35,8 @@ pub trait ForcePlanner {
 }
 
 impl ForcePlanner for Mpc {
-    fn plan(&mut self, input: &MpcInput) -> Result<MpcOutput, MpcError> {
-        self.solve(input)
+    fn plan(&mut self, input: &MpcInput, out: &mut MpcOutput) -> Result<(), MpcError> {
+        self.solve_into(input, out)
     }
 
     fn cost(&self) -> &RunningCost {

@@ -103,7 +103,7 @@ impl Default for QpSettings {
 }
 
 /// The outcome of a solve.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum QpStatus {
     /// Solved to tolerance.
@@ -117,6 +117,7 @@ pub enum QpStatus {
     /// Numerical trouble or no progress.
     NumericalError,
     /// Not solved (no solve ran).
+    #[default]
     Unsolved,
 }
 

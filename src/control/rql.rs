@@ -112,10 +112,10 @@ fn load_weights(path: &Path) -> Result<[f64; NZ], MpcError> {
 }
 
 impl ForcePlanner for Rql {
-    fn plan(&mut self, input: &MpcInput) -> Result<MpcOutput, MpcError> {
+    fn plan(&mut self, input: &MpcInput, out: &mut MpcOutput) -> Result<(), MpcError> {
         self.critic.update();
         self.mpc.set_terminal(Terminal::Q(*self.critic.weights()));
-        self.mpc.solve(input)
+        self.mpc.solve_into(input, out)
     }
 
     fn learn(&mut self, x: &State, x_des: &State, u: &Forces, cost: f64) {

@@ -117,12 +117,18 @@ impl Gait {
     /// The contact schedule `C(i)` for i = 0..n−1, leg stance sampled at the middle of each
     /// prediction interval `[t + i δ, t + (i+1) δ]`.
     pub fn schedule(&self, t: f64, delta: f64, n: usize) -> Vec<[bool; NLEGS]> {
-        (0..n)
-            .map(|i| {
-                let s = t + (i as f64 + 0.5) * delta;
-                std::array::from_fn(|leg| self.in_stance(leg, s))
-            })
-            .collect()
+        let mut out = Vec::with_capacity(n);
+        self.schedule_into(t, delta, n, &mut out);
+        out
+    }
+
+    /// [`Gait::schedule`] into a reused vector.
+    pub fn schedule_into(&self, t: f64, delta: f64, n: usize, out: &mut Vec<[bool; NLEGS]>) {
+        out.clear();
+        out.extend((0..n).map(|i| {
+            let s = t + (i as f64 + 0.5) * delta;
+            std::array::from_fn(|leg| self.in_stance(leg, s))
+        }));
     }
 
     /// Progress through the current swing, in [0, 1], or `None` in stance.

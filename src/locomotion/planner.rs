@@ -119,8 +119,10 @@ impl LegPlanner {
     }
 
     /// The MPC's contact schedule and levers over `n` steps of `delta` from time `t`, for the
-    /// desired states `x_des` (i = 1..n) and the desired state now `x_des_now`. Also
-    /// re-plans the touchdown targets of the swinging legs.
+    /// desired states `x_des` (i = 1..n) and the desired state now `x_des_now`, into
+    /// `schedule` and `levers` (reused). Also re-plans the touchdown targets of the
+    /// swinging legs.
+    #[allow(clippy::too_many_arguments)]
     pub fn horizon(
         &mut self,
         state: &RobotState,
@@ -128,7 +130,9 @@ impl LegPlanner {
         x_des: &[State],
         t: f64,
         delta: f64,
-    ) -> (Vec<[bool; NLEGS]>, Vec<Levers>) {
+        schedule: &mut Vec<[bool; NLEGS]>,
+        levers: &mut Vec<Levers>,
+    ) {
         let n = x_des.len();
         let tg = t - self.gait_start;
         let body = body_motion(state, x_des_now);
@@ -145,42 +149,40 @@ impl LegPlanner {
                 );
             }
         }
-        let schedule = self.gait.schedule(tg, delta, n);
+        self.gait.schedule_into(tg, delta, n, schedule);
         let current_stance_start: [f64; NLEGS] =
             std::array::from_fn(|leg| self.gait.stance_start(leg, tg));
-        let levers = (0..n)
-            .map(|i| {
-                let com = if i == 0 {
-                    state.com_position
+        levers.clear();
+        levers.extend((0..n).map(|i| {
+            let com = if i == 0 {
+                state.com_position
+            } else {
+                srb::block(&x_des[i - 1], P)
+            };
+            let t_mid = tg + (i as f64 + 0.5) * delta;
+            std::array::from_fn(|leg| {
+                let foothold = if !schedule[i][leg] {
+                    self.touchdown[leg]
                 } else {
-                    srb::block(&x_des[i - 1], P)
-                };
-                let t_mid = tg + (i as f64 + 0.5) * delta;
-                std::array::from_fn(|leg| {
-                    let foothold = if !schedule[i][leg] {
-                        self.touchdown[leg]
+                    let start = self.gait.stance_start(leg, t_mid);
+                    let same_stance = self.gait.in_stance(leg, tg)
+                        && (start == current_stance_start[leg]
+                            || (start - current_stance_start[leg]).abs() < 1e-9);
+                    if same_stance {
+                        state.feet[leg].position
                     } else {
-                        let start = self.gait.stance_start(leg, t_mid);
-                        let same_stance = self.gait.in_stance(leg, tg)
-                            && (start == current_stance_start[leg]
-                                || (start - current_stance_start[leg]).abs() < 1e-9);
-                        if same_stance {
-                            state.feet[leg].position
-                        } else {
-                            raibert(
-                                &self.footholds,
-                                &body,
-                                &self.hip_offsets[leg],
-                                (start - tg).max(0.0),
-                                stance_time,
-                            )
-                        }
-                    };
-                    foothold - com
-                })
+                        raibert(
+                            &self.footholds,
+                            &body,
+                            &self.hip_offsets[leg],
+                            (start - tg).max(0.0),
+                            stance_time,
+                        )
+                    }
+                };
+                foothold - com
             })
-            .collect();
-        (schedule, levers)
+        }));
     }
 
     /// The legs' command for one physics step of length `dt` from time `t`: stance legs

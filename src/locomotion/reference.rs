@@ -136,16 +136,22 @@ impl Reference {
 
     /// `x_des(i)` for i = 1..=n at step `delta`.
     pub fn horizon(&self, delta: f64, n: usize) -> Vec<State> {
+        let mut out = Vec::with_capacity(n);
+        self.horizon_into(delta, n, &mut out);
+        out
+    }
+
+    /// [`Reference::horizon`] into a reused vector.
+    pub fn horizon_into(&self, delta: f64, n: usize, out: &mut Vec<State>) {
         let c = &self.filtered;
         let mut p = self.position;
         let mut yaw = self.yaw;
-        (1..=n)
-            .map(|_| {
-                yaw += c.yaw_rate * delta;
-                p += rot_z(yaw) * Vector3::new(c.vx, c.vy, 0.0) * delta;
-                self.state_at(p, yaw)
-            })
-            .collect()
+        out.clear();
+        out.extend((1..=n).map(|_| {
+            yaw += c.yaw_rate * delta;
+            p += rot_z(yaw) * Vector3::new(c.vx, c.vy, 0.0) * delta;
+            self.state_at(p, yaw)
+        }));
     }
 }
 

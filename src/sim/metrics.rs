@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::rotation::rot_z;
 use crate::model::srb::{self, State, THETA, V};
+use crate::sim::histogram::TimeHistogram;
 
 pub use crate::telemetry::Status;
 
@@ -19,7 +20,8 @@ pub struct Metrics {
     sum_pitch2: f64,
     sum_height_err2: f64,
     accumulated_cost: f64,
-    solve_ms: Vec<f64>,
+    /// Planner times (constant memory).
+    solve_ms: TimeHistogram,
     qp_iterations: u64,
     fallbacks: usize,
 }
@@ -168,9 +170,14 @@ impl Metrics {
         self.sum_pitch2 += x[THETA + 1].powi(2);
         self.sum_height_err2 += (x[2] - x_des[2]).powi(2);
         self.accumulated_cost += cost;
-        self.solve_ms.push(solve_time * 1e3);
+        self.solve_ms.add(solve_time * 1e3);
         self.qp_iterations += qp_iterations as u64;
         self.fallbacks += fallback as usize;
+    }
+
+    /// Planner ticks so far.
+    pub fn ticks(&self) -> usize {
+        self.ticks
     }
 
     /// Σ r so far.
@@ -187,15 +194,7 @@ impl Metrics {
         wall_time: f64,
     ) -> Summary {
         let n = self.ticks.max(1) as f64;
-        let mut ms = self.solve_ms.clone();
-        ms.sort_by(f64::total_cmp);
-        let pct = |q: f64| {
-            if ms.is_empty() {
-                0.0
-            } else {
-                ms[((ms.len() - 1) as f64 * q).round() as usize]
-            }
-        };
+        let ms = &self.solve_ms;
         let (start, last) = (
             self.start.unwrap_or_default(),
             self.last.unwrap_or_default(),
@@ -216,9 +215,9 @@ impl Metrics {
             rms_height_error_m: (self.sum_height_err2 / n).sqrt(),
             accumulated_running_cost: self.accumulated_cost,
             mean_running_cost: self.accumulated_cost / n,
-            mpc_solve_ms_mean: ms.iter().sum::<f64>() / n,
-            mpc_solve_ms_p99: pct(0.99),
-            mpc_solve_ms_max: ms.last().copied().unwrap_or(0.0),
+            mpc_solve_ms_mean: ms.sum() / n,
+            mpc_solve_ms_p99: ms.quantile(0.99),
+            mpc_solve_ms_max: ms.max(),
             qp_iterations_mean: self.qp_iterations as f64 / n,
             solver_fallbacks: self.fallbacks,
             mpc_ticks: self.ticks,

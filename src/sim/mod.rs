@@ -4,6 +4,7 @@
 pub mod bench;
 mod build;
 pub mod disturbance;
+pub mod histogram;
 pub mod metrics;
 pub mod parallel;
 pub mod random;

@@ -42,7 +42,7 @@ use crate::locomotion::gait::GaitError;
 use crate::locomotion::planner::LegPlanner;
 use crate::locomotion::reference::Reference;
 use crate::model::rotation::unwrap_near;
-use crate::model::srb::{Forces, State};
+use crate::model::srb::{Forces, Levers, State};
 use crate::plant::latency::Delayed;
 use crate::plant::{Plant, PlantError, RobotState};
 use crate::scenario::Scenario;
@@ -100,7 +100,7 @@ impl Progress {
 }
 
 /// The force planner's latest tick, as the telemetry sees it.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct PlannerTick {
     /// Simulation time of the tick (s).
     pub time: f64,
@@ -139,7 +139,12 @@ pub struct Simulation<'a> {
     sim_time: f64,
     yaw: f64,
     forces: Forces,
-    last_tick: Option<PlannerTick>,
+    /// The latest tick (valid once `has_tick`); its vectors are reused tick after tick.
+    tick: PlannerTick,
+    has_tick: bool,
+    /// The contact schedule and levers of the tick (reused).
+    contacts: Vec<[bool; 4]>,
+    levers: Vec<Levers>,
     frame_period: Option<f64>,
     /// Whether the sink wants tick records.
     ticks_wanted: bool,
@@ -240,7 +245,10 @@ impl<'a> Simulation<'a> {
             sim_time: 0.0,
             yaw,
             forces: Forces::zeros(),
-            last_tick: None,
+            tick: PlannerTick::default(),
+            has_tick: false,
+            contacts: Vec::new(),
+            levers: Vec::new(),
             frame_period,
             ticks_wanted,
             next_frame: 0.0,
@@ -261,7 +269,7 @@ impl<'a> Simulation<'a> {
 
     /// The force planner's latest tick.
     pub fn plan(&self) -> Option<&PlannerTick> {
-        self.last_tick.as_ref()
+        self.has_tick.then_some(&self.tick)
     }
 
     /// The metrics so far.
@@ -379,14 +387,29 @@ impl<'a> Simulation<'a> {
         }
         let x = state.srb_state();
         let x_des_now = self.reference.current();
-        let x_des = self.reference.horizon(self.delta, self.horizon);
-        let (contacts, levers) = self.legs.horizon(state, &x_des_now, &x_des, t, self.delta);
-        let plan = self.planner.plan(&MpcInput {
-            x0: &x,
-            x_des: &x_des,
-            levers: &levers,
-            contacts: &contacts,
-        })?;
+        self.has_tick = false;
+        let tick = &mut self.tick;
+        self.reference
+            .horizon_into(self.delta, self.horizon, &mut tick.x_des);
+        self.legs.horizon(
+            state,
+            &x_des_now,
+            &tick.x_des,
+            t,
+            self.delta,
+            &mut self.contacts,
+            &mut self.levers,
+        );
+        self.planner.plan(
+            &MpcInput {
+                x0: &x,
+                x_des: &tick.x_des,
+                levers: &self.levers,
+                contacts: &self.contacts,
+            },
+            &mut tick.plan,
+        )?;
+        let plan = &tick.plan;
         self.forces = plan.forces[0];
         // The planner learns from what it sees; the metrics score the exact state.
         let cost = self.planner.cost().eval(&x, &x_des_now, &self.forces);
@@ -419,13 +442,11 @@ impl<'a> Simulation<'a> {
             );
         }
         self.reference.advance(&target, &x, self.delta);
-        self.last_tick = Some(PlannerTick {
-            time: t,
-            plan,
-            x_des,
-            x_des_now,
-            running_cost: true_cost,
-        });
+        let tick = &mut self.tick;
+        tick.time = t;
+        tick.x_des_now = x_des_now;
+        tick.running_cost = true_cost;
+        self.has_tick = true;
         Ok(())
     }
 
@@ -437,7 +458,10 @@ impl<'a> Simulation<'a> {
         stance: &[bool; 4],
         torques: &crate::plant::JointTorques,
     ) {
-        let Some(tick) = &self.last_tick else { return };
+        if !self.has_tick {
+            return;
+        }
+        let tick = &self.tick;
         let progress = self.legs.swing_progress(t);
         let swing: [SwingInfo; 4] = std::array::from_fn(|leg| SwingInfo {
             liftoff: self.legs.liftoff_positions()[leg],

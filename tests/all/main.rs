@@ -1,6 +1,7 @@
 //! quadlab's behaviour tests, one module per behaviour, in one test binary (one link of
 //! MuJoCo and Rerun instead of one per file).
 
+mod allocations;
 mod bad_input;
 mod common;
 mod critic_learning;
@@ -15,6 +16,7 @@ mod mpc_rigid_body_standing;
 mod outputs;
 mod plant_errors;
 mod push_recovery;
+mod qp_solvers;
 mod randomness;
 mod recording;
 mod rql_actor;

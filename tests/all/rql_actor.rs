@@ -6,7 +6,7 @@ use crate::common;
 use common::*;
 use nalgebra::Vector3;
 use quadlab::control::critic::{CriticSettings, NZ};
-use quadlab::control::mpc::{Mpc, MpcInput, MpcSettings, Outcome};
+use quadlab::control::mpc::{Mpc, MpcInput, MpcOutput, MpcSettings, Outcome};
 use quadlab::control::rql::Rql;
 use quadlab::control::ForcePlanner;
 use quadlab::model::srb::{self, leg_force, State, THETA};
@@ -61,14 +61,17 @@ fn zero_weights_make_rql_the_mpc_one_step_shorter() {
         )
         .unwrap();
         let (x, x_des, lev, contacts) = input_data(n);
-        let a = rql
-            .plan(&MpcInput {
+        let mut a = MpcOutput::default();
+        rql.plan(
+            &MpcInput {
                 x0: &x,
                 x_des: &x_des,
                 levers: &lev,
                 contacts: &contacts,
-            })
-            .unwrap();
+            },
+            &mut a,
+        )
+        .unwrap();
         let b = mpc
             .solve(&MpcInput {
                 x0: &x,
@@ -107,14 +110,17 @@ fn a_terminal_q_changes_the_plan_and_keeps_the_constraints() {
     let mut heavy = [0.0; NZ];
     heavy[THETA] = 1e4; // a strong terminal penalty on roll
     rql.set_weights(heavy);
-    let a = rql
-        .plan(&MpcInput {
+    let mut a = MpcOutput::default();
+    rql.plan(
+        &MpcInput {
             x0: &x,
             x_des: &x_des,
             levers: &lev,
             contacts: &contacts,
-        })
-        .unwrap();
+        },
+        &mut a,
+    )
+    .unwrap();
     let mut mpc = Mpc::new(
         a1_params(),
         MpcSettings {

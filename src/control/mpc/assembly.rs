@@ -155,7 +155,13 @@ pub(super) fn walk_p(
             };
             sink(layout.x_col(i) + k, layout.x_col(i) + k, 2.0 * w);
         }
-        let cols: Vec<usize> = layout.force_col[i].iter().flatten().copied().collect();
+        let mut cols = [0usize; NLEGS];
+        let mut ncols = 0;
+        for col in layout.force_col[i].iter().flatten() {
+            cols[ncols] = *col;
+            ncols += 1;
+        }
+        let cols = &cols[..ncols];
         for (a, &ca) in cols.iter().enumerate() {
             for k in 0..3 {
                 let w = match q_weights {

@@ -20,8 +20,10 @@
 
 mod assembly;
 mod settings;
+mod stages;
 
 use std::collections::HashMap;
+use std::rc::Rc;
 use std::time::Instant;
 
 use nalgebra::Vector3;
@@ -29,9 +31,11 @@ use serde::Serialize;
 use thiserror::Error;
 
 use self::assembly::{project_force, structure, walk_a, walk_p, Layout};
-pub use self::settings::{FrictionModel, MpcSettings};
+pub use self::settings::{FrictionModel, MpcSettings, QpMethod, MAX_HORIZON};
+use self::stages::{fill_stages, ForceOwners};
 use super::cost::RunningCost;
 use super::qp::{QpError, QpSettings, QpSolver, QpStatus};
+use super::riccati::{RiccatiSettings, RiccatiSolver, RiccatiStatus, Stage};
 use crate::model::params::SrbParams;
 use crate::model::srb::{leg_force, Forces, Levers, Linearization, SrbModel, State, NLEGS, NX};
 
@@ -95,7 +99,7 @@ pub struct MpcInput<'a> {
 }
 
 /// How the returned plan was obtained.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Outcome {
     /// The QP was solved.
@@ -105,11 +109,12 @@ pub enum Outcome {
     /// The QP failed with no previous plan; m g is split among the stance feet.
     FallbackStatic,
     /// No foot is in stance anywhere in the horizon: zero forces, ballistic prediction.
+    #[default]
     NoStance,
 }
 
 /// A tick's result.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct MpcOutput {
     /// Planned forces `u*(i)`, world frame; swing feet are exactly zero.
     pub forces: Vec<Forces>,
@@ -151,20 +156,69 @@ pub fn rollout(
     levers: &[Levers],
     forces: &[Forces],
 ) -> Vec<State> {
+    let mut states = Vec::with_capacity(forces.len());
+    rollout_into(model, delta, x0, levers, forces, &mut states);
+    states
+}
+
+/// [`rollout`] into a reused vector.
+pub fn rollout_into(
+    model: &SrbModel,
+    delta: f64,
+    x0: &State,
+    levers: &[Levers],
+    forces: &[Forces],
+    states: &mut Vec<State>,
+) {
     let mut x = *x0;
-    forces
-        .iter()
-        .zip(levers)
-        .map(|(u, l)| {
-            x = model.step_euler(delta, &x, l, u);
-            x
-        })
-        .collect()
+    states.clear();
+    states.extend(forces.iter().zip(levers).map(|(u, l)| {
+        x = model.step_euler(delta, &x, l, u);
+        x
+    }));
+}
+
+/// A solver-cache key: the contact schedule, 4 bits per step, and whether the last step's
+/// cost is a Q-function (a fixed-size value: looking a pattern up allocates nothing).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct CacheKey {
+    bits: [u64; KEY_WORDS],
+    horizon: usize,
+    q_terminal: bool,
+}
+
+const KEY_WORDS: usize = (NLEGS * MAX_HORIZON).div_ceil(64);
+
+impl CacheKey {
+    fn new(contacts: &[[bool; NLEGS]], q_terminal: bool) -> Self {
+        let mut bits = [0u64; KEY_WORDS];
+        for (i, c) in contacts.iter().enumerate() {
+            for (leg, &stance) in c.iter().enumerate() {
+                if stance {
+                    let b = NLEGS * i + leg;
+                    bits[b / 64] |= 1 << (b % 64);
+                }
+            }
+        }
+        Self {
+            bits,
+            horizon: contacts.len(),
+            q_terminal,
+        }
+    }
+}
+
+/// What a QP solve reports back to the SQP loop.
+struct Solved {
+    status: QpStatus,
+    iterations: u32,
 }
 
 struct Cached {
-    layout: Layout,
-    solver: QpSolver,
+    layout: Rc<Layout>,
+    owners: ForceOwners,
+    /// Clarabel, built at the first tick that needs it for this pattern.
+    solver: Option<QpSolver>,
 }
 
 /// The MPC force planner. Keeps one Clarabel solver per contact-schedule pattern.
@@ -173,8 +227,13 @@ pub struct Mpc {
     settings: MpcSettings,
     cost: RunningCost,
     terminal: Terminal,
-    cache: HashMap<(Vec<[bool; NLEGS]>, bool), Cached>,
-    previous: Option<Vec<Forces>>,
+    cache: HashMap<CacheKey, Cached>,
+    riccati: RiccatiSolver,
+    stages: Vec<Stage>,
+    riccati_fallbacks: usize,
+    z: Vec<f64>,
+    previous: Vec<Forces>,
+    has_previous: bool,
     fallbacks: usize,
     p_values: Vec<f64>,
     a_values: Vec<f64>,
@@ -203,7 +262,12 @@ impl Mpc {
             cost,
             terminal: Terminal::Running,
             cache: HashMap::new(),
-            previous: None,
+            riccati: RiccatiSolver::default(),
+            stages: Vec::new(),
+            riccati_fallbacks: 0,
+            z: Vec::new(),
+            previous: Vec::new(),
+            has_previous: false,
             fallbacks: 0,
             p_values: Vec::new(),
             a_values: Vec::new(),
@@ -231,6 +295,12 @@ impl Mpc {
     /// Sets the last step's cost (RQL's Q-function, or back to the running cost).
     pub fn set_terminal(&mut self, terminal: Terminal) {
         self.terminal = terminal;
+    }
+
+    /// Forgets the previous plan: the next tick starts from static forces, not from the
+    /// shifted plan.
+    pub fn forget_plan(&mut self) {
+        self.has_previous = false;
     }
 
     /// Number of ticks that fell back because the QP did not solve.
@@ -275,107 +345,115 @@ impl Mpc {
         Ok(())
     }
 
-    /// The initial guess of the forces: the previous plan shifted by one step (its last
-    /// step repeated), else static forces; swing feet zeroed.
-    fn initial_forces(&self, contacts: &[[bool; NLEGS]]) -> Vec<Forces> {
+    /// The initial guess of the forces into `out`: the previous plan shifted by one step
+    /// (its last step repeated), else static forces; swing feet zeroed.
+    fn initial_forces_into(&self, contacts: &[[bool; NLEGS]], out: &mut Vec<Forces>) {
         let weight = self.model.params().mg();
         let n = contacts.len();
-        (0..n)
-            .map(|i| {
-                let mut u = match &self.previous {
-                    Some(prev) if prev.len() == n => prev[(i + 1).min(n - 1)],
-                    _ => static_forces(&contacts[i], weight),
-                };
-                for leg in 0..NLEGS {
-                    if !contacts[i][leg] {
-                        u.fixed_rows_mut::<3>(3 * leg).fill(0.0);
-                    }
+        let shifted = self.has_previous && self.previous.len() == n;
+        out.clear();
+        out.extend((0..n).map(|i| {
+            let mut u = if shifted {
+                self.previous[(i + 1).min(n - 1)]
+            } else {
+                static_forces(&contacts[i], weight)
+            };
+            for leg in 0..NLEGS {
+                if !contacts[i][leg] {
+                    u.fixed_rows_mut::<3>(3 * leg).fill(0.0);
                 }
-                u
-            })
-            .collect()
+            }
+            u
+        }));
+    }
+
+    /// Keeps `forces` as the plan the next tick is warm-started from.
+    fn remember(&mut self, forces: &[Forces]) {
+        self.previous.clear();
+        self.previous.extend_from_slice(forces);
+        self.has_previous = true;
     }
 
     /// One tick: plans forces over the horizon.
     pub fn solve(&mut self, input: &MpcInput) -> Result<MpcOutput, MpcError> {
+        let mut out = MpcOutput::default();
+        self.solve_into(input, &mut out)?;
+        Ok(out)
+    }
+
+    /// One tick into `out`, whose vectors are reused: after the first ticks of each contact
+    /// pattern, a tick allocates nothing (with the Riccati solver).
+    pub fn solve_into(&mut self, input: &MpcInput, out: &mut MpcOutput) -> Result<(), MpcError> {
         let start = Instant::now();
         self.check_input(input)?;
         let n = self.settings.horizon;
         let delta = self.settings.delta;
+        out.step_norms.clear();
         if input.contacts.iter().all(|c| c.iter().all(|s| !s)) {
-            let forces = vec![Forces::zeros(); n];
-            let states = rollout(&self.model, delta, input.x0, input.levers, &forces);
-            self.previous = Some(forces.clone());
-            return Ok(MpcOutput {
-                forces,
-                states,
-                outcome: Outcome::NoStance,
-                status: QpStatus::Unsolved,
-                qp_iterations: 0,
-                sqp_iterations: 0,
-                step_norms: Vec::new(),
-                solve_time: start.elapsed().as_secs_f64(),
-            });
+            out.forces.clear();
+            out.forces.resize(n, Forces::zeros());
+            rollout_into(
+                &self.model,
+                delta,
+                input.x0,
+                input.levers,
+                &out.forces,
+                &mut out.states,
+            );
+            self.remember(&out.forces);
+            out.outcome = Outcome::NoStance;
+            out.status = QpStatus::Unsolved;
+            out.qp_iterations = 0;
+            out.sqp_iterations = 0;
+            out.solve_time = start.elapsed().as_secs_f64();
+            return Ok(());
         }
 
-        let mut forces = self.initial_forces(input.contacts);
-        let mut states = rollout(&self.model, delta, input.x0, input.levers, &forces);
-
-        let key = (
-            input.contacts.to_vec(),
-            matches!(self.terminal, Terminal::Q(_)),
+        self.initial_forces_into(input.contacts, &mut out.forces);
+        rollout_into(
+            &self.model,
+            delta,
+            input.x0,
+            input.levers,
+            &out.forces,
+            &mut out.states,
         );
+
+        let key = CacheKey::new(input.contacts, matches!(self.terminal, Terminal::Q(_)));
         if !self.cache.contains_key(&key) {
             if self.cache.len() >= CACHE_LIMIT {
                 self.cache.clear();
             }
             let layout = Layout::new(input.contacts);
-            let structure = structure(&layout, &self.settings, &self.terminal);
-            let qp_settings = QpSettings {
-                max_iterations: self.settings.qp_max_iterations,
-                tolerance: self.settings.qp_tolerance,
-                ..QpSettings::default()
-            };
-            let solver = QpSolver::new(structure, &qp_settings)?;
-            self.cache.insert(key.clone(), Cached { layout, solver });
+            let owners = ForceOwners::new(&layout);
+            self.cache.insert(
+                key,
+                Cached {
+                    layout: Rc::new(layout),
+                    owners,
+                    solver: None,
+                },
+            );
         }
 
         // Cost: P and q do not depend on the linearisation.
-        let Cached { layout, .. } = &self.cache[&key];
-        let layout = layout.clone();
-        self.p_values.clear();
-        walk_p(
-            &layout,
-            &self.cost,
-            self.settings.gamma,
-            &self.terminal,
-            |_, _, v| self.p_values.push(v),
-        );
+        let layout = Rc::clone(&self.cache[&key].layout);
         self.fill_q(&layout, input);
 
         let mut status = QpStatus::Unsolved;
         let mut qp_iterations = 0;
-        let mut step_norms = Vec::new();
         let mut solved_once = false;
         for _ in 0..self.settings.sqp_iterations {
-            self.linearize(input, &states, &forces);
-            self.a_values.clear();
-            let a_values = &mut self.a_values;
-            walk_a(&layout, &self.settings, &self.lin, |_, _, v| {
-                a_values.push(v)
-            });
-            self.fill_b(&layout, &states, &forces);
-            let cached = self.cache.get_mut(&key).expect("solver cached above");
-            let solution = cached
-                .solver
-                .solve(&self.p_values, &self.q, &self.a_values, &self.b)?;
+            self.linearize(input, &out.states, &out.forces);
+            let solution = self.solve_qp(&key, &layout, &out.states, &out.forces)?;
             status = solution.status;
             qp_iterations += solution.iterations;
             if !status.is_usable() {
                 break;
             }
             solved_once = true;
-            let z = solution.z;
+            let z = &self.z;
+            let (states, forces) = (&mut out.states, &mut out.forces);
             let mut step: f64 = 0.0;
             for i in 0..n {
                 for k in 0..NX {
@@ -394,7 +472,7 @@ impl Mpc {
                     }
                 }
             }
-            step_norms.push(step);
+            out.step_norms.push(step);
             if step < self.settings.sqp_tolerance {
                 break;
             }
@@ -404,36 +482,129 @@ impl Mpc {
             Outcome::Optimal
         } else {
             self.fallbacks += 1;
-            let weight = self.model.params().mg();
-            let (f, outcome) = match &self.previous {
-                Some(prev) if prev.len() == n => (
-                    self.initial_forces(input.contacts),
-                    Outcome::FallbackShifted,
-                ),
-                _ => (
-                    input
-                        .contacts
-                        .iter()
-                        .map(|c| static_forces(c, weight))
-                        .collect(),
-                    Outcome::FallbackStatic,
-                ),
+            let outcome = if self.has_previous && self.previous.len() == n {
+                self.initial_forces_into(input.contacts, &mut out.forces);
+                Outcome::FallbackShifted
+            } else {
+                let weight = self.model.params().mg();
+                out.forces.clear();
+                out.forces
+                    .extend(input.contacts.iter().map(|c| static_forces(c, weight)));
+                Outcome::FallbackStatic
             };
-            forces = f;
-            states = rollout(&self.model, delta, input.x0, input.levers, &forces);
+            rollout_into(
+                &self.model,
+                delta,
+                input.x0,
+                input.levers,
+                &out.forces,
+                &mut out.states,
+            );
             outcome
         };
-        self.previous = Some(forces.clone());
-        Ok(MpcOutput {
-            forces,
-            states,
-            outcome,
-            status,
-            qp_iterations,
-            sqp_iterations: step_norms.len().max(1),
-            step_norms,
-            solve_time: start.elapsed().as_secs_f64(),
+        self.remember(&out.forces);
+        out.outcome = outcome;
+        out.status = status;
+        out.qp_iterations = qp_iterations;
+        out.sqp_iterations = out.step_norms.len().max(1);
+        out.solve_time = start.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    /// Poses and solves the QP at the current linearisation with the configured solver; the
+    /// solution is left in `self.z` in the sparse layout (states, then stance forces).
+    fn solve_qp(
+        &mut self,
+        key: &CacheKey,
+        layout: &Layout,
+        states: &[State],
+        forces: &[Forces],
+    ) -> Result<Solved, MpcError> {
+        let mut iterations = 0;
+        if self.settings.uses_riccati() {
+            let cached = &self.cache[key];
+            let (cost, terminal, gamma) = (&self.cost, &self.terminal, self.settings.gamma);
+            fill_stages(
+                &mut self.stages,
+                layout,
+                &cached.owners,
+                &self.lin,
+                states,
+                forces,
+                &self.q,
+                |sink| walk_p(layout, cost, gamma, terminal, sink),
+            );
+            let settings = RiccatiSettings {
+                mu: self.settings.mu,
+                f_max: self.settings.f_max,
+                max_iterations: self.settings.qp_max_iterations,
+                tolerance: self.settings.qp_tolerance,
+            };
+            let out = self.riccati.solve(&self.stages, forces, &settings);
+            iterations = out.iterations;
+            if out.status == RiccatiStatus::Solved {
+                self.z.clear();
+                self.z.resize(layout.n, 0.0);
+                for (i, x) in self.riccati.states().iter().enumerate() {
+                    self.z[layout.x_col(i)..layout.x_col(i) + NX].copy_from_slice(x.as_slice());
+                }
+                for (i, u) in self.riccati.forces().iter().enumerate() {
+                    for (leg, col) in layout.force_col[i].iter().enumerate() {
+                        if let Some(col) = *col {
+                            self.z[col..col + 3]
+                                .copy_from_slice(&u.as_slice()[3 * leg..3 * leg + 3]);
+                        }
+                    }
+                }
+                return Ok(Solved {
+                    status: QpStatus::Solved,
+                    iterations,
+                });
+            }
+            // Not solved: Clarabel gets the same QP.
+            self.riccati_fallbacks += 1;
+        }
+        self.p_values.clear();
+        let p_values = &mut self.p_values;
+        walk_p(
+            layout,
+            &self.cost,
+            self.settings.gamma,
+            &self.terminal,
+            |_, _, v| p_values.push(v),
+        );
+        self.fill_b(layout, states, forces);
+        self.a_values.clear();
+        let a_values = &mut self.a_values;
+        walk_a(layout, &self.settings, &self.lin, |_, _, v| {
+            a_values.push(v)
+        });
+        let cached = self
+            .cache
+            .get_mut(key)
+            .expect("pattern cached before solving");
+        if cached.solver.is_none() {
+            let qp_settings = QpSettings {
+                max_iterations: self.settings.qp_max_iterations,
+                tolerance: self.settings.qp_tolerance,
+                ..QpSettings::default()
+            };
+            let shape = structure(layout, &self.settings, &self.terminal);
+            cached.solver = Some(QpSolver::new(shape, &qp_settings)?);
+        }
+        let solver = cached.solver.as_mut().expect("solver was just built");
+        let solution = solver.solve(&self.p_values, &self.q, &self.a_values, &self.b)?;
+        self.z.clear();
+        self.z.extend_from_slice(solution.z);
+        Ok(Solved {
+            status: solution.status,
+            iterations: iterations + solution.iterations,
         })
+    }
+
+    /// Ticks whose QP the Riccati solver did not solve (Clarabel solved them instead).
+    pub fn riccati_fallbacks(&self) -> usize {
+        self.riccati_fallbacks
     }
 
     /// Linearises `Φ` at `(x̂ᵢ₋₁, uᵢ)` for every step (`x̂₋₁ = x₀`).

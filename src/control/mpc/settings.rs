@@ -16,6 +16,23 @@ pub enum FrictionModel {
     Cone,
 }
 
+/// The longest horizon accepted.
+pub const MAX_HORIZON: usize = 200;
+
+/// Which solver solves each SQP iteration's QP (the same QP either way).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum QpMethod {
+    /// `riccati` with the friction pyramid, `clarabel` with the cone.
+    #[default]
+    Auto,
+    /// The structure-exploiting interior point (`control::riccati`); pyramid only. A tick
+    /// it does not solve is solved again by Clarabel.
+    Riccati,
+    /// Clarabel on the sparse formulation (states and stance forces as variables).
+    Clarabel,
+}
+
 /// MPC settings.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -44,6 +61,8 @@ pub struct MpcSettings {
     pub qp_max_iterations: u32,
     /// QP tolerance.
     pub qp_tolerance: f64,
+    /// QP solver: `auto` (default), `riccati` or `clarabel`.
+    pub solver: QpMethod,
 }
 
 impl Default for MpcSettings {
@@ -64,6 +83,7 @@ impl Default for MpcSettings {
             sqp_tolerance: 1e-4,
             qp_max_iterations: 50,
             qp_tolerance: 1e-6,
+            solver: QpMethod::default(),
         }
     }
 }
@@ -78,7 +98,7 @@ impl MpcSettings {
                 value,
             })
         };
-        if self.horizon == 0 || self.horizon > 200 {
+        if self.horizon == 0 || self.horizon > MAX_HORIZON {
             return bad("horizon", "1..=200", self.horizon.to_string());
         }
         if !(self.delta > 0.0 && self.delta <= 1.0) {
@@ -135,6 +155,22 @@ impl MpcSettings {
         if !(self.qp_tolerance > 0.0 && self.qp_tolerance < 1.0) {
             return bad("qp_tolerance", "(0, 1)", self.qp_tolerance.to_string());
         }
+        if self.solver == QpMethod::Riccati && self.friction == FrictionModel::Cone {
+            return bad(
+                "solver",
+                "\"clarabel\" or \"auto\" with friction = \"cone\" (riccati knows only the pyramid)",
+                "\"riccati\"".into(),
+            );
+        }
         Ok(())
+    }
+
+    /// Whether the Riccati solver is used (else Clarabel).
+    pub fn uses_riccati(&self) -> bool {
+        match self.solver {
+            QpMethod::Auto => self.friction == FrictionModel::Pyramid,
+            QpMethod::Riccati => true,
+            QpMethod::Clarabel => false,
+        }
     }
 }

@@ -64,6 +64,8 @@ pub struct MujocoPlant {
     warning_baseline: Vec<i32>,
     state: RobotState,
     srb: SrbParams,
+    /// Workspace for the foot Jacobians (3 × nv).
+    jacp: Vec<f64>,
 }
 
 fn missing(path: &Path, kind: &'static str, name: &str) -> PlantError {
@@ -252,6 +254,7 @@ impl MujocoPlant {
                 inertia: Matrix3::zeros(),
                 gravity: 0.0,
             },
+            jacp: Vec::new(),
         };
         plant.reset()?;
         plant.srb = plant.composite_params();

@@ -11,6 +11,7 @@ impl MujocoPlant {
     pub(super) fn refresh_state(&mut self) {
         self.data.subtree_vel();
         let trunk = self.trunk;
+        let jacp = &mut self.jacp;
         let d = &self.data;
         let rotation = mat3(&d.xmat()[trunk]);
         let qpos = d.qpos();
@@ -39,8 +40,21 @@ impl MujocoPlant {
         }
         let nv = qvel.len();
         for (leg, b) in self.legs.iter().enumerate() {
-            // Translational Jacobian of the foot site, 3 × nv, row-major.
-            let (jacp, _) = d.jac_site(true, false, b.site);
+            // Translational Jacobian of the foot site, 3 × nv, row-major, into a buffer kept
+            // between steps (`MjData::jac_site` returns new vectors every call).
+            jacp.resize(3 * nv, 0.0);
+            // SAFETY: model and data are valid and belong together; `jacp` holds 3 nv
+            // numbers; `b.site` was resolved from this model at bind time; no rotational
+            // Jacobian is asked for.
+            unsafe {
+                mujoco_rs::mujoco_c::mj_jacSite(
+                    d.model().ffi(),
+                    d.ffi(),
+                    jacp.as_mut_ptr(),
+                    std::ptr::null_mut(),
+                    b.site as i32,
+                );
+            }
             let mut velocity = Vector3::zeros();
             for r in 0..3 {
                 velocity[r] = (0..nv).map(|c| jacp[r * nv + c] * qvel[c]).sum();

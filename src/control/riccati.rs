@@ -1,0 +1,856 @@
+//! A structure-exploiting interior-point solver for the MPC's optimal-control QP.
+//!
+//! ```text
+//! min  Σᵢ ½ xᵢᵀ Qᵢ xᵢ + qᵢᵀ xᵢ + ½ uᵢᵀ Rᵢ uᵢ + rᵢᵀ uᵢ
+//! s.t. xᵢ = Aᵢ xᵢ₋₁ + Bᵢ uᵢ + cᵢ   (x₋₁ = 0: the initial state is folded into c₀)
+//!      D uᵢ ≤ d per stance foot     (friction pyramid |f_x|, |f_y| ≤ μ f_z and f_z ≤ f_max)
+//! ```
+//!
+//! The iterates keep the dynamics exactly, so a primal-dual (Mehrotra predictor-corrector)
+//! Newton step is an unconstrained LQ problem in `Δu` with the stage Hessians
+//! `R̃ᵢ = Rᵢ + Dᵀ (Λ S⁻¹) D`. That LQ problem is solved by a Riccati recursion in O(N) with
+//! fixed-size 12 × 12 blocks:
+//!
+//! ```text
+//! P_{N−1} = Q_{N−1};  H_uu = R̃ᵢ + Bᵢᵀ Pᵢ Bᵢ,  H_ux = Bᵢᵀ Pᵢ Aᵢ,  Kᵢ = −H_uu⁻¹ H_ux,
+//! Pᵢ₋₁ = Qᵢ₋₁ + Aᵢᵀ Pᵢ Aᵢ + Kᵢᵀ H_ux;   kᵢ = −H_uu⁻¹ (ρᵢ + Bᵢᵀ pᵢ),  pᵢ₋₁ = Aᵢᵀ pᵢ + Kᵢᵀ (ρᵢ + Bᵢᵀ pᵢ)
+//! ```
+//!
+//! where `ρ` carries the whole reduced gradient on the forces. The predictor and the
+//! corrector share one factorisation. It solves the same QP as the sparse Clarabel
+//! formulation (a test compares both to 1e-6 N); it knows only the pyramid, and it reports
+//! non-convergence as a status, like Clarabel, so the caller can fall back.
+//!
+//! Swing feet are not variables: their columns of `Bᵢ` must be zero and their rows of `Rᵢ`
+//! the identity, so their forces stay exactly zero.
+
+use nalgebra::SMatrix;
+
+use crate::model::srb::{Forces, State, NLEGS, NU, NX};
+
+type Mat = SMatrix<f64, NX, NX>;
+type MatXU = SMatrix<f64, NX, NU>;
+type MatUU = SMatrix<f64, NU, NU>;
+
+/// Constraint rows per stance foot: `f_x − μ f_z`, `−f_x − μ f_z`, `f_y − μ f_z`,
+/// `−f_y − μ f_z` (all ≤ 0) and `f_z ≤ f_max`.
+pub const ROWS_PER_FOOT: usize = 5;
+
+/// One stage of the problem (step i of the horizon).
+#[derive(Clone, Debug)]
+pub struct Stage {
+    /// `Aᵢ` (unused for i = 0).
+    pub a: Mat,
+    /// `Bᵢ`, zero columns for swing feet.
+    pub b: MatXU,
+    /// `cᵢ`.
+    pub c: State,
+    /// `Qᵢ` (symmetric, positive semi-definite).
+    pub q: Mat,
+    /// `qᵢ`.
+    pub q_lin: State,
+    /// `Rᵢ` (symmetric, positive definite; identity rows for swing feet).
+    pub r: MatUU,
+    /// `rᵢ` (zero for swing feet).
+    pub r_lin: Forces,
+    /// Which feet carry force.
+    pub stance: [bool; NLEGS],
+}
+
+impl Default for Stage {
+    fn default() -> Self {
+        Self {
+            a: Mat::zeros(),
+            b: MatXU::zeros(),
+            c: State::zeros(),
+            q: Mat::zeros(),
+            q_lin: State::zeros(),
+            r: MatUU::identity(),
+            r_lin: Forces::zeros(),
+            stance: [false; NLEGS],
+        }
+    }
+}
+
+/// Solver settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RiccatiSettings {
+    /// Friction coefficient of the pyramid.
+    pub mu: f64,
+    /// Normal force bound (N).
+    pub f_max: f64,
+    /// Iteration limit.
+    pub max_iterations: u32,
+    /// Tolerance on the residuals and the mean complementarity (relative to their scale).
+    pub tolerance: f64,
+}
+
+/// How a solve ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RiccatiStatus {
+    /// Converged to tolerance.
+    Solved,
+    /// Iteration limit reached.
+    MaxIterations,
+    /// A Newton system was not positive definite, or a value was not finite.
+    NumericalError,
+}
+
+/// The result of a solve: the status and the iterations taken; the solution is read with
+/// [`RiccatiSolver::forces`] and [`RiccatiSolver::states`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RiccatiOutcome {
+    /// How it ended.
+    pub status: RiccatiStatus,
+    /// Interior-point iterations.
+    pub iterations: u32,
+}
+
+/// A 12-vector and a 12 × 12 matrix (row-major) of plain arrays: the inner loops run on
+/// the stage's actual sizes (`nu` stance-force entries, the nonzero rows of `B`, the
+/// nonzeros of `A − I`), which nalgebra's fixed 12 × 12 products cannot skip.
+type Vec12 = [f64; NX];
+type Mat12 = [[f64; NX]; NX];
+
+/// Maximal constraint rows of one stage.
+const MAX_ROWS: usize = ROWS_PER_FOOT * NLEGS;
+
+/// A stage in its compact form, built once per solve.
+#[derive(Clone, Debug)]
+struct Compact {
+    /// Stance-force entries of the stage (3 per stance foot).
+    nu: usize,
+    /// Full force index of each compact entry.
+    cols: [usize; NU],
+    /// `B` restricted to the stance columns: `b[row][j]`.
+    b: Mat12,
+    /// Rows of `B` that are not zero.
+    brows: [usize; NX],
+    nbrows: usize,
+    /// Nonzeros `(row, col, value)` of `A − I`.
+    /// (a vector whose capacity is kept between solves: no allocation after the first).
+    e: Vec<(usize, usize, f64)>,
+    /// `R` and `r` on the stance entries.
+    r: Mat12,
+    r_lin: Vec12,
+}
+
+impl Default for Compact {
+    fn default() -> Self {
+        Self {
+            nu: 0,
+            cols: [0; NU],
+            b: [[0.0; NX]; NX],
+            brows: [0; NX],
+            nbrows: 0,
+            e: Vec::new(),
+            r: [[0.0; NX]; NX],
+            r_lin: [0.0; NX],
+        }
+    }
+}
+
+impl Compact {
+    fn build(&mut self, st: &Stage) {
+        self.nu = 0;
+        for leg in 0..NLEGS {
+            if st.stance[leg] {
+                for k in 0..3 {
+                    self.cols[self.nu] = 3 * leg + k;
+                    self.nu += 1;
+                }
+            }
+        }
+        let nu = self.nu;
+        self.nbrows = 0;
+        for row in 0..NX {
+            let mut any = false;
+            for j in 0..nu {
+                let v = st.b[(row, self.cols[j])];
+                self.b[row][j] = v;
+                any |= v != 0.0;
+            }
+            if any {
+                self.brows[self.nbrows] = row;
+                self.nbrows += 1;
+            }
+        }
+        self.e.clear();
+        for row in 0..NX {
+            for col in 0..NX {
+                let v = st.a[(row, col)] - if row == col { 1.0 } else { 0.0 };
+                if v != 0.0 {
+                    self.e.push((row, col, v));
+                }
+            }
+        }
+        for j in 0..nu {
+            self.r_lin[j] = st.r_lin[self.cols[j]];
+            for k in 0..nu {
+                self.r[j][k] = st.r[(self.cols[j], self.cols[k])];
+            }
+        }
+    }
+
+    /// `y = A x`.
+    fn a_times(&self, x: &Vec12) -> Vec12 {
+        let mut y = *x;
+        for &(r, c, v) in &self.e {
+            y[r] += v * x[c];
+        }
+        y
+    }
+
+    /// `y = Aᵀ x`.
+    fn at_times(&self, x: &Vec12) -> Vec12 {
+        let mut y = *x;
+        for &(r, c, v) in &self.e {
+            y[c] += v * x[r];
+        }
+        y
+    }
+
+    /// `y = B u` (compact `u`).
+    fn b_times(&self, u: &Vec12) -> Vec12 {
+        let mut y = [0.0; NX];
+        for &row in &self.brows[..self.nbrows] {
+            y[row] = (0..self.nu).map(|j| self.b[row][j] * u[j]).sum();
+        }
+        y
+    }
+
+    /// `y = Bᵀ x` (compact `y`).
+    fn bt_times(&self, x: &Vec12) -> Vec12 {
+        let mut y = [0.0; NX];
+        for &row in &self.brows[..self.nbrows] {
+            for j in 0..self.nu {
+                y[j] += self.b[row][j] * x[row];
+            }
+        }
+        y
+    }
+}
+
+/// Per-stage interior-point data: slacks and multipliers of the foot rows (compact foot
+/// order: the stage's stance feet in leg order).
+#[derive(Clone, Copy, Debug)]
+struct Rows {
+    s: [f64; MAX_ROWS],
+    lambda: [f64; MAX_ROWS],
+}
+
+impl Default for Rows {
+    fn default() -> Self {
+        Self {
+            s: [0.0; MAX_ROWS],
+            lambda: [0.0; MAX_ROWS],
+        }
+    }
+}
+
+/// Per-stage factorisation of the Newton system: the Cholesky factor `L` of `H_uu` (lower,
+/// compact) and `Y = L⁻¹ H_ux` (`nu × 12`). The feedback is `K = −L⁻ᵀ Y`, never formed:
+/// `K Δx = −L⁻ᵀ (Y Δx)`, `Kᵀ h = −Yᵀ (L⁻¹ h)` and `Kᵀ H_ux = −Yᵀ Y`.
+#[derive(Clone, Copy, Debug)]
+struct Factor {
+    l: Mat12,
+    y: Mat12,
+}
+
+impl Default for Factor {
+    fn default() -> Self {
+        Self {
+            l: [[0.0; NX]; NX],
+            y: [[0.0; NX]; NX],
+        }
+    }
+}
+
+/// In-place Cholesky `H = L Lᵀ` of the leading `n × n` block; false if not positive definite.
+fn cholesky(h: &mut Mat12, n: usize) -> bool {
+    for j in 0..n {
+        let mut d = h[j][j];
+        for k in 0..j {
+            d -= h[j][k] * h[j][k];
+        }
+        if !(d > 0.0 && d.is_finite()) {
+            return false;
+        }
+        let d = d.sqrt();
+        h[j][j] = d;
+        for i in j + 1..n {
+            let mut v = h[i][j];
+            for k in 0..j {
+                v -= h[i][k] * h[j][k];
+            }
+            h[i][j] = v / d;
+        }
+    }
+    true
+}
+
+/// Solves `L x = b` in place on the first `n` entries.
+fn lower_solve(l: &Mat12, n: usize, x: &mut Vec12) {
+    for i in 0..n {
+        let mut v = x[i];
+        for k in 0..i {
+            v -= l[i][k] * x[k];
+        }
+        x[i] = v / l[i][i];
+    }
+}
+
+/// Solves `Lᵀ x = b` in place on the first `n` entries.
+fn upper_solve(l: &Mat12, n: usize, x: &mut Vec12) {
+    for i in (0..n).rev() {
+        let mut v = x[i];
+        for k in i + 1..n {
+            v -= l[k][i] * x[k];
+        }
+        x[i] = v / l[i][i];
+    }
+}
+
+/// The solver; its workspaces are sized at the first solve of a horizon and reused, so
+/// later solves do not allocate.
+#[derive(Debug, Default)]
+pub struct RiccatiSolver {
+    compact: Vec<Compact>,
+    u: Vec<Vec12>,
+    x: Vec<State>,
+    rows: Vec<Rows>,
+    du: Vec<Vec12>,
+    drows: Vec<Rows>,
+    affine: Vec<Rows>,
+    rho: Vec<Vec12>,
+    rd: Vec<Vec12>,
+    factors: Vec<Factor>,
+    forces: Vec<Forces>,
+}
+
+/// `D f` for one foot force `f`.
+fn d_times(f: &[f64], mu: f64) -> [f64; ROWS_PER_FOOT] {
+    let t = mu * f[2];
+    [f[0] - t, -f[0] - t, f[1] - t, -f[1] - t, f[2]]
+}
+
+/// `Dᵀ v` for one foot.
+fn dt_times(v: &[f64], mu: f64) -> [f64; 3] {
+    [
+        v[0] - v[1],
+        v[2] - v[3],
+        -mu * (v[0] + v[1] + v[2] + v[3]) + v[4],
+    ]
+}
+
+/// The right-hand sides `d` of the foot rows.
+fn d_bounds(f_max: f64) -> [f64; ROWS_PER_FOOT] {
+    [0.0, 0.0, 0.0, 0.0, f_max]
+}
+
+/// Rows of compact foot `f` (entries `3f..3f+3`): `5f..5f+5`.
+fn foot_rows(f: usize) -> std::ops::Range<usize> {
+    ROWS_PER_FOOT * f..ROWS_PER_FOOT * (f + 1)
+}
+
+impl RiccatiSolver {
+    /// The forces of the last solve (swing feet exactly zero).
+    pub fn forces(&self) -> &[Forces] {
+        &self.forces
+    }
+
+    /// The states of the last solve (`xᵢ` at the end of step i).
+    pub fn states(&self) -> &[State] {
+        &self.x
+    }
+
+    fn resize(&mut self, n: usize) {
+        self.compact.resize_with(n, Compact::default);
+        self.u.resize(n, [0.0; NX]);
+        self.x.resize(n, State::zeros());
+        self.rows.resize(n, Rows::default());
+        self.du.resize(n, [0.0; NX]);
+        self.drows.resize(n, Rows::default());
+        self.affine.resize(n, Rows::default());
+        self.rho.resize(n, [0.0; NX]);
+        self.rd.resize(n, [0.0; NX]);
+        self.factors.resize(n, Factor::default());
+        self.forces.resize(n, Forces::zeros());
+    }
+
+    /// Solves from the start guess `u_start` (infeasible starts are fine).
+    pub fn solve(
+        &mut self,
+        stages: &[Stage],
+        u_start: &[Forces],
+        settings: &RiccatiSettings,
+    ) -> RiccatiOutcome {
+        let n = stages.len();
+        self.resize(n);
+        let (mu, d) = (settings.mu, d_bounds(settings.f_max));
+        let mut m = 0usize;
+        for i in 0..n {
+            self.compact[i].build(&stages[i]);
+            let c = &self.compact[i];
+            for j in 0..c.nu {
+                self.u[i][j] = u_start[i][c.cols[j]];
+            }
+            for f in 0..c.nu / 3 {
+                m += ROWS_PER_FOOT;
+                let df = d_times(&self.u[i][3 * f..3 * f + 3], mu);
+                for (j, row) in foot_rows(f).enumerate() {
+                    // A strictly interior slack and unit complementarity `s λ = 1` (this
+                    // start took 13 % fewer iterations than λ = 1 on the test problems).
+                    let s0 = (d[j] - df[j]).max(1.0);
+                    self.rows[i].s[row] = s0;
+                    self.rows[i].lambda[row] = 1.0 / s0;
+                }
+            }
+        }
+        let scale_d = settings.f_max.max(1.0);
+        let mut status = RiccatiStatus::MaxIterations;
+        let mut iterations = 0;
+        for _ in 0..settings.max_iterations {
+            self.rollout(stages);
+            let (grad_scale, objective) = self.dual_residual(stages, mu);
+            let (rp_max, gap) = self.primal_residual_and_gap(mu, &d, m);
+            let rd_max = self
+                .rd
+                .iter()
+                .flat_map(|r| r.iter())
+                .fold(0.0f64, |a, v| a.max(v.abs()));
+            if !(rd_max.is_finite() && rp_max.is_finite() && gap.is_finite()) {
+                status = RiccatiStatus::NumericalError;
+                break;
+            }
+            let tol = settings.tolerance;
+            // Clarabel's tests: residuals relative to their scale, and the duality gap
+            // `sᵀλ` absolute or relative to the objective.
+            let total_gap = gap * m as f64;
+            let gap_ok = total_gap <= tol || total_gap <= tol * objective.abs();
+            if rd_max <= tol * (1.0 + grad_scale) && rp_max <= tol * scale_d && gap_ok {
+                status = RiccatiStatus::Solved;
+                break;
+            }
+            iterations += 1;
+            if !self.factor(stages, mu) {
+                status = RiccatiStatus::NumericalError;
+                break;
+            }
+            // Predictor: the affine-scaling direction (target complementarity 0).
+            self.direction(mu, &d, None);
+            let alpha_aff = self.step_to_boundary(1.0);
+            let mut mu_aff = 0.0;
+            for i in 0..n {
+                let (r, dr) = (&self.rows[i], &self.drows[i]);
+                for j in 0..ROWS_PER_FOOT * self.compact[i].nu / 3 {
+                    mu_aff +=
+                        (r.s[j] + alpha_aff * dr.s[j]) * (r.lambda[j] + alpha_aff * dr.lambda[j]);
+                }
+            }
+            let sigma = if m > 0 {
+                (mu_aff / m as f64 / gap).clamp(0.0, 1.0).powi(3)
+            } else {
+                0.0
+            };
+            // Corrector: centring plus the second-order term of the predictor.
+            let mut affine = std::mem::take(&mut self.affine);
+            affine.copy_from_slice(&self.drows);
+            self.direction(mu, &d, Some((&affine, sigma * gap)));
+            self.affine = affine;
+            let alpha = self.step_to_boundary(0.99);
+            for i in 0..n {
+                let nu = self.compact[i].nu;
+                for j in 0..nu {
+                    self.u[i][j] += alpha * self.du[i][j];
+                }
+                for j in 0..ROWS_PER_FOOT * nu / 3 {
+                    self.rows[i].s[j] += alpha * self.drows[i].s[j];
+                    self.rows[i].lambda[j] += alpha * self.drows[i].lambda[j];
+                }
+            }
+        }
+        if status != RiccatiStatus::Solved {
+            self.rollout(stages);
+        }
+        for i in 0..n {
+            let c = &self.compact[i];
+            self.forces[i].fill(0.0);
+            for j in 0..c.nu {
+                self.forces[i][c.cols[j]] = self.u[i][j];
+            }
+        }
+        RiccatiOutcome { status, iterations }
+    }
+
+    /// `xᵢ` from the forces, exactly on the dynamics.
+    fn rollout(&mut self, stages: &[Stage]) {
+        let mut x: Vec12 = [0.0; NX];
+        for (i, st) in stages.iter().enumerate() {
+            let c = &self.compact[i];
+            let ax = if i == 0 { [0.0; NX] } else { c.a_times(&x) };
+            let bu = c.b_times(&self.u[i]);
+            for r in 0..NX {
+                x[r] = ax[r] + bu[r] + st.c[r];
+            }
+            self.x[i] = State::from(x);
+        }
+    }
+
+    /// The reduced gradient plus `Dᵀ λ` per stage into `rd`; returns the gradient's scale
+    /// and the objective.
+    fn dual_residual(&mut self, stages: &[Stage], mu: f64) -> (f64, f64) {
+        let n = stages.len();
+        let mut costate: Vec12 = [0.0; NX];
+        let mut scale: f64 = 0.0;
+        let mut objective = 0.0;
+        for i in (0..n).rev() {
+            let st = &stages[i];
+            let qx = st.q * self.x[i];
+            objective += self.x[i].dot(&(0.5 * qx + st.q_lin));
+            let own = qx + st.q_lin;
+            let next = if i + 1 < n {
+                self.compact[i + 1].at_times(&costate)
+            } else {
+                [0.0; NX]
+            };
+            for r in 0..NX {
+                costate[r] = own[r] + next[r];
+            }
+            let c = &self.compact[i];
+            let mut rd = c.bt_times(&costate);
+            for j in 0..c.nu {
+                let ru: f64 = (0..c.nu).map(|k| c.r[j][k] * self.u[i][k]).sum();
+                objective += self.u[i][j] * (0.5 * ru + c.r_lin[j]);
+                rd[j] += c.r_lin[j] + ru;
+                scale = scale.max(rd[j].abs());
+            }
+            for f in 0..c.nu / 3 {
+                let dl = dt_times(&self.rows[i].lambda[foot_rows(f)], mu);
+                for k in 0..3 {
+                    rd[3 * f + k] += dl[k];
+                }
+            }
+            self.rd[i] = rd;
+        }
+        (scale, objective)
+    }
+
+    /// The largest `|D u + s − d|` and the mean complementarity `sᵀλ / m`.
+    fn primal_residual_and_gap(&self, mu: f64, d: &[f64; ROWS_PER_FOOT], m: usize) -> (f64, f64) {
+        let mut rp: f64 = 0.0;
+        let mut gap = 0.0;
+        for (i, c) in self.compact.iter().enumerate() {
+            let r = &self.rows[i];
+            for f in 0..c.nu / 3 {
+                let df = d_times(&self.u[i][3 * f..3 * f + 3], mu);
+                for (j, row) in foot_rows(f).enumerate() {
+                    rp = rp.max((df[j] + r.s[row] - d[j]).abs());
+                    gap += r.s[row] * r.lambda[row];
+                }
+            }
+        }
+        (rp, if m > 0 { gap / m as f64 } else { 0.0 })
+    }
+
+    /// Riccati factorisation with `R̃ = R + Dᵀ Λ S⁻¹ D`; false if not positive definite.
+    fn factor(&mut self, stages: &[Stage], mu: f64) -> bool {
+        let n = stages.len();
+        let mut p: Mat12 = [[0.0; NX]; NX];
+        for (r, row) in p.iter_mut().enumerate() {
+            for (c, v) in row.iter_mut().enumerate() {
+                *v = stages[n - 1].q[(r, c)];
+            }
+        }
+        for i in (0..n).rev() {
+            let c = &self.compact[i];
+            let nu = c.nu;
+            let f = &mut self.factors[i];
+            // H_uu = R + Dᵀ W D + Bᵀ P B.
+            let mut huu = c.r;
+            let rows = &self.rows[i];
+            for foot in 0..nu / 3 {
+                let w: [f64; ROWS_PER_FOOT] = std::array::from_fn(|j| {
+                    let row = ROWS_PER_FOOT * foot + j;
+                    rows.lambda[row] / rows.s[row]
+                });
+                let o = 3 * foot;
+                huu[o][o] += w[0] + w[1];
+                huu[o + 1][o + 1] += w[2] + w[3];
+                huu[o + 2][o + 2] += mu * mu * (w[0] + w[1] + w[2] + w[3]) + w[4];
+                let xz = mu * (w[1] - w[0]);
+                let yz = mu * (w[3] - w[2]);
+                huu[o][o + 2] += xz;
+                huu[o + 2][o] += xz;
+                huu[o + 1][o + 2] += yz;
+                huu[o + 2][o + 1] += yz;
+            }
+            let br = &c.brows[..c.nbrows];
+            // PB (12 × nu) over the nonzero rows of B.
+            let mut pb: Mat12 = [[0.0; NX]; NX];
+            for r in 0..NX {
+                for &t in br {
+                    let prt = p[r][t];
+                    for j in 0..nu {
+                        pb[r][j] += prt * c.b[t][j];
+                    }
+                }
+            }
+            for j in 0..nu {
+                for k in 0..nu {
+                    let mut v = 0.0;
+                    for &t in br {
+                        v += c.b[t][j] * pb[t][k];
+                    }
+                    huu[j][k] += v;
+                }
+            }
+            // A failed factorisation is retried once with a small diagonal shift (round-off
+            // on a nearly singular H_uu), as Clarabel regularises its KKT system.
+            let mut factored = huu;
+            if !cholesky(&mut factored, nu) {
+                let shift = 1e-9 * (1.0 + (0..nu).map(|j| huu[j][j].abs()).fold(0.0, f64::max));
+                factored = huu;
+                for j in 0..nu {
+                    factored[j][j] += shift;
+                }
+                if !cholesky(&mut factored, nu) {
+                    return false;
+                }
+            }
+            f.l = factored;
+            if i == 0 {
+                break;
+            }
+            // H_ux = (PB)ᵀ A = (PB)ᵀ + (PB)ᵀ E;  Y = L⁻¹ H_ux (rows of Y in order).
+            let y = &mut f.y;
+            for j in 0..nu {
+                let mut row: Vec12 = std::array::from_fn(|col| pb[col][j]);
+                for &(t, col, e) in &c.e {
+                    row[col] += e * pb[t][j];
+                }
+                for k in 0..j {
+                    let l = f.l[j][k];
+                    for col in 0..NX {
+                        row[col] -= l * y[k][col];
+                    }
+                }
+                let inv = 1.0 / f.l[j][j];
+                for col in 0..NX {
+                    y[j][col] = row[col] * inv;
+                }
+            }
+            // Aᵀ P A by row operations: AᵀP = P + Eᵀ P, transposed to PA (P symmetric),
+            // then Aᵀ (PA) = PA + Eᵀ PA.
+            let mut atp = p;
+            for &(t, col, e) in &c.e {
+                for c2 in 0..NX {
+                    atp[col][c2] += e * p[t][c2];
+                }
+            }
+            let pa: Mat12 = std::array::from_fn(|r| std::array::from_fn(|c2| atp[c2][r]));
+            let mut next = pa;
+            for &(t, col, e) in &c.e {
+                for c2 in 0..NX {
+                    next[col][c2] += e * pa[t][c2];
+                }
+            }
+            // P ← Q_{i−1} + Aᵀ P A − Yᵀ Y.
+            let q = &stages[i - 1].q;
+            for r in 0..NX {
+                for c2 in r..NX {
+                    let mut v = next[r][c2] + q[(r, c2)];
+                    for yj in &y[..nu] {
+                        v -= yj[r] * yj[c2];
+                    }
+                    p[r][c2] = v;
+                    p[c2][r] = v;
+                }
+            }
+        }
+        true
+    }
+
+    /// One Newton direction into `du`, `drows`. Without `corrector` the affine direction
+    /// (complementarity target 0); with `(affine, target)` the centred, corrected one.
+    fn direction(&mut self, mu: f64, d: &[f64; ROWS_PER_FOOT], corrector: Option<(&[Rows], f64)>) {
+        let n = self.compact.len();
+        // rc = s∘λ (+ Δs_aff∘Δλ_aff − σμ); rp = D u + s − d; ρ = rd − Dᵀ S⁻¹ (rc − Λ rp).
+        let rc = |i: usize, row: usize, r: &Rows| {
+            let mut v = r.s[row] * r.lambda[row];
+            if let Some((aff, target)) = corrector {
+                v += aff[i].s[row] * aff[i].lambda[row] - target;
+            }
+            v
+        };
+        for i in 0..n {
+            let nu = self.compact[i].nu;
+            let mut rho = self.rd[i];
+            let r = &self.rows[i];
+            for f in 0..nu / 3 {
+                let df = d_times(&self.u[i][3 * f..3 * f + 3], mu);
+                let mut v = [0.0; ROWS_PER_FOOT];
+                for (j, row) in foot_rows(f).enumerate() {
+                    let rp = df[j] + r.s[row] - d[j];
+                    v[j] = (rc(i, row, r) - r.lambda[row] * rp) / r.s[row];
+                }
+                let dv = dt_times(&v, mu);
+                for k in 0..3 {
+                    rho[3 * f + k] -= dv[k];
+                }
+            }
+            self.rho[i] = rho;
+        }
+        // Backward: k_i and p; forward: Δu, Δx.
+        let mut p: Vec12 = [0.0; NX];
+        for i in (0..n).rev() {
+            let c = &self.compact[i];
+            let f = &self.factors[i];
+            let btp = c.bt_times(&p);
+            let mut hu: Vec12 = [0.0; NX];
+            for j in 0..c.nu {
+                hu[j] = self.rho[i][j] + btp[j];
+            }
+            // Δu_ff = −L⁻ᵀ L⁻¹ h;  p ← Aᵀ p + Kᵀ h = Aᵀ p − Yᵀ (L⁻¹ h).
+            let mut half = hu;
+            lower_solve(&f.l, c.nu, &mut half);
+            if i > 0 {
+                let mut next = c.at_times(&p);
+                for j in 0..c.nu {
+                    for (col, v) in next.iter_mut().enumerate() {
+                        *v -= f.y[j][col] * half[j];
+                    }
+                }
+                p = next;
+            }
+            let mut du = half;
+            upper_solve(&f.l, c.nu, &mut du);
+            for v in du.iter_mut().take(c.nu) {
+                *v = -*v;
+            }
+            self.du[i] = du;
+        }
+        let mut dx: Vec12 = [0.0; NX];
+        for i in 0..n {
+            let c = &self.compact[i];
+            let f = &self.factors[i];
+            if i > 0 {
+                // Δu += K Δx = −L⁻ᵀ (Y Δx).
+                let mut fb: Vec12 = [0.0; NX];
+                for j in 0..c.nu {
+                    fb[j] = (0..NX).map(|col| f.y[j][col] * dx[col]).sum::<f64>();
+                }
+                upper_solve(&f.l, c.nu, &mut fb);
+                for j in 0..c.nu {
+                    self.du[i][j] -= fb[j];
+                }
+                let ax = c.a_times(&dx);
+                let bu = c.b_times(&self.du[i]);
+                for r in 0..NX {
+                    dx[r] = ax[r] + bu[r];
+                }
+            } else {
+                dx = c.b_times(&self.du[0]);
+            }
+            // Δs = −rp − D Δu;  Δλ = S⁻¹ (−rc − Λ Δs).
+            let r = &self.rows[i];
+            for f in 0..c.nu / 3 {
+                let df = d_times(&self.u[i][3 * f..3 * f + 3], mu);
+                let ddu = d_times(&self.du[i][3 * f..3 * f + 3], mu);
+                for (j, row) in foot_rows(f).enumerate() {
+                    let rp = df[j] + r.s[row] - d[j];
+                    let ds = -rp - ddu[j];
+                    self.drows[i].s[row] = ds;
+                    self.drows[i].lambda[row] = (-rc(i, row, r) - r.lambda[row] * ds) / r.s[row];
+                }
+            }
+        }
+    }
+
+    /// The largest step in (0, 1] that keeps `s, λ > 0`, times `fraction`.
+    fn step_to_boundary(&self, fraction: f64) -> f64 {
+        let mut alpha: f64 = 1.0;
+        for (i, c) in self.compact.iter().enumerate() {
+            let (r, dr) = (&self.rows[i], &self.drows[i]);
+            for j in 0..ROWS_PER_FOOT * c.nu / 3 {
+                for (v, dv) in [(r.s[j], dr.s[j]), (r.lambda[j], dr.lambda[j])] {
+                    if dv < 0.0 {
+                        alpha = alpha.min(-fraction * v / dv);
+                    }
+                }
+            }
+        }
+        alpha.min(1.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One stage, one foot, `x = u` (A unused, B picks the foot's force): the QP is
+    /// `min ½‖u − t‖²` over the pyramid, whose answer is known in closed form.
+    fn one_foot(target: [f64; 3]) -> Stage {
+        let mut st = Stage::default();
+        st.stance[0] = true;
+        for k in 0..3 {
+            st.b[(k, k)] = 1.0;
+            st.q[(k, k)] = 1.0;
+            st.q_lin[k] = -target[k];
+        }
+        st.r = MatUU::identity() * 1e-9;
+        for k in 3..NU {
+            st.r[(k, k)] = 1.0;
+        }
+        st
+    }
+
+    fn settings() -> RiccatiSettings {
+        RiccatiSettings {
+            mu: 0.5,
+            f_max: 100.0,
+            max_iterations: 50,
+            tolerance: 1e-9,
+        }
+    }
+
+    fn solve(target: [f64; 3]) -> (RiccatiOutcome, Forces) {
+        let mut solver = RiccatiSolver::default();
+        let stages = [one_foot(target)];
+        let out = solver.solve(&stages, &[Forces::zeros()], &settings());
+        (out, solver.forces()[0])
+    }
+
+    #[test]
+    fn an_interior_target_is_reached() {
+        let (out, u) = solve([3.0, -2.0, 40.0]);
+        assert_eq!(out.status, RiccatiStatus::Solved);
+        assert!(
+            (u[0] - 3.0).abs() < 1e-6 && (u[1] + 2.0).abs() < 1e-6,
+            "{u:?}"
+        );
+        assert!((u[2] - 40.0).abs() < 1e-6, "{u:?}");
+        assert!(
+            u.rows(3, 9).iter().all(|v| *v == 0.0),
+            "swing feet stay zero"
+        );
+    }
+
+    #[test]
+    fn the_pyramid_and_the_bound_are_active_where_they_should_be() {
+        // Tangential target beyond μ f_z: project (fx, fz) onto fx = μ fz (fy = 0).
+        // minimise (fx − 30)² + (fz − 20)² on fx = 0.5 fz: fz = (0.5·30 + 20) / 1.25 = 28.
+        let (out, u) = solve([30.0, 0.0, 20.0]);
+        assert_eq!(out.status, RiccatiStatus::Solved);
+        assert!(
+            (u[2] - 28.0).abs() < 1e-5 && (u[0] - 14.0).abs() < 1e-5,
+            "{u:?}"
+        );
+        // Normal target above f_max: clamped.
+        let (_, u) = solve([0.0, 0.0, 250.0]);
+        assert!((u[2] - 100.0).abs() < 1e-5, "{u:?}");
+        // Pulling target: f_z = 0 and no tangential force.
+        let (_, u) = solve([5.0, 0.0, -10.0]);
+        assert!(u[2].abs() < 1e-5 && u[0].abs() < 1e-5, "{u:?}");
+    }
+}

@@ -1,0 +1,94 @@
+//! The closed loop's per-tick path allocates nothing once warmed up: MuJoCo state
+//! extraction, reference, footholds, contact schedule, MPC (Riccati) and RQL, leg stack.
+//!
+//! The test binary's global allocator counts allocations per thread, so tests running in
+//! parallel do not disturb each other.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use quadlab::scenario::Scenario;
+use quadlab::sim::{SimOptions, Simulation};
+
+struct PerThreadCounting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+}
+
+// SAFETY: forwards every call to the system allocator; it only counts, in a
+// const-initialised thread-local without destructor (no allocation, usable at any time).
+unsafe impl GlobalAlloc for PerThreadCounting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        // SAFETY: the caller's contract is passed on unchanged.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: as above.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        // SAFETY: as above.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: PerThreadCounting = PerThreadCounting;
+
+fn allocations() -> u64 {
+    ALLOCATIONS.with(Cell::get)
+}
+
+/// Allocations during 3 s of `scenario` after 2 s of warm-up (every contact pattern
+/// met, every buffer grown), with no telemetry.
+fn allocations_after_warm_up(scenario: &str, overrides: &[&str]) -> (u64, usize) {
+    let mut all: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    all.push("duration=6".into());
+    let s = Scenario::locate(scenario, &all).expect("shipped scenario");
+    let mut sink = ();
+    let mut sim = Simulation::new(&s, &SimOptions::default(), &mut sink).expect("builds");
+    let warm = (2.0 / 0.002) as usize;
+    for _ in 0..warm {
+        assert!(sim.step().expect("steps").running());
+    }
+    let before = allocations();
+    let steps = (3.0 / 0.002) as usize;
+    for _ in 0..steps {
+        assert!(sim.step().expect("steps").running());
+    }
+    let ticks = sim.metrics().ticks();
+    (allocations() - before, ticks)
+}
+
+#[test]
+fn mpc_ticks_allocate_nothing() {
+    for (scenario, overrides) in [
+        ("trot", &["controller.horizon=10"][..]),
+        ("trot", &["controller.horizon=20"]),
+        ("turn", &[]),
+        ("push", &[]),
+        ("trot_randomized", &[]),
+    ] {
+        let (n, ticks) = allocations_after_warm_up(scenario, overrides);
+        assert!(ticks > 100, "{scenario}: only {ticks} planner ticks");
+        assert_eq!(n, 0, "{scenario} {overrides:?}: {n} allocations in 3 s");
+    }
+}
+
+#[test]
+fn rql_ticks_allocate_nothing() {
+    let (n, _) = allocations_after_warm_up("trot", &["controller.kind=\"rql\""]);
+    assert_eq!(n, 0, "RQL: {n} allocations in 3 s");
+}
+
+/// The counter itself works: a `Vec` on this thread is counted.
+#[test]
+fn the_counter_sees_an_allocation() {
+    let before = allocations();
+    let v: Vec<u64> = std::hint::black_box(vec![1, 2, 3]);
+    assert_eq!(allocations() - before, 1);
+    drop(v);
+}
