@@ -42,6 +42,22 @@ fn out_of_range_and_non_finite_values_name_their_key() {
 }
 
 #[test]
+fn the_riccati_solver_refuses_the_friction_cone() {
+    let got = refused(&[
+        "controller.solver=\"riccati\"",
+        "controller.friction=\"cone\"",
+    ]);
+    assert!(
+        got.ends_with(
+            "`controller.solver` = \"riccati\" is out of range (allowed: \"clarabel\" or \"auto\" with friction = \"cone\" (riccati knows only the pyramid))"
+        ),
+        "{got}"
+    );
+    assert!(refused(&["controller.solver=\"fast\""])
+        .ends_with("unknown variant `fast`, expected one of `auto`, `riccati`, `clarabel`"));
+}
+
+#[test]
 fn a_duration_shorter_than_one_step_is_refused_before_running() {
     let s = Scenario::load(
         format!("{ROOT}/scenarios/trot.toml"),
