@@ -367,6 +367,19 @@ impl Mpc {
         }));
     }
 
+    /// `out.states` rolled out from `x₀` under `out.forces`.
+    fn predict(&self, input: &MpcInput, out: &mut MpcOutput) {
+        let delta = self.settings.delta;
+        rollout_into(
+            &self.model,
+            delta,
+            input.x0,
+            input.levers,
+            &out.forces,
+            &mut out.states,
+        );
+    }
+
     /// Keeps `forces` as the plan the next tick is warm-started from.
     fn remember(&mut self, forces: &[Forces]) {
         self.previous.clear();
@@ -387,19 +400,11 @@ impl Mpc {
         let start = Instant::now();
         self.check_input(input)?;
         let n = self.settings.horizon;
-        let delta = self.settings.delta;
         out.step_norms.clear();
         if input.contacts.iter().all(|c| c.iter().all(|s| !s)) {
             out.forces.clear();
             out.forces.resize(n, Forces::zeros());
-            rollout_into(
-                &self.model,
-                delta,
-                input.x0,
-                input.levers,
-                &out.forces,
-                &mut out.states,
-            );
+            self.predict(input, out);
             self.remember(&out.forces);
             out.outcome = Outcome::NoStance;
             out.status = QpStatus::Unsolved;
@@ -410,14 +415,7 @@ impl Mpc {
         }
 
         self.initial_forces_into(input.contacts, &mut out.forces);
-        rollout_into(
-            &self.model,
-            delta,
-            input.x0,
-            input.levers,
-            &out.forces,
-            &mut out.states,
-        );
+        self.predict(input, out);
 
         let key = CacheKey::new(input.contacts, matches!(self.terminal, Terminal::Q(_)));
         if !self.cache.contains_key(&key) {
@@ -492,14 +490,7 @@ impl Mpc {
                     .extend(input.contacts.iter().map(|c| static_forces(c, weight)));
                 Outcome::FallbackStatic
             };
-            rollout_into(
-                &self.model,
-                delta,
-                input.x0,
-                input.levers,
-                &out.forces,
-                &mut out.states,
-            );
+            self.predict(input, out);
             outcome
         };
         self.remember(&out.forces);
