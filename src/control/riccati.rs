@@ -324,6 +324,8 @@ pub struct RiccatiSolver {
     affine: Vec<Rows>,
     rho: Vec<Vec12>,
     rd: Vec<Vec12>,
+    /// `D u + s − d` per row at the current iterate.
+    rp: Vec<[f64; MAX_ROWS]>,
     factors: Vec<Factor>,
     forces: Vec<Forces>,
 }
@@ -374,6 +376,7 @@ impl RiccatiSolver {
         self.affine.resize(n, Rows::default());
         self.rho.resize(n, [0.0; NX]);
         self.rd.resize(n, [0.0; NX]);
+        self.rp.resize(n, [0.0; MAX_ROWS]);
         self.factors.resize(n, Factor::default());
         self.forces.resize(n, Forces::zeros());
     }
@@ -438,7 +441,7 @@ impl RiccatiSolver {
                 break;
             }
             // Predictor: the affine-scaling direction (target complementarity 0).
-            self.direction(mu, &d, None);
+            self.direction(mu, None);
             let alpha_aff = self.step_to_boundary(1.0);
             let mut mu_aff = 0.0;
             for i in 0..n {
@@ -456,7 +459,7 @@ impl RiccatiSolver {
             // Corrector: centring plus the second-order term of the predictor.
             let mut affine = std::mem::take(&mut self.affine);
             affine.copy_from_slice(&self.drows);
-            self.direction(mu, &d, Some((&affine, sigma * gap)));
+            self.direction(mu, Some((&affine, sigma * gap)));
             self.affine = affine;
             let alpha = self.step_to_boundary(0.99);
             for i in 0..n {
@@ -537,20 +540,28 @@ impl RiccatiSolver {
     }
 
     /// The largest `|D u + s − d|` and the mean complementarity `sᵀλ / m`.
-    fn primal_residual_and_gap(&self, mu: f64, d: &[f64; ROWS_PER_FOOT], m: usize) -> (f64, f64) {
-        let mut rp: f64 = 0.0;
+    /// Also keeps each row's `D u + s − d` for the iteration's two Newton directions.
+    fn primal_residual_and_gap(
+        &mut self,
+        mu: f64,
+        d: &[f64; ROWS_PER_FOOT],
+        m: usize,
+    ) -> (f64, f64) {
+        let mut rp_max: f64 = 0.0;
         let mut gap = 0.0;
         for (i, c) in self.compact.iter().enumerate() {
             let r = &self.rows[i];
             for f in 0..c.nu / 3 {
                 let df = d_times(&self.u[i][3 * f..3 * f + 3], mu);
                 for (j, row) in foot_rows(f).enumerate() {
-                    rp = rp.max((df[j] + r.s[row] - d[j]).abs());
+                    let rp = df[j] + r.s[row] - d[j];
+                    self.rp[i][row] = rp;
+                    rp_max = rp_max.max(rp.abs());
                     gap += r.s[row] * r.lambda[row];
                 }
             }
         }
-        (rp, if m > 0 { gap / m as f64 } else { 0.0 })
+        (rp_max, if m > 0 { gap / m as f64 } else { 0.0 })
     }
 
     /// Riccati factorisation with `R̃ = R + Dᵀ Λ S⁻¹ D`; false if not positive definite.
@@ -564,108 +575,12 @@ impl RiccatiSolver {
         }
         for i in (0..n).rev() {
             let c = &self.compact[i];
-            let nu = c.nu;
-            let f = &mut self.factors[i];
-            // H_uu = R + Dᵀ W D + Bᵀ P B.
-            let mut huu = c.r;
-            let rows = &self.rows[i];
-            for foot in 0..nu / 3 {
-                let w: [f64; ROWS_PER_FOOT] = std::array::from_fn(|j| {
-                    let row = ROWS_PER_FOOT * foot + j;
-                    rows.lambda[row] / rows.s[row]
-                });
-                let o = 3 * foot;
-                huu[o][o] += w[0] + w[1];
-                huu[o + 1][o + 1] += w[2] + w[3];
-                huu[o + 2][o + 2] += mu * mu * (w[0] + w[1] + w[2] + w[3]) + w[4];
-                let xz = mu * (w[1] - w[0]);
-                let yz = mu * (w[3] - w[2]);
-                huu[o][o + 2] += xz;
-                huu[o + 2][o] += xz;
-                huu[o + 1][o + 2] += yz;
-                huu[o + 2][o + 1] += yz;
-            }
-            let br = &c.brows[..c.nbrows];
-            // PB (12 × nu) over the nonzero rows of B.
-            let mut pb: Mat12 = [[0.0; NX]; NX];
-            for r in 0..NX {
-                for &t in br {
-                    let prt = p[r][t];
-                    for j in 0..nu {
-                        pb[r][j] += prt * c.b[t][j];
-                    }
-                }
-            }
-            for j in 0..nu {
-                for k in 0..nu {
-                    let mut v = 0.0;
-                    for &t in br {
-                        v += c.b[t][j] * pb[t][k];
-                    }
-                    huu[j][k] += v;
-                }
-            }
-            // A failed factorisation is retried once with a small diagonal shift (round-off
-            // on a nearly singular H_uu), as Clarabel regularises its KKT system.
-            let mut factored = huu;
-            if !cholesky(&mut factored, nu) {
-                let shift = 1e-9 * (1.0 + (0..nu).map(|j| huu[j][j].abs()).fold(0.0, f64::max));
-                factored = huu;
-                for j in 0..nu {
-                    factored[j][j] += shift;
-                }
-                if !cholesky(&mut factored, nu) {
-                    return false;
-                }
-            }
-            f.l = factored;
-            if i == 0 {
-                break;
-            }
-            // H_ux = (PB)ᵀ A = (PB)ᵀ + (PB)ᵀ E;  Y = L⁻¹ H_ux (rows of Y in order).
-            let y = &mut f.y;
-            for j in 0..nu {
-                let mut row: Vec12 = std::array::from_fn(|col| pb[col][j]);
-                for &(t, col, e) in &c.e {
-                    row[col] += e * pb[t][j];
-                }
-                for k in 0..j {
-                    let l = f.l[j][k];
-                    for col in 0..NX {
-                        row[col] -= l * y[k][col];
-                    }
-                }
-                let inv = 1.0 / f.l[j][j];
-                for col in 0..NX {
-                    y[j][col] = row[col] * inv;
-                }
-            }
-            // Aᵀ P A by row operations: AᵀP = P + Eᵀ P, transposed to PA (P symmetric),
-            // then Aᵀ (PA) = PA + Eᵀ PA.
-            let mut atp = p;
-            for &(t, col, e) in &c.e {
-                for c2 in 0..NX {
-                    atp[col][c2] += e * p[t][c2];
-                }
-            }
-            let pa: Mat12 = std::array::from_fn(|r| std::array::from_fn(|c2| atp[c2][r]));
-            let mut next = pa;
-            for &(t, col, e) in &c.e {
-                for c2 in 0..NX {
-                    next[col][c2] += e * pa[t][c2];
-                }
-            }
-            // P ← Q_{i−1} + Aᵀ P A − Yᵀ Y.
-            let q = &stages[i - 1].q;
-            for r in 0..NX {
-                for c2 in r..NX {
-                    let mut v = next[r][c2] + q[(r, c2)];
-                    for yj in &y[..nu] {
-                        v -= yj[r] * yj[c2];
-                    }
-                    p[r][c2] = v;
-                    p[c2][r] = v;
-                }
+            let q_prev = (i > 0).then(|| &stages[i - 1].q);
+            let (rows, f) = (&self.rows[i], &mut self.factors[i]);
+            // The stage's size is a compile-time constant in each arm, so its loops unroll.
+            let ok = by_nu!(c.nu, factor_stage(&mut p, c, rows, f, q_prev, mu));
+            if !ok {
+                return false;
             }
         }
         true
@@ -673,9 +588,10 @@ impl RiccatiSolver {
 
     /// One Newton direction into `du`, `drows`. Without `corrector` the affine direction
     /// (complementarity target 0); with `(affine, target)` the centred, corrected one.
-    fn direction(&mut self, mu: f64, d: &[f64; ROWS_PER_FOOT], corrector: Option<(&[Rows], f64)>) {
+    fn direction(&mut self, mu: f64, corrector: Option<(&[Rows], f64)>) {
         let n = self.compact.len();
-        // rc = s∘λ (+ Δs_aff∘Δλ_aff − σμ); rp = D u + s − d; ρ = rd − Dᵀ S⁻¹ (rc − Λ rp).
+        // rc = s∘λ (+ Δs_aff∘Δλ_aff − σμ); rp = D u + s − d (kept by the residual check);
+        // ρ = rd − Dᵀ S⁻¹ (rc − Λ rp).
         let rc = |i: usize, row: usize, r: &Rows| {
             let mut v = r.s[row] * r.lambda[row];
             if let Some((aff, target)) = corrector {
@@ -688,10 +604,9 @@ impl RiccatiSolver {
             let mut rho = self.rd[i];
             let r = &self.rows[i];
             for f in 0..nu / 3 {
-                let df = d_times(&self.u[i][3 * f..3 * f + 3], mu);
                 let mut v = [0.0; ROWS_PER_FOOT];
                 for (j, row) in foot_rows(f).enumerate() {
-                    let rp = df[j] + r.s[row] - d[j];
+                    let rp = self.rp[i][row];
                     v[j] = (rc(i, row, r) - r.lambda[row] * rp) / r.s[row];
                 }
                 let dv = dt_times(&v, mu);
@@ -704,62 +619,19 @@ impl RiccatiSolver {
         // Backward: k_i and p; forward: Δu, Δx.
         let mut p: Vec12 = [0.0; NX];
         for i in (0..n).rev() {
-            let c = &self.compact[i];
-            let f = &self.factors[i];
-            let btp = c.bt_times(&p);
-            let mut hu: Vec12 = [0.0; NX];
-            for j in 0..c.nu {
-                hu[j] = self.rho[i][j] + btp[j];
-            }
-            // Δu_ff = −L⁻ᵀ L⁻¹ h;  p ← Aᵀ p + Kᵀ h = Aᵀ p − Yᵀ (L⁻¹ h).
-            let mut half = hu;
-            lower_solve(&f.l, c.nu, &mut half);
-            if i > 0 {
-                let mut next = c.at_times(&p);
-                for j in 0..c.nu {
-                    for (col, v) in next.iter_mut().enumerate() {
-                        *v -= f.y[j][col] * half[j];
-                    }
-                }
-                p = next;
-            }
-            let mut du = half;
-            upper_solve(&f.l, c.nu, &mut du);
-            for v in du.iter_mut().take(c.nu) {
-                *v = -*v;
-            }
-            self.du[i] = du;
+            let (c, f) = (&self.compact[i], &self.factors[i]);
+            self.du[i] = by_nu!(c.nu, back_stage(c, f, &self.rho[i], &mut p, i == 0));
         }
         let mut dx: Vec12 = [0.0; NX];
         for i in 0..n {
-            let c = &self.compact[i];
-            let f = &self.factors[i];
-            if i > 0 {
-                // Δu += K Δx = −L⁻ᵀ (Y Δx).
-                let mut fb: Vec12 = [0.0; NX];
-                for j in 0..c.nu {
-                    fb[j] = (0..NX).map(|col| f.y[j][col] * dx[col]).sum::<f64>();
-                }
-                upper_solve(&f.l, c.nu, &mut fb);
-                for j in 0..c.nu {
-                    self.du[i][j] -= fb[j];
-                }
-                let ax = c.a_times(&dx);
-                let bu = c.b_times(&self.du[i]);
-                for r in 0..NX {
-                    dx[r] = ax[r] + bu[r];
-                }
-            } else {
-                dx = c.b_times(&self.du[0]);
-            }
+            let (c, f) = (&self.compact[i], &self.factors[i]);
+            by_nu!(c.nu, forward_stage(c, f, &mut self.du[i], &mut dx, i == 0));
             // Δs = −rp − D Δu;  Δλ = S⁻¹ (−rc − Λ Δs).
             let r = &self.rows[i];
             for f in 0..c.nu / 3 {
-                let df = d_times(&self.u[i][3 * f..3 * f + 3], mu);
                 let ddu = d_times(&self.du[i][3 * f..3 * f + 3], mu);
                 for (j, row) in foot_rows(f).enumerate() {
-                    let rp = df[j] + r.s[row] - d[j];
-                    let ds = -rp - ddu[j];
+                    let ds = -self.rp[i][row] - ddu[j];
                     self.drows[i].s[row] = ds;
                     self.drows[i].lambda[row] = (-rc(i, row, r) - r.lambda[row] * ds) / r.s[row];
                 }
@@ -782,6 +654,210 @@ impl RiccatiSolver {
         }
         alpha.min(1.0)
     }
+}
+
+/// Calls `f::<NU>(args)` with the stage size `nu` (0, 3, 6, 9 or 12 stance-force entries)
+/// as a compile-time constant, so the stage's loops have fixed lengths.
+macro_rules! by_nu {
+    ($nu:expr, $f:ident ( $($arg:expr),* )) => {
+        match $nu {
+            0 => $f::<0>($($arg),*),
+            3 => $f::<3>($($arg),*),
+            6 => $f::<6>($($arg),*),
+            9 => $f::<9>($($arg),*),
+            _ => $f::<12>($($arg),*),
+        }
+    };
+}
+use by_nu;
+
+/// Backward pass of one Newton solve at a stage: `h = ρ + Bᵀ p`, the feed-forward
+/// `Δu_ff = −L⁻ᵀ L⁻¹ h`, and `p ← Aᵀ p + Kᵀ h = Aᵀ p − Yᵀ (L⁻¹ h)` (not at the first stage).
+fn back_stage<const NU: usize>(
+    c: &Compact,
+    f: &Factor,
+    rho: &Vec12,
+    p: &mut Vec12,
+    first: bool,
+) -> Vec12 {
+    let btp = c.bt_times(p);
+    let mut half: Vec12 = [0.0; NX];
+    for j in 0..NU {
+        half[j] = rho[j] + btp[j];
+    }
+    lower_solve(&f.l, NU, &mut half);
+    if !first {
+        let mut next = c.at_times(p);
+        for j in 0..NU {
+            for (col, v) in next.iter_mut().enumerate() {
+                *v -= f.y[j][col] * half[j];
+            }
+        }
+        *p = next;
+    }
+    let mut du = half;
+    upper_solve(&f.l, NU, &mut du);
+    for v in du.iter_mut().take(NU) {
+        *v = -*v;
+    }
+    du
+}
+
+/// Forward pass at a stage: `Δu += K Δx = −L⁻ᵀ (Y Δx)` (not at the first stage), then
+/// `Δx ← A Δx + B Δu` (`B Δu` at the first).
+fn forward_stage<const NU: usize>(
+    c: &Compact,
+    f: &Factor,
+    du: &mut Vec12,
+    dx: &mut Vec12,
+    first: bool,
+) {
+    if first {
+        *dx = c.b_times(du);
+        return;
+    }
+    let mut fb: Vec12 = [0.0; NX];
+    for j in 0..NU {
+        fb[j] = (0..NX).map(|col| f.y[j][col] * dx[col]).sum::<f64>();
+    }
+    upper_solve(&f.l, NU, &mut fb);
+    for j in 0..NU {
+        du[j] -= fb[j];
+    }
+    let ax = c.a_times(dx);
+    let bu = c.b_times(du);
+    for r in 0..NX {
+        dx[r] = ax[r] + bu[r];
+    }
+}
+
+/// One backward Riccati step for a stage with `NU` stance-force entries: factors
+/// `H_uu = R + Dᵀ W D + Bᵀ P B` into `f.l`, forms `Y = L⁻¹ H_ux` with `H_ux = (PB)ᵀ A`, and
+/// replaces `p` by `Q_{i−1} + Aᵀ P A − Yᵀ Y` (unless this is the first stage).
+fn factor_stage<const NU: usize>(
+    p: &mut Mat12,
+    c: &Compact,
+    rows: &Rows,
+    f: &mut Factor,
+    q_prev: Option<&Mat>,
+    mu: f64,
+) -> bool {
+    debug_assert_eq!(c.nu, NU);
+    let mut huu = [[0.0; NU]; NU];
+    for j in 0..NU {
+        for k in 0..NU {
+            huu[j][k] = c.r[j][k];
+        }
+    }
+    for foot in 0..NU / 3 {
+        let w: [f64; ROWS_PER_FOOT] = std::array::from_fn(|j| {
+            let row = ROWS_PER_FOOT * foot + j;
+            rows.lambda[row] / rows.s[row]
+        });
+        let o = 3 * foot;
+        huu[o][o] += w[0] + w[1];
+        huu[o + 1][o + 1] += w[2] + w[3];
+        huu[o + 2][o + 2] += mu * mu * (w[0] + w[1] + w[2] + w[3]) + w[4];
+        let xz = mu * (w[1] - w[0]);
+        let yz = mu * (w[3] - w[2]);
+        huu[o][o + 2] += xz;
+        huu[o + 2][o] += xz;
+        huu[o + 1][o + 2] += yz;
+        huu[o + 2][o + 1] += yz;
+    }
+    let br = &c.brows[..c.nbrows];
+    // PB (12 × NU) over the nonzero rows of B.
+    let mut pb = [[0.0; NU]; NX];
+    for r in 0..NX {
+        for &t in br {
+            let prt = p[r][t];
+            for j in 0..NU {
+                pb[r][j] += prt * c.b[t][j];
+            }
+        }
+    }
+    for &t in br {
+        for j in 0..NU {
+            let b = c.b[t][j];
+            for k in 0..NU {
+                huu[j][k] += b * pb[t][k];
+            }
+        }
+    }
+    // A failed factorisation is retried once with a small diagonal shift (round-off on a
+    // nearly singular H_uu), as Clarabel regularises its KKT system.
+    for j in 0..NU {
+        for k in 0..NU {
+            f.l[j][k] = huu[j][k];
+        }
+    }
+    if !cholesky(&mut f.l, NU) {
+        let shift = 1e-9 * (1.0 + (0..NU).map(|j| huu[j][j].abs()).fold(0.0, f64::max));
+        for j in 0..NU {
+            for k in 0..NU {
+                f.l[j][k] = huu[j][k] + if j == k { shift } else { 0.0 };
+            }
+        }
+        if !cholesky(&mut f.l, NU) {
+            return false;
+        }
+    }
+    let Some(q) = q_prev else { return true };
+    // H_ux = (PB)ᵀ A = (PB)ᵀ + (PB)ᵀ E;  Y = L⁻¹ H_ux (rows of Y in order).
+    let y = &mut f.y;
+    for j in 0..NU {
+        let mut row: Vec12 = std::array::from_fn(|col| pb[col][j]);
+        for &(t, col, e) in &c.e {
+            row[col] += e * pb[t][j];
+        }
+        for k in 0..j {
+            let l = f.l[j][k];
+            for col in 0..NX {
+                row[col] -= l * y[k][col];
+            }
+        }
+        let inv = 1.0 / f.l[j][j];
+        for col in 0..NX {
+            y[j][col] = row[col] * inv;
+        }
+    }
+    // Aᵀ P A by row operations: AᵀP = P + Eᵀ P, transposed to PA (P symmetric), then
+    // Aᵀ (PA) = PA + Eᵀ PA.
+    let mut atp = *p;
+    for &(t, col, e) in &c.e {
+        for c2 in 0..NX {
+            atp[col][c2] += e * p[t][c2];
+        }
+    }
+    let pa: Mat12 = std::array::from_fn(|r| std::array::from_fn(|c2| atp[c2][r]));
+    let mut next = pa;
+    for &(t, col, e) in &c.e {
+        for c2 in 0..NX {
+            next[col][c2] += e * pa[t][c2];
+        }
+    }
+    // P ← Q_{i−1} + Aᵀ P A − Yᵀ Y (a rank-NU update, row by row).
+    for r in 0..NX {
+        for c2 in 0..NX {
+            next[r][c2] += q[(r, c2)];
+        }
+    }
+    for yj in &y[..NU] {
+        for r in 0..NX {
+            let yr = yj[r];
+            for c2 in 0..NX {
+                next[r][c2] -= yr * yj[c2];
+            }
+        }
+    }
+    for r in 0..NX {
+        for c2 in r..NX {
+            let v = 0.5 * (next[r][c2] + next[c2][r]);
+            p[r][c2] = v;
+            p[c2][r] = v;
+        }
+    }
+    true
 }
 
 #[cfg(test)]
