@@ -133,6 +133,8 @@ struct Compact {
     /// `R` and `r` on the stance entries.
     r: Mat12,
     r_lin: Vec12,
+    /// `diag(Q)` when `Q` is diagonal (the running cost and the diagonal critic).
+    q_diag: Option<Vec12>,
 }
 
 impl Default for Compact {
@@ -146,6 +148,7 @@ impl Default for Compact {
             e: Vec::new(),
             r: [[0.0; NX]; NX],
             r_lin: [0.0; NX],
+            q_diag: None,
         }
     }
 }
@@ -184,6 +187,8 @@ impl Compact {
                 }
             }
         }
+        let diagonal = (0..NX).all(|r| (0..NX).all(|c| r == c || st.q[(r, c)] == 0.0));
+        self.q_diag = diagonal.then(|| std::array::from_fn(|k| st.q[(k, k)]));
         for j in 0..nu {
             self.r_lin[j] = st.r_lin[self.cols[j]];
             for k in 0..nu {
@@ -509,7 +514,10 @@ impl RiccatiSolver {
         let mut objective = 0.0;
         for i in (0..n).rev() {
             let st = &stages[i];
-            let qx = st.q * self.x[i];
+            let qx = match &self.compact[i].q_diag {
+                Some(q) => State::from_fn(|r, _| q[r] * self.x[i][r]),
+                None => st.q * self.x[i],
+            };
             objective += self.x[i].dot(&(0.5 * qx + st.q_lin));
             let own = qx + st.q_lin;
             let next = if i + 1 < n {

@@ -64,17 +64,29 @@ pub fn bench(
     let interrupted = || RunError::Interrupted;
     let mut plant = MujocoPlant::load(mjcf)?;
     let hold = JointHold::stand(*plant.torque_limits());
-    let start = Instant::now();
-    for _ in 0..raw_steps {
-        if stop.requested() {
-            return Err(interrupted());
+    // A warm-up, then the fastest of three timed thirds: the raw rate is the baseline of
+    // every ratio, so one slow stretch (a cold cache, a clock ramping up) must not inflate
+    // the ratios.
+    let mut step = |n: usize| -> Result<f64, RunError> {
+        let start = Instant::now();
+        for _ in 0..n {
+            if stop.requested() {
+                return Err(interrupted());
+            }
+            let tau = hold.torques(plant.state());
+            plant
+                .step_torques(&tau)
+                .map_err(|e: PlantError| RunError::Plant(e))?;
         }
-        let tau = hold.torques(plant.state());
-        plant
-            .step_torques(&tau)
-            .map_err(|e: PlantError| RunError::Plant(e))?;
+        Ok(start.elapsed().as_secs_f64())
+    };
+    step(raw_steps / 10)?;
+    let third = (raw_steps / 3).max(1);
+    let mut fastest = f64::INFINITY;
+    for _ in 0..3 {
+        fastest = fastest.min(step(third)?);
     }
-    let raw_steps_per_s = raw_steps as f64 / start.elapsed().as_secs_f64();
+    let raw_steps_per_s = third as f64 / fastest;
     let timestep = plant.timestep();
     let options = SimOptions {
         mjcf: Some(mjcf.to_path_buf()),
@@ -84,7 +96,18 @@ pub fn bench(
     for &n in horizons {
         let mut s = scenario.clone();
         s.controller.mpc.horizon = n;
-        let summary = run(&s, &options, &mut ())?;
+        // The fastest of three runs, as for the raw rate (runs are deterministic: the three
+        // differ only in wall time).
+        let mut summary = run(&s, &options, &mut ())?;
+        for _ in 0..2 {
+            if summary.status == crate::sim::metrics::Status::Interrupted {
+                break;
+            }
+            let again = run(&s, &options, &mut ())?;
+            if again.wall_time_s < summary.wall_time_s {
+                summary = again;
+            }
+        }
         if summary.status == crate::sim::metrics::Status::Interrupted {
             return Err(interrupted());
         }
