@@ -8,9 +8,10 @@
 //! ```
 //!
 //! `uᵢ` acts over step i and `x̂ᵢ` is the state at its end. The nonlinear dynamics are
-//! linearised along the current guess of the trajectory and the resulting QP is solved in
-//! sparse form with states and stance forces as variables (swing-foot forces are not
-//! variables at all). One SQP iteration per tick (real-time iteration), warm-started from the
+//! linearised along the current guess of the trajectory into one QP with states and stance
+//! forces as variables (swing-foot forces are not variables at all), solved by the Riccati
+//! interior point (`control::riccati`, stages from `stages.rs`) or by Clarabel on the
+//! sparse formulation (`assembly.rs`): [`QpMethod`]. One SQP iteration per tick (real-time iteration), warm-started from the
 //! shifted previous plan, is the default; more iterations with a step-norm test converge to
 //! the nonlinear optimum.
 //!
