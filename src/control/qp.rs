@@ -225,6 +225,8 @@ pub struct QpSolver {
     a: SlottedCsc,
     solver: Option<DefaultSolver<f64>>,
     cones: Vec<SupportedConeT<f64>>,
+    q_buffer: Vec<f64>,
+    b_buffer: Vec<f64>,
 }
 
 impl QpSolver {
@@ -270,6 +272,8 @@ impl QpSolver {
             settings: clarabel_settings,
             solver: None,
             cones,
+            q_buffer: Vec::new(),
+            b_buffer: Vec::new(),
         })
     }
 
@@ -304,13 +308,18 @@ impl QpSolver {
         let start = Instant::now();
         self.p.scatter(p_values);
         self.a.scatter(a_values);
+        // Clarabel's update_q/update_b take vectors: copied into kept ones (no allocation).
+        self.q_buffer.clear();
+        self.q_buffer.extend_from_slice(q);
+        self.b_buffer.clear();
+        self.b_buffer.extend_from_slice(b);
         match self.solver.as_mut() {
             Some(solver) => {
                 solver
                     .update_P(&self.p.matrix.nzval)
                     .and_then(|_| solver.update_A(&self.a.matrix.nzval))
-                    .and_then(|_| solver.update_q(&q.to_vec()))
-                    .and_then(|_| solver.update_b(&b.to_vec()))
+                    .and_then(|_| solver.update_q(&self.q_buffer))
+                    .and_then(|_| solver.update_b(&self.b_buffer))
                     .map_err(|e| QpError::Setup(e.to_string()))?;
             }
             None => {

@@ -1,5 +1,6 @@
 //! The closed loop's per-tick path allocates nothing once warmed up: MuJoCo state
-//! extraction, reference, footholds, contact schedule, MPC (Riccati) and RQL, leg stack.
+//! extraction, reference, footholds, contact schedule, MPC (Riccati or Clarabel) and RQL,
+//! leg stack.
 //!
 //! The test binary's global allocator counts allocations per thread, so tests running in
 //! parallel do not disturb each other.
@@ -42,8 +43,8 @@ fn allocations() -> u64 {
     ALLOCATIONS.with(Cell::get)
 }
 
-/// Allocations during 3 s of `scenario` after 2 s of warm-up (every contact pattern
-/// met, every buffer grown), with no telemetry.
+/// Allocations and planner ticks during 3 s of `scenario` after 2 s of warm-up (every
+/// contact pattern met, every buffer grown), with no telemetry.
 fn allocations_after_warm_up(scenario: &str, overrides: &[&str]) -> (u64, usize) {
     let mut all: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     all.push("duration=6".into());
@@ -54,13 +55,12 @@ fn allocations_after_warm_up(scenario: &str, overrides: &[&str]) -> (u64, usize)
     for _ in 0..warm {
         assert!(sim.step().expect("steps").running());
     }
-    let before = allocations();
+    let (before, ticks_before) = (allocations(), sim.metrics().ticks());
     let steps = (3.0 / 0.002) as usize;
     for _ in 0..steps {
         assert!(sim.step().expect("steps").running());
     }
-    let ticks = sim.metrics().ticks();
-    (allocations() - before, ticks)
+    (allocations() - before, sim.metrics().ticks() - ticks_before)
 }
 
 #[test]
@@ -73,8 +73,24 @@ fn mpc_ticks_allocate_nothing() {
         ("trot_randomized", &[]),
     ] {
         let (n, ticks) = allocations_after_warm_up(scenario, overrides);
-        assert!(ticks > 100, "{scenario}: only {ticks} planner ticks");
+        assert!(ticks >= 99, "{scenario}: only {ticks} planner ticks");
         assert_eq!(n, 0, "{scenario} {overrides:?}: {n} allocations in 3 s");
+    }
+}
+
+/// With Clarabel (the cone, or asked for) the only allocation is the one inside
+/// `clarabel::…::Solver::solve` itself (404 bytes per solve): one per tick at most.
+#[test]
+fn clarabel_ticks_allocate_only_inside_clarabel() {
+    for overrides in [
+        &["controller.friction=\"cone\""][..],
+        &["controller.solver=\"clarabel\""],
+    ] {
+        let (n, ticks) = allocations_after_warm_up("trot", overrides);
+        assert!(
+            n <= ticks as u64,
+            "{overrides:?}: {n} allocations in {ticks} ticks"
+        );
     }
 }
 
