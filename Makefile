@@ -5,7 +5,7 @@ CARGO ?= cargo
 MUJOCO_LIB := .mujoco/lib/libmujoco.so.3.17.0
 DEMO_OUT ?= runs
 
-.PHONY: all mujoco build demo test bench lint clean ablation fuzz
+.PHONY: all mujoco build demo test bench lint clean ablation critic fuzz
 
 all: build
 
@@ -36,6 +36,12 @@ bench: build
 ablation: build
 	$(CARGO) run --release --quiet -- study studies/ablation.toml --out $(DEMO_OUT)/studies/ablation
 	python3 scripts/ablation_report.py $(DEMO_OUT)/studies/ablation
+
+# Live learning vs a frozen critic under mismatch (20 variants × 4 horizons × 10 seeds, about
+# a minute on 2 cores): runs/studies/critic/{aggregate.csv,report.md,*.png}.
+critic: build
+	$(CARGO) run --release --quiet -- study studies/critic.toml --out $(DEMO_OUT)/studies/critic
+	python3 scripts/critic_report.py $(DEMO_OUT)/studies/critic
 
 # In-process fuzzing of scenario texts, --set overrides, study files and MJCF mutations
 # (tests/all/fuzz.rs); QUADLAB_FUZZ_INPUTS sets the count (default 1,000,000).

@@ -1,0 +1,71 @@
+#!/usr/bin/env python3
+"""Does live learning adapt where a fixed terminal weight does not? (studies/critic.toml)
+
+Reads OUT/results.csv and writes OUT/report.md (and prints it): per condition (nominal,
+payload, latency, floor friction) and horizon, the mean running cost of MPC, of the critic
+frozen at 10× and 1× and of the same critic learning from there (mean ± 95 % CI over seeds,
+Student t; completed fraction in brackets when < 1), then the paired differences
+learning − frozen (same seeds, same perturbations; negative = learning helps) and how much
+each mismatch costs the frozen and the learning critic against the nominal robot.
+
+    scripts/critic_report.py runs/studies/critic
+"""
+import csv
+import math
+import os
+import sys
+from collections import defaultdict
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ablation_report import fmt, spread  # noqa: E402  (one Student t table for both)
+
+CONDITIONS = ["nominal", "payload4", "latency20ms", "floor_mu04"]
+CONTROLLERS = ["mpc", "fixed10", "rql10", "fixed1", "rql1"]
+LABEL = {"nominal": "nominal", "payload4": "4 kg payload", "latency20ms": "20 ms latency",
+         "floor_mu04": "floor μ 0.4"}
+
+
+def main(out):
+    cost = defaultdict(dict)  # (variant, N) -> seed -> mean running cost
+    done = defaultdict(dict)
+    for r in csv.DictReader(open(os.path.join(out, "results.csv"))):
+        key = (r["variant"], int(r["controller.horizon"]))
+        cost[key][int(r["seed"])] = float(r["mean_running_cost"])
+        done[key][int(r["seed"])] = r["status"] == "completed"
+    horizons = sorted({n for (_, n) in cost})
+    lines = ["# Live learning vs a frozen critic under mismatch (mean ± 95 % CI over seeds)", ""]
+
+    def cell(v, n):
+        m, h, k = spread(list(cost[(v, n)].values()))
+        frac = sum(done[(v, n)].values()) / max(1, len(done[(v, n)]))
+        return fmt(m, h) + (f" [{frac:.1f}]" if frac < 1 else "")
+
+    def paired(a, b, n):
+        sa, sb = cost[(a, n)], cost[(b, n)]
+        return spread([sa[s] - sb[s] for s in sa if s in sb])
+
+    for c in CONDITIONS:
+        lines += [f"## {LABEL[c]}", "", "| controller | " + " | ".join(f"N = {n}" for n in horizons) + " |",
+                  "|---|" + "---|" * len(horizons)]
+        for k in CONTROLLERS:
+            lines.append(f"| {k} | " + " | ".join(cell(f"{c}_{k}", n) for n in horizons) + " |")
+        lines += ["", "| learning − frozen | " + " | ".join(f"N = {n}" for n in horizons) + " |",
+                  "|---|" + "---|" * len(horizons)]
+        for learn, frozen in [("rql10", "fixed10"), ("rql1", "fixed1")]:
+            lines.append(f"| {learn} − {frozen} | " + " | ".join(
+                fmt(*paired(f"{c}_{learn}", f"{c}_{frozen}", n)[:2]) for n in horizons) + " |")
+        lines.append("")
+    lines += ["## What each mismatch costs (mismatched − nominal, paired by seed)", "",
+              "| condition | controller | " + " | ".join(f"N = {n}" for n in horizons) + " |",
+              "|---|---|" + "---|" * len(horizons)]
+    for c in CONDITIONS[1:]:
+        for k in ["fixed10", "rql10"]:
+            lines.append(f"| {LABEL[c]} | {k} | " + " | ".join(
+                fmt(*paired(f"{c}_{k}", f"nominal_{k}", n)[:2]) for n in horizons) + " |")
+    text = "\n".join(lines) + "\n"
+    open(os.path.join(out, "report.md"), "w").write(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "runs/studies/critic")
