@@ -233,3 +233,24 @@ fn a_sharded_study_gathers_the_same_results_as_a_local_run() {
     assert_eq!(a.len(), 6);
     assert_eq!(a, b);
 }
+
+/// Every shipped study loads and every one of its cases builds a valid scenario (a typo in a
+/// variant's key or value would otherwise surface only when that case runs).
+#[test]
+fn every_shipped_study_expands_into_valid_scenarios() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(format!("{root}/studies")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().and_then(|e| e.to_str()) != Some("toml") {
+            continue;
+        }
+        let study = Study::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        for case in study.cases() {
+            quadlab::scenario::Scenario::load(&study.base, &case.overrides())
+                .unwrap_or_else(|e| panic!("{} case {}: {e}", path.display(), case.id));
+            checked += 1;
+        }
+    }
+    assert!(checked >= 800, "only {checked} cases checked");
+}
