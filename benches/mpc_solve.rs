@@ -1,10 +1,14 @@
 //! One full MPC tick (linearise, pose the QP, solve) for N ∈ {5, 10, 20, 30} on a trotting
 //! schedule: Clarabel on the sparse formulation (the baseline) and the Riccati interior
-//! point, with the friction pyramid; and Clarabel with the cone.
+//! point, with the friction pyramid; and Clarabel with the cone. Then RQL's tick with the
+//! critic frozen and learning.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use nalgebra::{Matrix3, Vector3};
-use quadlab::control::mpc::{FrictionModel, Mpc, MpcInput, MpcSettings, QpMethod};
+use quadlab::control::critic::CriticSettings;
+use quadlab::control::mpc::{FrictionModel, Mpc, MpcInput, MpcOutput, MpcSettings, QpMethod};
+use quadlab::control::rql::Rql;
+use quadlab::control::ForcePlanner;
 use quadlab::model::params::SrbParams;
 use quadlab::model::srb::{self, Levers, State};
 
@@ -108,6 +112,53 @@ fn bench(c: &mut Criterion) {
                     mpc.solve_into(&input, &mut out).unwrap()
                 })
             });
+        }
+    }
+    group.finish();
+
+    // RQL (Riccati): the diagonal critic frozen (the Q-function terminal cost only) and
+    // learning (a TD refit over a full buffer of 500 transitions every tick, then the solve).
+    let mut group = c.benchmark_group("rql_tick");
+    for n in [5usize, 10] {
+        for learn in [false, true] {
+            let settings = MpcSettings {
+                horizon: n,
+                ..MpcSettings::default()
+            };
+            let (x0, x_des, levers, contacts) = problem(n, settings.delta);
+            let critic = CriticSettings {
+                learn,
+                ..CriticSettings::default()
+            };
+            let mut rql = Rql::new(params(), settings, critic).unwrap();
+            // A full replay buffer: states wobbling around the reference.
+            let u = srb::Forces::from_fn(|i, _| if i % 3 == 2 { 30.0 } else { 1.0 });
+            for k in 0..600 {
+                let mut x = x_des[0];
+                for (j, v) in x.iter_mut().enumerate() {
+                    *v += 0.01 * ((k * (j + 3)) as f64 * 0.37).sin();
+                }
+                let cost = rql.cost().eval(&x, &x_des[0], &u);
+                rql.learn(&x, &x_des[0], &u, cost);
+            }
+            let input = MpcInput {
+                x0: &x0,
+                x_des: &x_des,
+                levers: &levers,
+                contacts: &contacts,
+            };
+            let mut out = MpcOutput::default();
+            let name = if learn { "learning" } else { "frozen" };
+            group.bench_with_input(
+                BenchmarkId::new(format!("Riccati/{name}"), n),
+                &n,
+                |b, _| {
+                    b.iter(|| {
+                        rql.forget_plan();
+                        rql.plan(&input, &mut out).unwrap()
+                    })
+                },
+            );
         }
     }
     group.finish();

@@ -78,6 +78,11 @@ impl Rql {
         })
     }
 
+    /// Forgets the previous plan (see [`Mpc::forget_plan`]).
+    pub fn forget_plan(&mut self) {
+        self.mpc.forget_plan();
+    }
+
     /// Replaces the critic's weights (for tests and warm starts).
     pub fn set_weights(&mut self, w: [f64; NZ]) {
         self.critic = Critic::new(self.critic.settings().clone(), w, self.floor);
