@@ -77,6 +77,34 @@ impl MujocoPlant {
                 model.geom_friction_mut()[g][0] = mu;
             }
         }
+        // MuJoCo uses the larger of two geoms' sliding friction: a floor (or foot) friction
+        // set below the other side's would silently change nothing.
+        let max_of = |pick: &dyn Fn(usize) -> bool| {
+            (0..model.ffi().ngeom as usize)
+                .filter(|&g| pick(g))
+                .map(|g| model.geom_friction()[g][0])
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
+        let foot_mu = max_of(&|g| feet.contains(&g));
+        let floor_mu = max_of(&|g| {
+            model.geom_bodyid()[g] == 0
+                && model.geom_type()[g] as i32 == mjtGeom::mjGEOM_PLANE as i32
+        });
+        for (field, set, other_side, other) in [
+            ("floor_friction", mismatch.floor_friction, "feet's", foot_mu),
+            ("foot_friction", mismatch.foot_friction, "floor's", floor_mu),
+        ] {
+            if let Some(mu) = set {
+                if other > mu {
+                    return Err(PlantError::InvalidInput {
+                        what: "mismatch",
+                        detail: format!(
+                            "`{field}` = {mu} has no effect: MuJoCo uses the larger of two geoms' friction and the {other_side} is {other}; set both `floor_friction` and `foot_friction`"
+                        ),
+                    });
+                }
+            }
+        }
         for limit in plant.torque_limits.iter_mut() {
             limit[0] *= mismatch.torque_limit_scale;
             limit[1] *= mismatch.torque_limit_scale;
