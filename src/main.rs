@@ -520,5 +520,5 @@ fn print_summary(scenario: &Scenario, s: &Summary) {
         "  running cost      accumulated {:.4}, mean {:.5}",
         s.accumulated_running_cost, s.mean_running_cost
     );
-    println!("  MPC solve         mean {:.3} ms, p99 {:.3} ms, max {:.3} ms, {:.1} QP iterations, {} fallbacks", s.mpc_solve_ms_mean, s.mpc_solve_ms_p99, s.mpc_solve_ms_max, s.qp_iterations_mean, s.solver_fallbacks);
+    println!("  MPC solve         mean {:.3} ms, p99 {:.3} ms, max {:.3} ms, {:.1} QP iterations, {} fallbacks, {} Riccati → Clarabel", s.mpc_solve_ms_mean, s.mpc_solve_ms_p99, s.mpc_solve_ms_max, s.qp_iterations_mean, s.solver_fallbacks, s.riccati_fallbacks);
 }

@@ -28,6 +28,8 @@ pub trait ForcePlanner {
     fn cost(&self) -> &RunningCost;
     /// Ticks that fell back because the QP did not solve.
     fn fallbacks(&self) -> usize;
+    /// QPs the Riccati solver handed to Clarabel.
+    fn riccati_fallbacks(&self) -> usize;
     /// The run ended (RQL saves its weights here if asked to).
     fn finish(&mut self) -> Result<(), MpcError> {
         Ok(())
@@ -45,5 +47,9 @@ impl ForcePlanner for Mpc {
 
     fn fallbacks(&self) -> usize {
         Mpc::fallbacks(self)
+    }
+
+    fn riccati_fallbacks(&self) -> usize {
+        Mpc::riccati_fallbacks(self)
     }
 }

@@ -140,6 +140,10 @@ impl ForcePlanner for Rql {
         self.mpc.fallbacks()
     }
 
+    fn riccati_fallbacks(&self) -> usize {
+        self.mpc.riccati_fallbacks()
+    }
+
     fn finish(&mut self) -> Result<(), MpcError> {
         match self.critic.settings().save.clone() {
             Some(path) => self.save_weights(&path),

@@ -67,6 +67,9 @@ pub struct Summary {
     pub qp_iterations_mean: f64,
     /// Ticks that fell back because the QP did not solve.
     pub solver_fallbacks: usize,
+    /// QPs the Riccati solver did not solve, so Clarabel solved them (0 with Clarabel alone).
+    #[serde(default)]
+    pub riccati_fallbacks: usize,
     /// MPC ticks run.
     pub mpc_ticks: usize,
     /// Final CoM position (m).
@@ -220,6 +223,7 @@ impl Metrics {
             mpc_solve_ms_max: ms.max(),
             qp_iterations_mean: self.qp_iterations as f64 / n,
             solver_fallbacks: self.fallbacks,
+            riccati_fallbacks: 0,
             mpc_ticks: self.ticks,
             final_position: [last[0], last[1], last[2]],
             final_yaw_rad: last[THETA + 2],

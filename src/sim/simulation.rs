@@ -505,6 +505,7 @@ impl<'a> Simulation<'a> {
             self.wall.elapsed().as_secs_f64(),
         );
         summary.critic = self.planner.critic().map(|c| c.into());
+        summary.riccati_fallbacks = self.planner.riccati_fallbacks();
         summary.mismatch = self.scenario.mismatch.clone();
         if !self.draws.is_nominal() || self.scenario.randomize.observation.is_on() {
             summary.randomization = Some(self.draws.clone());

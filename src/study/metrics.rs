@@ -50,7 +50,7 @@ impl Value {
 type Getter = fn(&Summary) -> Value;
 
 /// Every metric, in column order: name and how to read it.
-const METRICS: [(&str, Getter); 19] = [
+const METRICS: [(&str, Getter); 20] = [
     ("status", |s| Value::Status(s.status)),
     ("sim_time_s", |s| Value::Real(s.sim_time_s)),
     ("distance_m", |s| Value::Real(s.distance_m)),
@@ -66,6 +66,7 @@ const METRICS: [(&str, Getter); 19] = [
     ("mean_running_cost", |s| Value::Real(s.mean_running_cost)),
     ("mpc_solve_ms_mean", |s| Value::Real(s.mpc_solve_ms_mean)),
     ("solver_fallbacks", |s| Value::Count(s.solver_fallbacks)),
+    ("riccati_fallbacks", |s| Value::Count(s.riccati_fallbacks)),
     ("wall_time_s", |s| Value::Real(s.wall_time_s)),
     ("mean_lateral_speed_mps", |s| {
         Value::Real(s.mean_lateral_speed_mps)
