@@ -51,6 +51,9 @@ pub struct Stage {
     pub q_lin: State,
     /// `Rᵢ` (symmetric, positive definite; identity rows for swing feet).
     pub r: MatUU,
+    /// `Sᵢ`: the cost's cross term `xᵢᵀ Sᵢ uᵢ` (zero but for a terminal quadratic; zero
+    /// columns for swing feet).
+    pub s: MatXU,
     /// `rᵢ` (zero for swing feet).
     pub r_lin: Forces,
     /// Which feet carry force.
@@ -66,6 +69,7 @@ impl Default for Stage {
             q: Mat::zeros(),
             q_lin: State::zeros(),
             r: MatUU::identity(),
+            s: MatXU::zeros(),
             r_lin: Forces::zeros(),
             stance: [false; NLEGS],
         }
@@ -135,6 +139,8 @@ struct Compact {
     r_lin: Vec12,
     /// `diag(Q)` when `Q` is diagonal (the running cost and the diagonal critic).
     q_diag: Option<Vec12>,
+    /// `S` on the stance columns, `s[row][j]`, when it is not zero.
+    s: Option<Mat12>,
 }
 
 impl Default for Compact {
@@ -149,6 +155,7 @@ impl Default for Compact {
             r: [[0.0; NX]; NX],
             r_lin: [0.0; NX],
             q_diag: None,
+            s: None,
         }
     }
 }
@@ -187,6 +194,16 @@ impl Compact {
                 }
             }
         }
+        let any_s = (0..nu).any(|j| (0..NX).any(|r| st.s[(r, self.cols[j])] != 0.0));
+        self.s = any_s.then(|| {
+            let mut s = [[0.0; NX]; NX];
+            for (r, row) in s.iter_mut().enumerate() {
+                for j in 0..nu {
+                    row[j] = st.s[(r, self.cols[j])];
+                }
+            }
+            s
+        });
         let diagonal = (0..NX).all(|r| (0..NX).all(|c| r == c || st.q[(r, c)] == 0.0));
         self.q_diag = diagonal.then(|| std::array::from_fn(|k| st.q[(k, k)]));
         for j in 0..nu {
@@ -519,7 +536,16 @@ impl RiccatiSolver {
                 None => st.q * self.x[i],
             };
             objective += self.x[i].dot(&(0.5 * qx + st.q_lin));
-            let own = qx + st.q_lin;
+            let mut own = qx + st.q_lin;
+            // The cross term xᵀ S u: ∂/∂x = S u (into the costate), ∂/∂u = Sᵀ x (below).
+            if let Some(s) = &self.compact[i].s {
+                let nu = self.compact[i].nu;
+                for (r, row) in s.iter().enumerate() {
+                    let su: f64 = (0..nu).map(|j| row[j] * self.u[i][j]).sum();
+                    own[r] += su;
+                    objective += self.x[i][r] * su;
+                }
+            }
             let next = if i + 1 < n {
                 self.compact[i + 1].at_times(&costate)
             } else {
@@ -534,6 +560,9 @@ impl RiccatiSolver {
                 let ru: f64 = (0..c.nu).map(|k| c.r[j][k] * self.u[i][k]).sum();
                 objective += self.u[i][j] * (0.5 * ru + c.r_lin[j]);
                 rd[j] += c.r_lin[j] + ru;
+                if let Some(s) = &c.s {
+                    rd[j] += (0..NX).map(|r| s[r][j] * self.x[i][r]).sum::<f64>();
+                }
                 scale = scale.max(rd[j].abs());
             }
             for f in 0..c.nu / 3 {
@@ -774,13 +803,28 @@ fn factor_stage<const NU: usize>(
         huu[o + 2][o + 1] += yz;
     }
     let br = &c.brows[..c.nbrows];
-    // PB (12 × NU) over the nonzero rows of B.
+    // PB (12 × NU) over the nonzero rows of B; with a cross term xᵀ S u it becomes PB + S,
+    // since H_uu = R + Bᵀ P B + Bᵀ S + Sᵀ B and H_ux = (PB + S)ᵀ A.
     let mut pb = [[0.0; NU]; NX];
     for r in 0..NX {
         for &t in br {
             let prt = p[r][t];
             for j in 0..NU {
                 pb[r][j] += prt * c.b[t][j];
+            }
+        }
+    }
+    if let Some(s) = &c.s {
+        for r in 0..NX {
+            for j in 0..NU {
+                pb[r][j] += s[r][j];
+            }
+        }
+        for &t in br {
+            for j in 0..NU {
+                for k in 0..NU {
+                    huu[j][k] += s[t][j] * c.b[t][k];
+                }
             }
         }
     }

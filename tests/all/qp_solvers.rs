@@ -3,8 +3,8 @@
 use crate::common;
 
 use common::*;
-use nalgebra::Vector3;
-use quadlab::control::mpc::{Mpc, MpcInput, MpcOutput, MpcSettings, QpMethod, Terminal};
+use nalgebra::{SMatrix, SVector, Vector3};
+use quadlab::control::mpc::{Mpc, MpcInput, MpcOutput, MpcSettings, QpMethod, Terminal, NZ};
 use quadlab::model::srb::{self, State, NX, THETA, V};
 
 /// A trotting horizon of `n` steps from a perturbed start, moving forward at `vx`.
@@ -44,11 +44,23 @@ fn solve(
     terminal: &Terminal,
     p: &Problem,
 ) -> (MpcOutput, usize) {
+    solve_to(1e-12, solver, n, force_weight, terminal, p)
+}
+
+/// [`solve`] to the QP tolerance `tolerance`.
+fn solve_to(
+    tolerance: f64,
+    solver: QpMethod,
+    n: usize,
+    force_weight: f64,
+    terminal: &Terminal,
+    p: &Problem,
+) -> (MpcOutput, usize) {
     let settings = MpcSettings {
         horizon: n,
         solver,
         force_weights: [force_weight; 3],
-        qp_tolerance: 1e-12,
+        qp_tolerance: tolerance,
         qp_max_iterations: 200,
         ..MpcSettings::default()
     };
@@ -102,7 +114,7 @@ fn riccati_and_clarabel_give_the_same_forces_and_states() {
                 assert_eq!(fallbacks, 0, "{what}: Riccati did not solve");
                 let unique = match terminal {
                     Terminal::Running => n,
-                    Terminal::Q(_) => n - 1,
+                    Terminal::Q(_) | Terminal::Quadratic { .. } => n - 1,
                 };
                 let gap = force_gap(&a, &b, unique);
                 assert!(gap < 1e-6, "{what}: forces differ by {gap:e} N");
@@ -143,4 +155,104 @@ fn at_the_default_weights_the_solvers_agree_to_a_millinewton() {
         let gap = force_gap(&a, &b, n);
         assert!(gap < 1e-3, "N = {n}: forces differ by {gap:e} N");
     }
+}
+
+/// A PSD `M` with couplings between every state and the net force (deterministic), and a
+/// linear term: the terminal a critic's local quadratic model would give.
+fn coupled_quadratic() -> Terminal {
+    let l = SMatrix::<f64, NZ, NZ>::from_fn(|r, c| {
+        let w = MpcSettings::default().state_weights;
+        let diag = if r < NX { (10.0 * w[r]).sqrt() } else { 1e-2 };
+        if r == c {
+            diag
+        } else {
+            0.1 * diag * ((3 * r + 7 * c) as f64).sin()
+        }
+    });
+    let g = SVector::<f64, NZ>::from_fn(|r, _| 0.5 * ((r as f64) * 1.3).cos());
+    Terminal::Quadratic {
+        m: l * l.transpose(),
+        g,
+    }
+}
+
+/// The general quadratic terminal with `M = diag(w)`, `g = 0` is the diagonal Q-function:
+/// same plan, on both solvers.
+#[test]
+fn a_diagonal_quadratic_terminal_is_the_q_function() {
+    let Terminal::Q(w) = terminal_q() else {
+        unreachable!()
+    };
+    let quadratic = Terminal::Quadratic {
+        m: SMatrix::<f64, NZ, NZ>::from_diagonal(&SVector::from_column_slice(&w)),
+        g: SVector::zeros(),
+    };
+    for solver in [QpMethod::Clarabel, QpMethod::Riccati] {
+        for n in [2usize, 10] {
+            let p = problem(n, 0.5, 0.1);
+            let (a, _) = solve(solver, n, 1e-3, &terminal_q(), &p);
+            let (b, _) = solve(solver, n, 1e-3, &quadratic, &p);
+            let gap = force_gap(&a, &b, n - 1);
+            assert!(gap < 1e-6, "{solver:?} N = {n}: forces differ by {gap:e} N");
+            for (xa, xb) in a.states.iter().zip(&b.states) {
+                assert!((xa - xb).amax() < 1e-8, "{solver:?} N = {n}: states differ");
+            }
+        }
+    }
+}
+
+/// With state–force couplings in the terminal, Riccati (its cross term `xᵀ S u`) and
+/// Clarabel (the coupled entries of the sparse `P`) still solve the same QP. (Solved to
+/// 1e-11: at 1e-12 Riccati stalls on the hardest case, N = 30 at 1.5 m/s.)
+#[test]
+fn riccati_and_clarabel_agree_on_a_coupled_quadratic_terminal() {
+    let terminal = coupled_quadratic();
+    for n in [1usize, 2, 5, 10, 30] {
+        for (vx, roll) in [(0.0, 0.0), (0.5, 0.1), (1.5, -0.25)] {
+            let p = problem(n, vx, roll);
+            let (a, _) = solve_to(1e-11, QpMethod::Clarabel, n, 1e-3, &terminal, &p);
+            let (b, fallbacks) = solve_to(1e-11, QpMethod::Riccati, n, 1e-3, &terminal, &p);
+            let what = format!("N = {n}, vx = {vx}, roll = {roll}");
+            assert_eq!(fallbacks, 0, "{what}: Riccati did not solve");
+            let gap = force_gap(&a, &b, n - 1);
+            assert!(gap < 1e-6, "{what}: forces differ by {gap:e} N");
+            for (xa, xb) in a.states.iter().zip(&b.states) {
+                let dx = (xa - xb).amax();
+                assert!(dx < 1e-6, "{what}: states differ by {dx:e}");
+            }
+            // The coupling acts: the plan differs from the diagonal Q-function's.
+            let (c, _) = solve(QpMethod::Riccati, n, 1e-3, &terminal_q(), &p);
+            assert!((b.states[n - 1] - c.states[n - 1]).amax() > 1e-6, "{what}");
+        }
+    }
+}
+
+#[test]
+fn a_terminal_that_is_not_convex_is_refused() {
+    let mut m = SMatrix::<f64, NZ, NZ>::identity();
+    m[(3, 3)] = -2.0;
+    let p = problem(5, 0.5, 0.0);
+    let settings = MpcSettings {
+        horizon: 5,
+        ..MpcSettings::default()
+    };
+    let mut mpc = Mpc::new(a1_params(), settings).unwrap();
+    mpc.set_terminal(Terminal::Quadratic {
+        m,
+        g: SVector::zeros(),
+    });
+    let e = mpc
+        .solve(&MpcInput {
+            x0: &p.0,
+            x_des: &p.1,
+            levers: &p.2,
+            contacts: &p.3,
+        })
+        .err()
+        .unwrap()
+        .to_string();
+    assert_eq!(
+        e,
+        "terminal quadratic M is not symmetric positive semi-definite (largest asymmetry 0e0, smallest eigenvalue -2e0)"
+    );
 }

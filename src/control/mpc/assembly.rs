@@ -8,7 +8,7 @@
 use nalgebra::Vector3;
 
 use super::settings::{FrictionModel, MpcSettings};
-use super::Terminal;
+use super::{Terminal, NZ};
 use crate::control::cost::RunningCost;
 use crate::control::qp::{Cone, Pattern, QpStructure};
 use crate::model::friction::project_to_cone;
@@ -143,6 +143,10 @@ pub(super) fn walk_p(
 ) {
     let last = layout.horizon - 1;
     for i in 0..layout.horizon {
+        if let (Terminal::Quadratic { m, .. }, true) = (terminal, i == last) {
+            walk_quadratic_terminal(layout, i, m, &mut sink);
+            continue;
+        }
         let discount = gamma.powi(i as i32);
         let q_weights = match terminal {
             Terminal::Q(w) if i == last => Some(w),
@@ -176,6 +180,52 @@ pub(super) fn walk_p(
                     for k in 0..3 {
                         sink(ca + k, cb + k, 2.0 * w[NX + k]);
                     }
+                }
+            }
+        }
+    }
+}
+
+/// The upper triangle of `2 GᵀMG` on step `i`, for `z = G y − z_ref` with
+/// `y = [x̂ᵢ; stance forces of step i]`: the state block, every state–force coupling and
+/// every force–force coupling (all entries, zero or not: the pattern depends only on the
+/// contact schedule).
+fn walk_quadratic_terminal(
+    layout: &Layout,
+    i: usize,
+    m: &nalgebra::SMatrix<f64, NZ, NZ>,
+    sink: &mut impl FnMut(usize, usize, f64),
+) {
+    let x = layout.x_col(i);
+    for a in 0..NX {
+        for b in a..NX {
+            sink(x + a, x + b, 2.0 * m[(a, b)]);
+        }
+    }
+    let mut cols = [0usize; NLEGS];
+    let mut ncols = 0;
+    for col in layout.force_col[i].iter().flatten() {
+        cols[ncols] = *col;
+        ncols += 1;
+    }
+    let cols = &cols[..ncols];
+    for a in 0..NX {
+        for &col in cols {
+            for k in 0..3 {
+                sink(x + a, col + k, 2.0 * m[(a, NX + k)]);
+            }
+        }
+    }
+    for (ia, &ca) in cols.iter().enumerate() {
+        for k in 0..3 {
+            for k2 in k..3 {
+                sink(ca + k, ca + k2, 2.0 * m[(NX + k, NX + k2)]);
+            }
+        }
+        for &cb in &cols[ia + 1..] {
+            for k in 0..3 {
+                for k2 in 0..3 {
+                    sink(ca + k, cb + k2, 2.0 * m[(NX + k, NX + k2)]);
                 }
             }
         }

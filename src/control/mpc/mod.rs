@@ -27,7 +27,7 @@ use std::collections::HashMap;
 use std::rc::Rc;
 use std::time::Instant;
 
-use nalgebra::Vector3;
+use nalgebra::{SMatrix, SVector, Vector3};
 use serde::Serialize;
 use thiserror::Error;
 
@@ -40,13 +40,39 @@ use super::riccati::{RiccatiSettings, RiccatiSolver, RiccatiStatus, Stage};
 use crate::model::params::SrbParams;
 use crate::model::srb::{leg_force, Forces, Levers, Linearization, SrbModel, State, NLEGS, NX};
 
+/// Entries of the Q-function's argument `z = [x̂_N − x_des,N; Σ f_N − m g]`.
+pub const NZ: usize = NX + 3;
+
 /// The cost on the last step.
+// Kept inline (1.9 kB for the quadratic) rather than boxed: a critic sets it every tick and
+// a box would allocate every tick.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum Terminal {
     /// The running cost, as on every other step (plain MPC).
     Running,
     /// A diagonal quadratic Q-function: 12 state weights then 3 weights on `Σ f − m g`.
-    Q([f64; NX + 3]),
+    Q([f64; NZ]),
+    /// A general quadratic `zᵀ M z + gᵀ z` (M symmetric positive semi-definite, couplings
+    /// between states and forces included): e.g. a critic's local quadratic model at the
+    /// predicted terminal state. The actor's QP stays convex.
+    Quadratic {
+        /// `M`.
+        m: SMatrix<f64, NZ, NZ>,
+        /// `g`.
+        g: SVector<f64, NZ>,
+    },
+}
+
+impl Terminal {
+    /// 0, 1, 2: which sparsity pattern of the last step's cost it needs.
+    fn pattern(&self) -> u8 {
+        match self {
+            Terminal::Running => 0,
+            Terminal::Q(_) => 1,
+            Terminal::Quadratic { .. } => 2,
+        }
+    }
 }
 
 /// MPC errors: bad settings or inputs (never a solver failure, which is an outcome).
@@ -77,6 +103,14 @@ pub enum MpcError {
         got: usize,
         /// The horizon.
         horizon: usize,
+    },
+    /// The terminal quadratic is not symmetric positive semi-definite.
+    #[error("terminal quadratic M is not symmetric positive semi-definite (largest asymmetry {asymmetry:e}, smallest eigenvalue {smallest:e})")]
+    NotConvex {
+        /// `max |M − Mᵀ|`.
+        asymmetry: f64,
+        /// The smallest eigenvalue.
+        smallest: f64,
     },
     /// The SRB inertia is singular.
     #[error("SRB inertia is not invertible")]
@@ -179,19 +213,19 @@ pub fn rollout_into(
     }));
 }
 
-/// A solver-cache key: the contact schedule, 4 bits per step, and whether the last step's
-/// cost is a Q-function (a fixed-size value: looking a pattern up allocates nothing).
+/// A solver-cache key: the contact schedule, 4 bits per step, and the last step's cost
+/// pattern (a fixed-size value: looking a pattern up allocates nothing).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 struct CacheKey {
     bits: [u64; KEY_WORDS],
     horizon: usize,
-    q_terminal: bool,
+    terminal: u8,
 }
 
 const KEY_WORDS: usize = (NLEGS * MAX_HORIZON).div_ceil(64);
 
 impl CacheKey {
-    fn new(contacts: &[[bool; NLEGS]], q_terminal: bool) -> Self {
+    fn new(contacts: &[[bool; NLEGS]], terminal: u8) -> Self {
         let mut bits = [0u64; KEY_WORDS];
         for (i, c) in contacts.iter().enumerate() {
             for (leg, &stance) in c.iter().enumerate() {
@@ -204,7 +238,7 @@ impl CacheKey {
         Self {
             bits,
             horizon: contacts.len(),
-            q_terminal,
+            terminal,
         }
     }
 }
@@ -343,6 +377,20 @@ impl Mpc {
                 return non_finite("terminal Q weights (must be finite and >= 0)".into());
             }
         }
+        if let Terminal::Quadratic { m, g } = &self.terminal {
+            if m.iter().chain(g.iter()).any(|v| !v.is_finite()) {
+                return non_finite("terminal quadratic M or g".into());
+            }
+            let scale = m.amax().max(1e-300);
+            let asymmetry = (m - m.transpose()).amax();
+            let smallest = m.symmetric_eigenvalues().min();
+            if asymmetry > 1e-9 * scale || smallest < -1e-9 * scale {
+                return Err(MpcError::NotConvex {
+                    asymmetry,
+                    smallest,
+                });
+            }
+        }
         Ok(())
     }
 
@@ -418,7 +466,7 @@ impl Mpc {
         self.initial_forces_into(input.contacts, &mut out.forces);
         self.predict(input, out);
 
-        let key = CacheKey::new(input.contacts, matches!(self.terminal, Terminal::Q(_)));
+        let key = CacheKey::new(input.contacts, self.terminal.pattern());
         if !self.cache.contains_key(&key) {
             if self.cache.len() >= CACHE_LIMIT {
                 self.cache.clear();
@@ -630,6 +678,22 @@ impl Mpc {
             for k in 0..NX {
                 let w = q_weights.map_or(discount * self.cost.state_weights[k], |w| w[k]);
                 self.q[layout.x_col(i) + k] = -2.0 * w * input.x_des[i][k];
+            }
+            if let (Terminal::Quadratic { m, g }, true) = (&self.terminal, i == last) {
+                // zᵀ M z + gᵀ z with z = G y − z_ref: linear term Gᵀ (g − 2 M z_ref).
+                let mut z_ref = SVector::<f64, NZ>::zeros();
+                z_ref.fixed_rows_mut::<NX>(0).copy_from(&input.x_des[i]);
+                z_ref[NX + 2] = mg;
+                let lin = g - 2.0 * m * z_ref;
+                for k in 0..NX {
+                    self.q[layout.x_col(i) + k] = lin[k];
+                }
+                for col in layout.force_col[i].iter().flatten() {
+                    for k in 0..3 {
+                        self.q[col + k] = lin[NX + k];
+                    }
+                }
+                continue;
             }
             for col in layout.force_col[i].iter().flatten() {
                 for k in 0..3 {

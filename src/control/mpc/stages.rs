@@ -59,6 +59,7 @@ pub(super) fn fill_stages(
             l.f - l.dfdx * states[i - 1] - l.dfdu * forces[i]
         };
         st.q.fill(0.0);
+        st.s.fill(0.0);
         st.q_lin = State::from_fn(|r, _| q[layout.x_col(i) + r]);
         st.r.fill_with_identity();
         st.r_lin.fill(0.0);
@@ -76,9 +77,19 @@ pub(super) fn fill_stages(
         }
     }
     cost_walk(&mut |r, c, v| {
-        if r < off {
-            debug_assert_eq!(r, c, "state weights are diagonal");
-            stages[r / NX].q[(r % NX, r % NX)] += v;
+        if r < off && c < off {
+            // State–state (one step: the running cost is diagonal, the terminal may not be).
+            debug_assert_eq!(r / NX, c / NX, "state weights couple one step only");
+            let st = &mut stages[r / NX];
+            st.q[(r % NX, c % NX)] += v;
+            if r != c {
+                st.q[(c % NX, r % NX)] += v;
+            }
+        } else if r < off {
+            // State–force: the cross term xᵢᵀ S uᵢ of a terminal quadratic.
+            let (i, b) = owners.owner[c - off];
+            debug_assert_eq!(r / NX, i, "a state couples to its own step's forces only");
+            stages[i].s[(r % NX, b)] += v;
         } else {
             let (i, a) = owners.owner[r - off];
             let (j, b) = owners.owner[c - off];
