@@ -37,17 +37,8 @@ fn problem(n: usize, vx: f64, roll: f64) -> Problem {
 
 type Problem = (State, Vec<State>, Vec<srb::Levers>, Vec<[bool; 4]>);
 
-fn solve(
-    solver: QpMethod,
-    n: usize,
-    force_weight: f64,
-    terminal: &Terminal,
-    p: &Problem,
-) -> (MpcOutput, usize) {
-    solve_to(1e-12, solver, n, force_weight, terminal, p)
-}
-
-/// [`solve`] to the QP tolerance `tolerance`.
+/// One tick planned by `solver` to the QP tolerance `tolerance`; returns the plan and the
+/// QPs the Riccati solver handed to Clarabel.
 fn solve_to(
     tolerance: f64,
     solver: QpMethod,
@@ -108,8 +99,8 @@ fn riccati_and_clarabel_give_the_same_forces_and_states() {
         for (vx, roll) in [(0.0, 0.0), (0.5, 0.1), (1.5, -0.25)] {
             for terminal in [Terminal::Running, terminal_q()] {
                 let p = problem(n, vx, roll);
-                let (a, _) = solve(QpMethod::Clarabel, n, 1e-3, &terminal, &p);
-                let (b, fallbacks) = solve(QpMethod::Riccati, n, 1e-3, &terminal, &p);
+                let (a, _) = solve_to(1e-12, QpMethod::Clarabel, n, 1e-3, &terminal, &p);
+                let (b, fallbacks) = solve_to(1e-12, QpMethod::Riccati, n, 1e-3, &terminal, &p);
                 let what = format!("N = {n}, vx = {vx}, roll = {roll}, {terminal:?}");
                 assert_eq!(fallbacks, 0, "{what}: Riccati did not solve");
                 let unique = match terminal {
@@ -149,8 +140,8 @@ fn at_the_default_weights_the_solvers_agree_to_a_millinewton() {
     for n in [2usize, 10, 30] {
         let p = problem(n, 0.5, 0.1);
         let w = MpcSettings::default().force_weights[0];
-        let (a, _) = solve(QpMethod::Clarabel, n, w, &Terminal::Running, &p);
-        let (b, fallbacks) = solve(QpMethod::Riccati, n, w, &Terminal::Running, &p);
+        let (a, _) = solve_to(1e-12, QpMethod::Clarabel, n, w, &Terminal::Running, &p);
+        let (b, fallbacks) = solve_to(1e-12, QpMethod::Riccati, n, w, &Terminal::Running, &p);
         assert_eq!(fallbacks, 0);
         let gap = force_gap(&a, &b, n);
         assert!(gap < 1e-3, "N = {n}: forces differ by {gap:e} N");
@@ -190,8 +181,8 @@ fn a_diagonal_quadratic_terminal_is_the_q_function() {
     for solver in [QpMethod::Clarabel, QpMethod::Riccati] {
         for n in [2usize, 10] {
             let p = problem(n, 0.5, 0.1);
-            let (a, _) = solve(solver, n, 1e-3, &terminal_q(), &p);
-            let (b, _) = solve(solver, n, 1e-3, &quadratic, &p);
+            let (a, _) = solve_to(1e-12, solver, n, 1e-3, &terminal_q(), &p);
+            let (b, _) = solve_to(1e-12, solver, n, 1e-3, &quadratic, &p);
             let gap = force_gap(&a, &b, n - 1);
             assert!(gap < 1e-6, "{solver:?} N = {n}: forces differ by {gap:e} N");
             for (xa, xb) in a.states.iter().zip(&b.states) {
@@ -221,7 +212,7 @@ fn riccati_and_clarabel_agree_on_a_coupled_quadratic_terminal() {
                 assert!(dx < 1e-6, "{what}: states differ by {dx:e}");
             }
             // The coupling acts: the plan differs from the diagonal Q-function's.
-            let (c, _) = solve(QpMethod::Riccati, n, 1e-3, &terminal_q(), &p);
+            let (c, _) = solve_to(1e-12, QpMethod::Riccati, n, 1e-3, &terminal_q(), &p);
             assert!((b.states[n - 1] - c.states[n - 1]).amax() > 1e-6, "{what}");
         }
     }

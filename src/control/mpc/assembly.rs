@@ -66,6 +66,17 @@ impl Layout {
     pub(super) fn x_col(&self, i: usize) -> usize {
         NX * i
     }
+
+    /// The first force columns of step `i`'s stance feet (the first `count` entries).
+    pub(super) fn stance_cols(&self, i: usize) -> ([usize; NLEGS], usize) {
+        let mut cols = [0usize; NLEGS];
+        let mut count = 0;
+        for col in self.force_col[i].iter().flatten() {
+            cols[count] = *col;
+            count += 1;
+        }
+        (cols, count)
+    }
 }
 
 /// Walks the entries of `A` in a fixed order, calling `sink(row, col, value)`; the same walk
@@ -159,12 +170,7 @@ pub(super) fn walk_p(
             };
             sink(layout.x_col(i) + k, layout.x_col(i) + k, 2.0 * w);
         }
-        let mut cols = [0usize; NLEGS];
-        let mut ncols = 0;
-        for col in layout.force_col[i].iter().flatten() {
-            cols[ncols] = *col;
-            ncols += 1;
-        }
+        let (cols, ncols) = layout.stance_cols(i);
         let cols = &cols[..ncols];
         for (a, &ca) in cols.iter().enumerate() {
             for k in 0..3 {
@@ -202,12 +208,7 @@ fn walk_quadratic_terminal(
             sink(x + a, x + b, 2.0 * m[(a, b)]);
         }
     }
-    let mut cols = [0usize; NLEGS];
-    let mut ncols = 0;
-    for col in layout.force_col[i].iter().flatten() {
-        cols[ncols] = *col;
-        ncols += 1;
-    }
+    let (cols, ncols) = layout.stance_cols(i);
     let cols = &cols[..ncols];
     for a in 0..NX {
         for &col in cols {
