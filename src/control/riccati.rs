@@ -21,8 +21,8 @@
 //! formulation (a test compares both to 1e-6 N); it knows only the pyramid, and it reports
 //! non-convergence as a status, like Clarabel, so the caller can fall back.
 //!
-//! Swing feet are not variables: their columns of `Bᵢ` must be zero and their rows of `Rᵢ`
-//! the identity, so their forces stay exactly zero.
+//! Swing feet are not variables: only the stance entries of `Bᵢ`, `Rᵢ`, `Sᵢ` and `rᵢ` are
+//! read, and swing forces come back exactly zero.
 
 use nalgebra::SMatrix;
 
@@ -41,7 +41,7 @@ pub const ROWS_PER_FOOT: usize = 5;
 pub struct Stage {
     /// `Aᵢ` (unused for i = 0).
     pub a: Mat,
-    /// `Bᵢ`, zero columns for swing feet.
+    /// `Bᵢ` (swing columns are not read).
     pub b: MatXU,
     /// `cᵢ`.
     pub c: State,
@@ -49,12 +49,12 @@ pub struct Stage {
     pub q: Mat,
     /// `qᵢ`.
     pub q_lin: State,
-    /// `Rᵢ` (symmetric, positive definite; identity rows for swing feet).
+    /// `Rᵢ` (symmetric, positive definite on the stance entries; the rest is not read).
     pub r: MatUU,
-    /// `Sᵢ`: the cost's cross term `xᵢᵀ Sᵢ uᵢ` (zero but for a terminal quadratic; zero
-    /// columns for swing feet).
+    /// `Sᵢ`: the cost's cross term `xᵢᵀ Sᵢ uᵢ` (zero but for a terminal quadratic; swing
+    /// columns are not read).
     pub s: MatXU,
-    /// `rᵢ` (zero for swing feet).
+    /// `rᵢ` (swing entries are not read).
     pub r_lin: Forces,
     /// Which feet carry force.
     pub stance: [bool; NLEGS],

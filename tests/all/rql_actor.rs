@@ -9,7 +9,7 @@ use quadlab::control::critic::{CriticSettings, NZ};
 use quadlab::control::mpc::{Mpc, MpcInput, MpcOutput, MpcSettings, Outcome};
 use quadlab::control::rql::Rql;
 use quadlab::control::ForcePlanner;
-use quadlab::model::srb::{self, leg_force, State, THETA};
+use quadlab::model::srb::{self, leg_force, Levers, State, THETA};
 
 fn input_data(n: usize) -> (State, Vec<State>, Vec<srb::Levers>, Vec<[bool; 4]>) {
     let mut x = stand_state();
@@ -31,6 +31,25 @@ fn input_data(n: usize) -> (State, Vec<State>, Vec<srb::Levers>, Vec<[bool; 4]>)
 
 // With P_u = 1e-6 the objective is flat in the forces, so they are only determined to the
 // QP tolerance; a tight tolerance makes the comparison exact to 1e-3 N.
+/// One RQL tick on the whole horizon.
+fn plan(
+    rql: &mut Rql,
+    x0: &State,
+    x_des: &[State],
+    levers: &[Levers],
+    contacts: &[[bool; 4]],
+) -> MpcOutput {
+    let mut out = MpcOutput::default();
+    let input = MpcInput {
+        x0,
+        x_des,
+        levers,
+        contacts,
+    };
+    rql.plan(&input, &mut out).unwrap();
+    out
+}
+
 #[test]
 fn zero_weights_make_rql_the_mpc_one_step_shorter() {
     for n in [2usize, 4, 8] {
@@ -61,17 +80,7 @@ fn zero_weights_make_rql_the_mpc_one_step_shorter() {
         )
         .unwrap();
         let (x, x_des, lev, contacts) = input_data(n);
-        let mut a = MpcOutput::default();
-        rql.plan(
-            &MpcInput {
-                x0: &x,
-                x_des: &x_des,
-                levers: &lev,
-                contacts: &contacts,
-            },
-            &mut a,
-        )
-        .unwrap();
+        let a = plan(&mut rql, &x, &x_des, &lev, &contacts);
         let b = mpc
             .solve(&MpcInput {
                 x0: &x,
@@ -110,17 +119,7 @@ fn a_terminal_q_changes_the_plan_and_keeps_the_constraints() {
     let mut heavy = [0.0; NZ];
     heavy[THETA] = 1e4; // a strong terminal penalty on roll
     rql.set_weights(heavy);
-    let mut a = MpcOutput::default();
-    rql.plan(
-        &MpcInput {
-            x0: &x,
-            x_des: &x_des,
-            levers: &lev,
-            contacts: &contacts,
-        },
-        &mut a,
-    )
-    .unwrap();
+    let a = plan(&mut rql, &x, &x_des, &lev, &contacts);
     let mut mpc = Mpc::new(
         a1_params(),
         MpcSettings {

@@ -11,9 +11,9 @@
 //! linearised along the current guess of the trajectory into one QP with states and stance
 //! forces as variables (swing-foot forces are not variables at all), solved by the Riccati
 //! interior point (`control::riccati`, stages from `stages.rs`) or by Clarabel on the
-//! sparse formulation (`assembly.rs`): [`QpMethod`]. One SQP iteration per tick (real-time iteration), warm-started from the
-//! shifted previous plan, is the default; more iterations with a step-norm test converge to
-//! the nonlinear optimum.
+//! sparse formulation (`assembly.rs`): [`QpMethod`]. One SQP iteration per tick (real-time
+//! iteration), warm-started from the shifted previous plan, is the default; more iterations
+//! with a step-norm test converge to the nonlinear optimum.
 //!
 //! With a [`Terminal::Q`] cost the last running cost is replaced by
 //! `Q(x̂_N, x_des,N, u_N; w) = zᵀ diag(w) z`, `z = [x̂_N − x_des,N; Σ f_N − m g]` — the RQL
@@ -256,7 +256,8 @@ struct Cached {
     solver: Option<QpSolver>,
 }
 
-/// The MPC force planner. Keeps one Clarabel solver per contact-schedule pattern.
+/// The MPC force planner. Keeps, per contact-schedule pattern, the QP layout and (once
+/// Clarabel is needed) one Clarabel solver.
 pub struct Mpc {
     model: SrbModel,
     settings: MpcSettings,
@@ -267,8 +268,8 @@ pub struct Mpc {
     stages: Vec<Stage>,
     riccati_fallbacks: usize,
     z: Vec<f64>,
+    /// The last plan (empty: none), the next tick's warm start.
     previous: Vec<Forces>,
-    has_previous: bool,
     fallbacks: usize,
     p_values: Vec<f64>,
     a_values: Vec<f64>,
@@ -302,7 +303,6 @@ impl Mpc {
             riccati_fallbacks: 0,
             z: Vec::new(),
             previous: Vec::new(),
-            has_previous: false,
             fallbacks: 0,
             p_values: Vec::new(),
             a_values: Vec::new(),
@@ -335,7 +335,7 @@ impl Mpc {
     /// Forgets the previous plan: the next tick starts from static forces, not from the
     /// shifted plan.
     pub fn forget_plan(&mut self) {
-        self.has_previous = false;
+        self.previous.clear();
     }
 
     /// Number of ticks that fell back because the QP did not solve.
@@ -395,11 +395,12 @@ impl Mpc {
     }
 
     /// The initial guess of the forces into `out`: the previous plan shifted by one step
-    /// (its last step repeated), else static forces; swing feet zeroed.
-    fn initial_forces_into(&self, contacts: &[[bool; NLEGS]], out: &mut Vec<Forces>) {
+    /// (its last step repeated), else static forces; swing feet zeroed. Returns whether it
+    /// is the shifted plan.
+    fn initial_forces_into(&self, contacts: &[[bool; NLEGS]], out: &mut Vec<Forces>) -> bool {
         let weight = self.model.params().mg();
         let n = contacts.len();
-        let shifted = self.has_previous && self.previous.len() == n;
+        let shifted = self.previous.len() == n;
         out.clear();
         out.extend((0..n).map(|i| {
             let mut u = if shifted {
@@ -414,6 +415,7 @@ impl Mpc {
             }
             u
         }));
+        shifted
     }
 
     /// `out.states` rolled out from `x₀` under `out.forces`.
@@ -433,7 +435,6 @@ impl Mpc {
     fn remember(&mut self, forces: &[Forces]) {
         self.previous.clear();
         self.previous.extend_from_slice(forces);
-        self.has_previous = true;
     }
 
     /// One tick: plans forces over the horizon.
@@ -529,14 +530,9 @@ impl Mpc {
             Outcome::Optimal
         } else {
             self.fallbacks += 1;
-            let outcome = if self.has_previous && self.previous.len() == n {
-                self.initial_forces_into(input.contacts, &mut out.forces);
+            let outcome = if self.initial_forces_into(input.contacts, &mut out.forces) {
                 Outcome::FallbackShifted
             } else {
-                let weight = self.model.params().mg();
-                out.forces.clear();
-                out.forces
-                    .extend(input.contacts.iter().map(|c| static_forces(c, weight)));
                 Outcome::FallbackStatic
             };
             self.predict(input, out);
@@ -670,15 +666,6 @@ impl Mpc {
         let last = layout.horizon - 1;
         let mg = self.model.params().mg();
         for i in 0..layout.horizon {
-            let discount = self.settings.gamma.powi(i as i32);
-            let q_weights = match &self.terminal {
-                Terminal::Q(w) if i == last => Some(w),
-                _ => None,
-            };
-            for k in 0..NX {
-                let w = q_weights.map_or(discount * self.cost.state_weights[k], |w| w[k]);
-                self.q[layout.x_col(i) + k] = -2.0 * w * input.x_des[i][k];
-            }
             if let (Terminal::Quadratic { m, g }, true) = (&self.terminal, i == last) {
                 // zᵀ M z + gᵀ z with z = G y − z_ref: linear term Gᵀ (g − 2 M z_ref).
                 let mut z_ref = SVector::<f64, NZ>::zeros();
@@ -694,6 +681,15 @@ impl Mpc {
                     }
                 }
                 continue;
+            }
+            let discount = self.settings.gamma.powi(i as i32);
+            let q_weights = match &self.terminal {
+                Terminal::Q(w) if i == last => Some(w),
+                _ => None,
+            };
+            for k in 0..NX {
+                let w = q_weights.map_or(discount * self.cost.state_weights[k], |w| w[k]);
+                self.q[layout.x_col(i) + k] = -2.0 * w * input.x_des[i][k];
             }
             for col in layout.force_col[i].iter().flatten() {
                 for k in 0..3 {

@@ -6,7 +6,7 @@
 
 use super::assembly::Layout;
 use crate::control::riccati::Stage;
-use crate::model::srb::{Forces, Linearization, State, NLEGS, NX};
+use crate::model::srb::{Forces, Linearization, State, NX};
 
 /// For each force column of the sparse layout: its step and its entry in that step's
 /// 12 forces.
@@ -61,18 +61,14 @@ pub(super) fn fill_stages(
         st.q.fill(0.0);
         st.s.fill(0.0);
         st.q_lin = State::from_fn(|r, _| q[layout.x_col(i) + r]);
-        st.r.fill_with_identity();
+        st.r.fill(0.0);
         st.r_lin.fill(0.0);
         st.stance = layout.force_col[i].map(|c| c.is_some());
-        for leg in 0..NLEGS {
-            match layout.force_col[i][leg] {
-                Some(col) => {
-                    for k in 0..3 {
-                        st.r[(3 * leg + k, 3 * leg + k)] = 0.0;
-                        st.r_lin[3 * leg + k] = q[col + k];
-                    }
+        for (leg, col) in layout.force_col[i].iter().enumerate() {
+            if let Some(col) = *col {
+                for k in 0..3 {
+                    st.r_lin[3 * leg + k] = q[col + k];
                 }
-                None => st.b.fixed_columns_mut::<3>(3 * leg).fill(0.0),
             }
         }
     }

@@ -62,6 +62,9 @@ impl MujocoPlant {
             let a = out.axes.quaternion();
             model.body_iquat_mut()[trunk] = [a.w, a.i, a.j, a.k];
         }
+        // MuJoCo uses the larger of two geoms' sliding friction: a floor (or foot) friction
+        // set below the other side's would silently change nothing (checked below).
+        let (mut foot_mu, mut floor_mu) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
         for g in 0..model.ffi().ngeom as usize {
             let is_foot = feet.contains(&g);
             let is_floor = model.geom_bodyid()[g] == 0
@@ -76,20 +79,13 @@ impl MujocoPlant {
             if let Some(mu) = mu {
                 model.geom_friction_mut()[g][0] = mu;
             }
+            let now = model.geom_friction()[g][0];
+            if is_foot {
+                foot_mu = foot_mu.max(now);
+            } else if is_floor {
+                floor_mu = floor_mu.max(now);
+            }
         }
-        // MuJoCo uses the larger of two geoms' sliding friction: a floor (or foot) friction
-        // set below the other side's would silently change nothing.
-        let max_of = |pick: &dyn Fn(usize) -> bool| {
-            (0..model.ffi().ngeom as usize)
-                .filter(|&g| pick(g))
-                .map(|g| model.geom_friction()[g][0])
-                .fold(f64::NEG_INFINITY, f64::max)
-        };
-        let foot_mu = max_of(&|g| feet.contains(&g));
-        let floor_mu = max_of(&|g| {
-            model.geom_bodyid()[g] == 0
-                && model.geom_type()[g] as i32 == mjtGeom::mjGEOM_PLANE as i32
-        });
         for (field, set, other_side, other) in [
             ("floor_friction", mismatch.floor_friction, "feet's", foot_mu),
             ("foot_friction", mismatch.foot_friction, "floor's", floor_mu),
