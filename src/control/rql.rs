@@ -8,34 +8,26 @@
 
 use std::path::Path;
 
-use serde::{Deserialize, Serialize};
-
 use super::cost::RunningCost;
-use super::critic::{z_vector, Critic, CriticReport, CriticSettings, NZ};
+use super::critic::{z_vector, Critic, CriticReport, CriticSettings, SavedCritic, NZ};
 use super::mpc::{Mpc, MpcError, MpcInput, MpcOutput, MpcSettings, Terminal};
 use super::ForcePlanner;
 use crate::model::params::SrbParams;
 use crate::model::srb::{Forces, State, NX};
 
-/// Weights as saved to and loaded from JSON.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct SavedWeights {
-    /// The 15 critic weights (12 state, 3 force).
-    pub weights: Vec<f64>,
-}
-
 /// The RQL planner.
 pub struct Rql {
     mpc: Mpc,
     critic: Critic,
-    floor: [f64; NZ],
+    running: [f64; NZ],
     weight: f64,
 }
 
 impl Rql {
     /// An RQL planner with horizon `settings.horizon` (N − 1 running steps plus the Q step).
-    /// Initial weights: `critic.load` if set, else `critic.initial_weights`, else the running
-    /// cost's weights scaled by `critic.initial_scale`.
+    /// The critic starts from the diagonal quadratic `critic.initial_weights`, else the
+    /// running cost's weights scaled by `critic.initial_scale`; then from `critic.load` if
+    /// set.
     pub fn new(
         params: SrbParams,
         settings: MpcSettings,
@@ -60,20 +52,25 @@ impl Rql {
                 }
             })
         };
-        let floor = if critic.floor_at_running_cost {
-            running
-        } else {
-            [0.0; NZ]
+        let w0 = match &critic.initial_weights {
+            Some(w) => std::array::from_fn(|k| w[k]),
+            None => running.map(|w| w * critic.initial_scale),
         };
-        let w0 = match (&critic.load, &critic.initial_weights) {
-            (Some(path), _) => load_weights(path)?,
-            (None, Some(w)) => std::array::from_fn(|k| w[k]),
-            (None, None) => running.map(|w| w * critic.initial_scale),
-        };
+        let load = critic.load.clone();
+        let mut critic = Critic::new(critic, w0, running);
+        if let Some(path) = load {
+            let bad = |msg: String| MpcError::Setting {
+                field: "critic.load",
+                range: "a JSON file written by critic.save for the same model",
+                value: format!("{}: {msg}", path.display()),
+            };
+            let saved = SavedCritic::read(&path).map_err(bad)?;
+            critic.restore(&saved).map_err(bad)?;
+        }
         Ok(Self {
             mpc,
-            critic: Critic::new(critic, w0, floor),
-            floor,
+            critic,
+            running,
             weight,
         })
     }
@@ -83,44 +80,39 @@ impl Rql {
         self.mpc.forget_plan();
     }
 
-    /// Replaces the critic's weights (for tests and warm starts).
+    /// Restarts the critic from the diagonal quadratic `w` (for tests and warm starts).
     pub fn set_weights(&mut self, w: [f64; NZ]) {
-        self.critic = Critic::new(self.critic.settings().clone(), w, self.floor);
+        self.critic = Critic::new(self.critic.settings().clone(), w, self.running);
     }
 
-    /// Writes the current weights to `path` as JSON.
+    /// The critic.
+    pub fn critic_model(&self) -> &Critic {
+        &self.critic
+    }
+
+    /// Writes the critic's parameters to `path` as JSON.
     pub fn save_weights(&self, path: &Path) -> Result<(), MpcError> {
-        let saved = SavedWeights {
-            weights: self.critic.weights().to_vec(),
-        };
-        let text = serde_json::to_string_pretty(&saved).expect("weights serialise");
-        std::fs::write(path, text + "\n").map_err(|e| MpcError::Setting {
-            field: "critic.save",
-            range: "a writable file",
-            value: format!("{}: {e}", path.display()),
-        })
+        self.critic
+            .saved()
+            .write(path)
+            .map_err(|e| MpcError::Setting {
+                field: "critic.save",
+                range: "a writable file",
+                value: format!("{}: {e}", path.display()),
+            })
     }
-}
-
-fn load_weights(path: &Path) -> Result<[f64; NZ], MpcError> {
-    let bad = |msg: String| MpcError::Setting {
-        field: "critic.load",
-        range: "a JSON file {\"weights\": [15 numbers >= 0]}",
-        value: format!("{}: {msg}", path.display()),
-    };
-    let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
-    let saved: SavedWeights = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
-    if saved.weights.len() != NZ || saved.weights.iter().any(|w| !w.is_finite() || *w < 0.0) {
-        return Err(bad(format!("{} weights", saved.weights.len())));
-    }
-    Ok(std::array::from_fn(|k| saved.weights[k]))
 }
 
 impl ForcePlanner for Rql {
     fn plan(&mut self, input: &MpcInput, out: &mut MpcOutput) -> Result<(), MpcError> {
         self.critic.update();
-        self.mpc.set_terminal(Terminal::Q(*self.critic.weights()));
-        self.mpc.solve_into(input, out)
+        match &mut self.critic {
+            Critic::Diagonal(c) => {
+                self.mpc.set_terminal(Terminal::Q(*c.weights()));
+                self.mpc.solve_into(input, out)
+            }
+            critic => self.mpc.solve_with(input, out, critic.terminal_model()),
+        }
     }
 
     fn learn(&mut self, x: &State, x_des: &State, u: &Forces, cost: f64) {

@@ -98,11 +98,12 @@ impl Parts {
         params.inertia *= scenario.mismatch.srb_inertia_scale;
         let planner: Box<dyn ForcePlanner> = match scenario.controller.kind {
             ControllerKind::Mpc => Box::new(Mpc::new(params, settings)?),
-            ControllerKind::Rql => Box::new(Rql::new(
-                params,
-                settings,
-                scenario.controller.critic.clone(),
-            )?),
+            ControllerKind::Rql => {
+                // The critic's draws follow the scenario's seed unless it has its own.
+                let mut critic = scenario.controller.critic.clone();
+                critic.seed = critic.seed.or(Some(scenario.seed));
+                Box::new(Rql::new(params, settings, critic)?)
+            }
         };
         let state0 = plant.state().clone();
         let legs = LegPlanner::new(

@@ -98,7 +98,8 @@ pub struct CriticSummary {
     pub updates: usize,
     /// The weights it started from.
     pub initial_weights: Vec<f64>,
-    /// How far the weights moved: `‖w − w₀‖ / ‖w₀‖` (Euclidean).
+    /// How far the parameters moved: `‖θ − θ₀‖ / ‖θ₀‖` (Euclidean; the weights `w` of the
+    /// diagonal critic, `[L | h]` of `full` and `mlp`).
     pub weight_change: f64,
     /// RMS TD residual at the initial weights when learning started (NaN if it never did;
     /// written as `null`).
@@ -113,25 +114,9 @@ impl From<crate::control::critic::CriticReport> for CriticSummary {
             buffer_fill: r.buffer_fill,
             updates: r.updates,
             initial_weights: r.initial_weights.to_vec(),
-            weight_change: relative_change(&r.weights, &r.initial_weights),
+            weight_change: r.parameter_change,
             td_residual_first: Some(r.td_residual_first).filter(|v| v.is_finite()),
         }
-    }
-}
-
-/// `‖w − w₀‖ / ‖w₀‖` (0 when both are zero).
-fn relative_change(w: &[f64], w0: &[f64]) -> f64 {
-    let d = w
-        .iter()
-        .zip(w0)
-        .map(|(a, b)| (a - b).powi(2))
-        .sum::<f64>()
-        .sqrt();
-    let n = w0.iter().map(|b| b * b).sum::<f64>().sqrt();
-    if n > 0.0 {
-        d / n
-    } else {
-        d
     }
 }
 

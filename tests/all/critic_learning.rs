@@ -1,7 +1,7 @@
 //! The RQL critic on synthetic data with a known Q-function, its bounds, and the monotone
 //! TD residual of each update.
 
-use quadlab::control::critic::{Critic, CriticSettings, NZ};
+use quadlab::control::critic::{CriticSettings, Diagonal, NZ};
 
 /// A deterministic pseudo-random number in [-1, 1].
 fn noise(seed: &mut u64) -> f64 {
@@ -38,7 +38,7 @@ impl Synthetic {
     }
 
     /// Feeds one chain of `len` samples from a random start.
-    fn feed(&self, critic: &mut Critic, seed: &mut u64, len: usize) {
+    fn feed(&self, critic: &mut Diagonal, seed: &mut u64, len: usize) {
         let mut z: [f64; NZ] = std::array::from_fn(|i| noise(seed) * self.scale[i]);
         critic.observe_first(&z, self.cost(&z));
         for _ in 1..len {
@@ -64,7 +64,7 @@ fn settings(gamma: f64) -> CriticSettings {
 fn the_critic_converges_to_the_known_q_function() {
     let sys = Synthetic::new();
     let gamma = 0.9;
-    let mut critic = Critic::new(settings(gamma), [1.0; NZ], [0.0; NZ]);
+    let mut critic = Diagonal::new(settings(gamma), [1.0; NZ], [0.0; NZ]);
     let mut seed = 0x9e37_79b9_7f4a_7c15u64;
     for _ in 0..300 {
         sys.feed(&mut critic, &mut seed, 12);
@@ -102,7 +102,7 @@ fn bounds_hold_and_each_update_lowers_the_td_loss() {
         w_min: 1.5,
         ..settings(gamma)
     };
-    let mut critic = Critic::new(s, [2.0; NZ], [0.0; NZ]);
+    let mut critic = Diagonal::new(s, [2.0; NZ], [0.0; NZ]);
     let mut seed = 42u64;
     let mut binding_hi = false;
     let mut binding_lo = false;
@@ -135,7 +135,7 @@ fn bounds_hold_and_each_update_lowers_the_td_loss() {
 #[test]
 fn no_update_during_warm_up() {
     let sys = Synthetic::new();
-    let mut critic = Critic::new(settings(0.9), [3.0; NZ], [0.0; NZ]);
+    let mut critic = Diagonal::new(settings(0.9), [3.0; NZ], [0.0; NZ]);
     let mut seed = 7u64;
     sys.feed(&mut critic, &mut seed, 5);
     assert_eq!(critic.transitions(), 4);

@@ -64,6 +64,19 @@ pub enum Terminal {
     },
 }
 
+/// A terminal cost that is not a fixed quadratic (a nonlinear critic): the actor asks it
+/// for its local quadratic model at the predicted terminal point at every SQP iteration.
+pub trait TerminalModel {
+    /// The convex local model `zᵀ M z + gᵀ z` (up to a constant; M symmetric positive
+    /// semi-definite) of the terminal cost around `z_bar`, into `m` and `g`.
+    fn local_model(
+        &mut self,
+        z_bar: &SVector<f64, NZ>,
+        m: &mut SMatrix<f64, NZ, NZ>,
+        g: &mut SVector<f64, NZ>,
+    );
+}
+
 impl Terminal {
     /// 0, 1, 2: which sparsity pattern of the last step's cost it needs.
     fn pattern(&self) -> u8 {
@@ -343,7 +356,7 @@ impl Mpc {
         self.fallbacks
     }
 
-    fn check_input(&self, input: &MpcInput) -> Result<(), MpcError> {
+    fn check_input(&self, input: &MpcInput, check_terminal: bool) -> Result<(), MpcError> {
         let n = self.settings.horizon;
         for (what, got) in [
             ("x_des", input.x_des.len()),
@@ -377,7 +390,7 @@ impl Mpc {
                 return non_finite("terminal Q weights (must be finite and >= 0)".into());
             }
         }
-        if let Terminal::Quadratic { m, g } = &self.terminal {
+        if let (Terminal::Quadratic { m, g }, true) = (&self.terminal, check_terminal) {
             if m.iter().chain(g.iter()).any(|v| !v.is_finite()) {
                 return non_finite("terminal quadratic M or g".into());
             }
@@ -447,8 +460,28 @@ impl Mpc {
     /// One tick into `out`, whose vectors are reused: after the first ticks of each contact
     /// pattern, a tick allocates nothing (with the Riccati solver).
     pub fn solve_into(&mut self, input: &MpcInput, out: &mut MpcOutput) -> Result<(), MpcError> {
+        self.solve_with(input, out, None)
+    }
+
+    /// One tick into `out` with the terminal cost given by `model` when set: its local
+    /// quadratic model at the predicted terminal point `z̄ = [x̂_N − x_des,N; Σ f_N − m g]`
+    /// replaces the terminal cost at every SQP iteration (`z̄` from the warm start on the
+    /// first, from the last iterate after that), so further SQP iterations refine it.
+    pub fn solve_with(
+        &mut self,
+        input: &MpcInput,
+        out: &mut MpcOutput,
+        mut model: Option<&mut dyn TerminalModel>,
+    ) -> Result<(), MpcError> {
         let start = Instant::now();
-        self.check_input(input)?;
+        // A model's local quadratics are convex by construction; a fixed one is checked.
+        self.check_input(input, model.is_none())?;
+        if model.is_some() && !matches!(self.terminal, Terminal::Quadratic { .. }) {
+            self.terminal = Terminal::Quadratic {
+                m: SMatrix::zeros(),
+                g: SVector::zeros(),
+            };
+        }
         let n = self.settings.horizon;
         out.step_norms.clear();
         if input.contacts.iter().all(|c| c.iter().all(|s| !s)) {
@@ -492,6 +525,10 @@ impl Mpc {
         let mut qp_iterations = 0;
         let mut solved_once = false;
         for _ in 0..self.settings.sqp_iterations {
+            if let Some(model) = model.as_deref_mut() {
+                self.model_terminal(model, input, out)?;
+                self.fill_q(&layout, input);
+            }
             self.linearize(input, &out.states, &out.forces);
             let solution = self.solve_qp(&key, &layout, &out.states, &out.forces)?;
             status = solution.status;
@@ -636,6 +673,37 @@ impl Mpc {
             status: solution.status,
             iterations: iterations + solution.iterations,
         })
+    }
+
+    /// Sets the terminal cost to `model`'s local quadratic at the predicted terminal point of
+    /// `out` (checked finite: a critic that diverged is an error, not a NaN plan).
+    fn model_terminal(
+        &mut self,
+        model: &mut dyn TerminalModel,
+        input: &MpcInput,
+        out: &MpcOutput,
+    ) -> Result<(), MpcError> {
+        let last = self.settings.horizon - 1;
+        let total: Vector3<f64> = (0..NLEGS)
+            .map(|leg| leg_force(&out.forces[last], leg))
+            .sum();
+        let mut z_bar = SVector::<f64, NZ>::zeros();
+        for k in 0..NX {
+            z_bar[k] = out.states[last][k] - input.x_des[last][k];
+        }
+        z_bar[NX] = total.x;
+        z_bar[NX + 1] = total.y;
+        z_bar[NX + 2] = total.z - self.model.params().mg();
+        let Terminal::Quadratic { m, g } = &mut self.terminal else {
+            unreachable!("solve_with set a quadratic terminal");
+        };
+        model.local_model(&z_bar, m, g);
+        if m.iter().chain(g.iter()).any(|v| !v.is_finite()) {
+            return Err(MpcError::NonFinite {
+                what: "the critic's terminal model M or g".into(),
+            });
+        }
+        Ok(())
     }
 
     /// Ticks whose QP the Riccati solver did not solve (Clarabel solved them instead).

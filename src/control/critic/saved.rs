@@ -1,0 +1,104 @@
+//! A critic's parameters as saved to and loaded from JSON (`critic.save` / `critic.load`).
+//!
+//! ```json
+//! {"weights": [15 numbers]}                                   // diagonal
+//! {"model": "full", "input_scale": [15], "l": [120]}          // full
+//! {"model": "mlp", "input_scale": [15], "l": [120], "layers": [{"inputs": 15,
+//!   "outputs": 100, "weights": [...], "bias": [...]}, ...]}    // mlp
+//! ```
+//!
+//! `l` is the lower triangle of `L`, row by row; a layer's weights are row-major
+//! (`outputs × inputs`). Only parameters are saved, not the optimiser's moments or the
+//! replay buffer: a load is a warm start.
+
+use serde::{Deserialize, Serialize};
+
+use super::{CriticModel, NZ};
+
+/// Entries of the lower triangle of an `NZ × NZ` matrix.
+pub const TRIANGLE: usize = NZ * (NZ + 1) / 2;
+
+/// One dense layer.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SavedLayer {
+    /// Input width.
+    pub inputs: usize,
+    /// Output width.
+    pub outputs: usize,
+    /// `outputs × inputs`, row-major.
+    pub weights: Vec<f64>,
+    /// `outputs`.
+    pub bias: Vec<f64>,
+}
+
+/// Saved parameters of any model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SavedCritic {
+    /// The model (absent = `diagonal`, the format before models existed).
+    #[serde(default)]
+    pub model: CriticModel,
+    /// `diagonal`: the 15 weights (12 state, 3 force).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub weights: Vec<f64>,
+    /// `full`/`mlp`: the input scaling `S` the parameters were learned in.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub input_scale: Vec<f64>,
+    /// `full`/`mlp`: the lower triangle of `L`, row by row.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub l: Vec<f64>,
+    /// `mlp`: the layers of `h`, input first.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub layers: Vec<SavedLayer>,
+}
+
+impl SavedCritic {
+    /// A diagonal critic's file.
+    pub fn diagonal(w: &[f64; NZ]) -> Self {
+        Self {
+            model: CriticModel::Diagonal,
+            weights: w.to_vec(),
+            input_scale: Vec::new(),
+            l: Vec::new(),
+            layers: Vec::new(),
+        }
+    }
+
+    /// Reads and parses `path`; the error names the file.
+    pub fn read(path: &std::path::Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+        serde_json::from_str(&text).map_err(|e| e.to_string())
+    }
+
+    /// Writes `self` to `path` as pretty JSON.
+    pub fn write(&self, path: &std::path::Path) -> Result<(), String> {
+        let text = serde_json::to_string_pretty(self).map_err(|e| e.to_string())?;
+        std::fs::write(path, text + "\n").map_err(|e| e.to_string())
+    }
+
+    /// Checks that the file holds a `model` critic.
+    pub fn expect_model(&self, model: CriticModel) -> Result<(), String> {
+        if self.model == model {
+            Ok(())
+        } else {
+            Err(format!(
+                "the file holds a `{}` critic, but critic.model = \"{}\"",
+                self.model.name(),
+                model.name()
+            ))
+        }
+    }
+
+    /// The 15 diagonal weights, checked.
+    pub fn diagonal_weights(&self) -> Result<[f64; NZ], String> {
+        self.expect_model(CriticModel::Diagonal)?;
+        if self.weights.len() != NZ || self.weights.iter().any(|w| !w.is_finite() || *w < 0.0) {
+            return Err(format!(
+                "{} weights (need 15 finite values >= 0)",
+                self.weights.len()
+            ));
+        }
+        Ok(std::array::from_fn(|k| self.weights[k]))
+    }
+}
