@@ -59,10 +59,10 @@ impl Rql {
         let load = critic.load.clone();
         let mut critic = Critic::new(critic, w0, running);
         if let Some(path) = load {
-            let bad = |msg: String| MpcError::Setting {
+            let bad = |reason: String| MpcError::CriticFile {
                 field: "critic.load",
-                range: "a JSON file written by critic.save for the same model",
-                value: format!("{}: {msg}", path.display()),
+                path: path.display().to_string(),
+                reason,
             };
             let saved = SavedCritic::read(&path).map_err(bad)?;
             critic.restore(&saved).map_err(bad)?;
@@ -95,10 +95,10 @@ impl Rql {
         self.critic
             .saved()
             .write(path)
-            .map_err(|e| MpcError::Setting {
+            .map_err(|reason| MpcError::CriticFile {
                 field: "critic.save",
-                range: "a writable file",
-                value: format!("{}: {e}", path.display()),
+                path: path.display().to_string(),
+                reason,
             })
     }
 }

@@ -96,8 +96,11 @@ fn clarabel_ticks_allocate_only_inside_clarabel() {
 
 #[test]
 fn rql_ticks_allocate_nothing() {
-    let (n, _) = allocations_after_warm_up("trot", &["controller.kind=\"rql\""]);
-    assert_eq!(n, 0, "RQL: {n} allocations in 3 s");
+    for model in ["diagonal", "full", "mlp"] {
+        let m = format!("controller.critic.model=\"{model}\"");
+        let (n, _) = allocations_after_warm_up("trot", &["controller.kind=\"rql\"", &m]);
+        assert_eq!(n, 0, "RQL with the {model} critic: {n} allocations in 3 s");
+    }
 }
 
 /// The counter itself works: a `Vec` on this thread is counted.

@@ -5,6 +5,7 @@ mod allocations;
 mod bad_input;
 mod common;
 mod critic_learning;
+mod critic_models;
 mod determinism;
 mod foot_jacobian;
 mod fuzz;

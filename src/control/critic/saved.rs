@@ -83,7 +83,7 @@ impl SavedCritic {
             Ok(())
         } else {
             Err(format!(
-                "the file holds a `{}` critic, but critic.model = \"{}\"",
+                "it holds a `{}` critic, but `controller.critic.model` = \"{}\"",
                 self.model.name(),
                 model.name()
             ))

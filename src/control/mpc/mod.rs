@@ -101,6 +101,16 @@ pub enum MpcError {
         /// The value given.
         value: String,
     },
+    /// A critic file cannot be read, written or used.
+    #[error("`controller.{field}` file {path}: {reason}")]
+    CriticFile {
+        /// `critic.load` or `critic.save`.
+        field: &'static str,
+        /// The file.
+        path: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// An input contains NaN or infinity.
     #[error("MPC input `{what}` is not finite")]
     NonFinite {
