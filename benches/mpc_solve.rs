@@ -5,7 +5,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use nalgebra::{Matrix3, Vector3};
-use quadlab::control::critic::CriticSettings;
+use quadlab::control::critic::{CriticModel, CriticSettings};
 use quadlab::control::mpc::{FrictionModel, Mpc, MpcInput, MpcOutput, MpcSettings, QpMethod};
 use quadlab::control::rql::Rql;
 use quadlab::control::ForcePlanner;
@@ -116,49 +116,60 @@ fn bench(c: &mut Criterion) {
     }
     group.finish();
 
-    // RQL (Riccati): the diagonal critic frozen (the Q-function terminal cost only) and
-    // learning (a TD refit over a full buffer of 500 transitions every tick, then the solve).
+    // RQL (Riccati) with each critic model, frozen (the terminal model only) and learning
+    // (the model's TD step on a full buffer of 500 transitions every tick, then the solve),
+    // beside plain MPC at the same N: the ratios to it are the per-tick cost of each model.
     let mut group = c.benchmark_group("rql_tick");
     for n in [5usize, 10] {
-        for learn in [false, true] {
-            let settings = MpcSettings {
-                horizon: n,
-                ..MpcSettings::default()
-            };
-            let (x0, x_des, levers, contacts) = problem(n, settings.delta);
-            let critic = CriticSettings {
-                learn,
-                ..CriticSettings::default()
-            };
-            let mut rql = Rql::new(params(), settings, critic).unwrap();
-            // A full replay buffer: states wobbling around the reference.
-            let u = srb::Forces::from_fn(|i, _| if i % 3 == 2 { 30.0 } else { 1.0 });
-            for k in 0..600 {
-                let mut x = x_des[0];
-                for (j, v) in x.iter_mut().enumerate() {
-                    *v += 0.01 * ((k * (j + 3)) as f64 * 0.37).sin();
+        let settings = MpcSettings {
+            horizon: n,
+            ..MpcSettings::default()
+        };
+        let (x0, x_des, levers, contacts) = problem(n, settings.delta);
+        let input = MpcInput {
+            x0: &x0,
+            x_des: &x_des,
+            levers: &levers,
+            contacts: &contacts,
+        };
+        let mut out = MpcOutput::default();
+        let mut mpc = Mpc::new(params(), settings.clone()).unwrap();
+        group.bench_with_input(BenchmarkId::new("mpc", n), &n, |b, _| {
+            b.iter(|| {
+                mpc.forget_plan();
+                mpc.solve_into(&input, &mut out).unwrap()
+            })
+        });
+        for model in [CriticModel::Diagonal, CriticModel::Full, CriticModel::Mlp] {
+            for learn in [false, true] {
+                let critic = CriticSettings {
+                    model,
+                    learn,
+                    ..CriticSettings::default()
+                };
+                let mut rql = Rql::new(params(), settings.clone(), critic).unwrap();
+                // A full replay buffer: states wobbling around the reference.
+                let u = srb::Forces::from_fn(|i, _| if i % 3 == 2 { 30.0 } else { 1.0 });
+                for k in 0..600 {
+                    let mut x = x_des[0];
+                    for (j, v) in x.iter_mut().enumerate() {
+                        *v += 0.01 * ((k * (j + 3)) as f64 * 0.37).sin();
+                    }
+                    let cost = rql.cost().eval(&x, &x_des[0], &u);
+                    rql.learn(&x, &x_des[0], &u, cost);
                 }
-                let cost = rql.cost().eval(&x, &x_des[0], &u);
-                rql.learn(&x, &x_des[0], &u, cost);
+                let name = if learn { "learning" } else { "frozen" };
+                group.bench_with_input(
+                    BenchmarkId::new(format!("{}/{name}", model.name()), n),
+                    &n,
+                    |b, _| {
+                        b.iter(|| {
+                            rql.forget_plan();
+                            rql.plan(&input, &mut out).unwrap()
+                        })
+                    },
+                );
             }
-            let input = MpcInput {
-                x0: &x0,
-                x_des: &x_des,
-                levers: &levers,
-                contacts: &contacts,
-            };
-            let mut out = MpcOutput::default();
-            let name = if learn { "learning" } else { "frozen" };
-            group.bench_with_input(
-                BenchmarkId::new(format!("Riccati/{name}"), n),
-                &n,
-                |b, _| {
-                    b.iter(|| {
-                        rql.forget_plan();
-                        rql.plan(&input, &mut out).unwrap()
-                    })
-                },
-            );
         }
     }
     group.finish();

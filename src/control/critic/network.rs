@@ -44,6 +44,25 @@ pub struct Network {
     product: [Vec<f64>; 2],
 }
 
+/// `a · b` with four independent partial sums (a sequential sum is bound by the latency of
+/// one add per product; four chains let the compiler pipeline and vectorise them).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut lanes = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            lanes[k] += x[k] * y[k];
+        }
+    }
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail
+}
+
 fn leaky(s: f64) -> f64 {
     if s > 0.0 {
         s
@@ -150,7 +169,7 @@ impl Network {
             let input = &before[l];
             let output = &mut after[0];
             for (o, (row, bias)) in w.chunks_exact(layer.inputs).zip(b).enumerate() {
-                let s = bias + row.iter().zip(input).map(|(a, b)| a * b).sum::<f64>();
+                let s = bias + dot(row, input);
                 if l < last {
                     self.pre[l][o] = s;
                     output[o] = leaky(s);
