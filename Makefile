@@ -37,8 +37,8 @@ ablation: build
 	$(CARGO) run --release --quiet -- study studies/ablation.toml --out $(DEMO_OUT)/studies/ablation
 	python3 scripts/ablation_report.py $(DEMO_OUT)/studies/ablation
 
-# Live learning vs a frozen critic under mismatch (20 variants × 4 horizons × 10 seeds, about
-# a minute on 2 cores): runs/studies/critic/{aggregate.csv,report.md,*.png}.
+# Live learning (each critic model) vs a frozen critic under mismatch (36 variants × 4
+# horizons × 10 seeds, about three minutes on 2 cores): runs/studies/critic/{aggregate.csv,report.md,*.png}.
 critic: build
 	$(CARGO) run --release --quiet -- study studies/critic.toml --out $(DEMO_OUT)/studies/critic
 	python3 scripts/critic_report.py $(DEMO_OUT)/studies/critic

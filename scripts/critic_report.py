@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
-"""Does live learning adapt where a fixed terminal weight does not? (studies/critic.toml)
+"""Does live learning adapt where a fixed terminal weight does not, and does a nonlinear
+critic beat the diagonal one? (studies/critic.toml)
 
 Reads OUT/results.csv and writes OUT/report.md (and prints it): per condition (nominal,
 payload, latency, floor friction) and horizon, the mean running cost of MPC, of the critic
-frozen at 10× and 1× and of the same critic learning from there (mean ± 95 % CI over seeds,
-Student t; completed fraction in brackets when < 1), then the paired differences
-learning − frozen (same seeds, same perturbations; negative = learning helps) and how much
-each mismatch costs the frozen and the learning critic against the nominal robot.
+frozen at 10× and 1× and of each critic model learning from there (mean ± 95 % CI over
+seeds, Student t; completed fraction in brackets when < 1), then the paired differences
+(same seeds, same perturbations; negative = the first is better): learning − frozen for each
+model, and the nonlinear models against the diagonal one; last, how much each mismatch
+costs the frozen and the learning critics against the nominal robot.
 
     scripts/critic_report.py runs/studies/critic
 """
@@ -20,7 +22,10 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from ablation_report import fmt, spread  # noqa: E402  (one Student t table for both)
 
 CONDITIONS = ["nominal", "payload4", "latency20ms", "floor_mu04"]
-CONTROLLERS = ["mpc", "fixed10", "rql10", "fixed1", "rql1"]
+CONTROLLERS = ["mpc", "fixed10", "rql10", "full10", "mlp10", "fixed1", "rql1", "full1", "mlp1"]
+# (first, second) pairs of the paired-difference tables.
+LEARNING = [(f"{m}{s}", f"fixed{s}") for s in ("10", "1") for m in ("rql", "full", "mlp")]
+MODELS = [(a + s, b + s) for s in ("10", "1") for a, b in (("full", "rql"), ("mlp", "rql"), ("mlp", "full"))]
 LABEL = {"nominal": "nominal", "payload4": "4 kg payload", "latency20ms": "20 ms latency",
          "floor_mu04": "floor μ 0.4"}
 
@@ -51,15 +56,20 @@ def main(out):
             lines.append(f"| {k} | " + " | ".join(cell(f"{c}_{k}", n) for n in horizons) + " |")
         lines += ["", "| learning − frozen | " + " | ".join(f"N = {n}" for n in horizons) + " |",
                   "|---|" + "---|" * len(horizons)]
-        for learn, frozen in [("rql10", "fixed10"), ("rql1", "fixed1")]:
+        for learn, frozen in LEARNING:
             lines.append(f"| {learn} − {frozen} | " + " | ".join(
                 fmt(*paired(f"{c}_{learn}", f"{c}_{frozen}", n)[:2]) for n in horizons) + " |")
+        lines += ["", "| model − model | " + " | ".join(f"N = {n}" for n in horizons) + " |",
+                  "|---|" + "---|" * len(horizons)]
+        for a, b in MODELS:
+            lines.append(f"| {a} − {b} | " + " | ".join(
+                fmt(*paired(f"{c}_{a}", f"{c}_{b}", n)[:2]) for n in horizons) + " |")
         lines.append("")
     lines += ["## What each mismatch costs (mismatched − nominal, paired by seed)", "",
               "| condition | controller | " + " | ".join(f"N = {n}" for n in horizons) + " |",
               "|---|---|" + "---|" * len(horizons)]
     for c in CONDITIONS[1:]:
-        for k in ["fixed10", "rql10"]:
+        for k in ["fixed10", "rql10", "full10", "mlp10"]:
             lines.append(f"| {LABEL[c]} | {k} | " + " | ".join(
                 fmt(*paired(f"{c}_{k}", f"nominal_{k}", n)[:2]) for n in horizons) + " |")
     text = "\n".join(lines) + "\n"
