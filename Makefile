@@ -5,7 +5,7 @@ CARGO ?= cargo
 MUJOCO_LIB := .mujoco/lib/libmujoco.so.3.17.0
 DEMO_OUT ?= runs
 
-.PHONY: all mujoco build demo test bench lint clean ablation critic fuzz
+.PHONY: all mujoco build demo test bench lint clean ablation critic critic-lr fuzz
 
 all: build
 
@@ -42,6 +42,12 @@ ablation: build
 critic: build
 	$(CARGO) run --release --quiet -- study studies/critic.toml --out $(DEMO_OUT)/studies/critic
 	python3 scripts/critic_report.py $(DEMO_OUT)/studies/critic
+
+# The full and mlp critics' Adam step size (6 variants × 3 horizons × 3 step sizes × 10
+# seeds, under a minute): runs/studies/critic_lr/report.md.
+critic-lr: build
+	$(CARGO) run --release --quiet -- study studies/critic_lr.toml --out $(DEMO_OUT)/studies/critic_lr
+	python3 scripts/critic_lr_report.py $(DEMO_OUT)/studies/critic_lr
 
 # In-process fuzzing of scenario texts, --set overrides, study files and MJCF mutations
 # (tests/all/fuzz.rs); QUADLAB_FUZZ_INPUTS sets the count (default 1,000,000).
