@@ -314,3 +314,103 @@ fn full_and_mlp_critics_are_saved_and_loaded() {
         );
     }
 }
+
+/// Records every point the actor asks the critic to model.
+struct Recording<'a> {
+    critic: &'a mut Factored,
+    points: Vec<SVector<f64, NZ>>,
+}
+
+impl TerminalModel for Recording<'_> {
+    fn local_model(
+        &mut self,
+        z_bar: &SVector<f64, NZ>,
+        m: &mut SMatrix<f64, NZ, NZ>,
+        g: &mut SVector<f64, NZ>,
+    ) {
+        self.points.push(*z_bar);
+        self.critic.local_model(z_bar, m, g);
+    }
+}
+
+#[test]
+fn sqp_iterations_relinearise_the_mlp_at_each_predicted_terminal_state() {
+    use common::{a1_params, levers, stand_feet, stand_state, trot_schedule};
+    use quadlab::control::critic::z_vector;
+    use quadlab::control::mpc::{Mpc, MpcInput, MpcOutput, MpcSettings};
+    use quadlab::model::srb::{self, THETA};
+
+    let n = 6;
+    let settings = MpcSettings {
+        horizon: n,
+        sqp_iterations: 20,
+        sqp_tolerance: 1e-7,
+        qp_tolerance: 1e-10,
+        ..MpcSettings::default()
+    };
+    let mut mpc = Mpc::new(a1_params(), settings.clone()).unwrap();
+    let weight = a1_params().mg();
+    let mut x0 = stand_state();
+    x0[THETA] = 0.1;
+    x0[srb::V] = 0.3;
+    let x_des = vec![stand_state(); n];
+    let lev = vec![levers(&x0, &stand_feet()); n];
+    let contacts = trot_schedule(n, 3);
+    let input = MpcInput {
+        x0: &x0,
+        x_des: &x_des,
+        levers: &lev,
+        contacts: &contacts,
+    };
+    let running: [f64; NZ] = std::array::from_fn(|k| {
+        if k < srb::NX {
+            settings.state_weights[k]
+        } else {
+            settings.force_weights[k - srb::NX] / 4.0
+        }
+    });
+    let mut critic = {
+        let s = CriticSettings {
+            model: CriticModel::Mlp,
+            ..CriticSettings::default()
+        };
+        let mut c = Factored::new(s, running.map(|w| 10.0 * w), running, 3);
+        let mut seed = 5;
+        let theta: Vec<f64> = c
+            .parameters()
+            .iter()
+            .map(|p| p + 0.05 * noise(&mut seed))
+            .collect();
+        c.set_parameters(&theta);
+        c
+    };
+    let mut model = Recording {
+        critic: &mut critic,
+        points: Vec::new(),
+    };
+    let mut out = MpcOutput::default();
+    mpc.solve_with(&input, &mut out, Some(&mut model)).unwrap();
+    let k = out.sqp_iterations;
+    assert!(k >= 3, "{k} SQP iterations");
+    assert_eq!(model.points.len(), k, "one local model per SQP iteration");
+    // Each model after the first is taken at the terminal state and force the previous
+    // iterate predicted; the iterates converge, and so do the modelling points.
+    let terminal = |out: &MpcOutput| {
+        SVector::<f64, NZ>::from(z_vector(
+            &out.states[n - 1],
+            &x_des[n - 1],
+            &out.forces[n - 1],
+            weight,
+        ))
+    };
+    assert!(out.step_norms[k - 1] < 1e-7, "{:?}", out.step_norms);
+    let last = model.points[k - 1];
+    assert!(
+        (last - terminal(&out)).amax() < 1e-5,
+        "the last model is at the plan's end"
+    );
+    assert!(
+        (model.points[0] - last).amax() > 1e-3,
+        "the first model (warm start) differs from the converged point"
+    );
+}
