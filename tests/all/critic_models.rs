@@ -31,14 +31,18 @@ fn perturbed(model: CriticModel) -> Factored {
         ..CriticSettings::default()
     };
     let mut c = Factored::new(settings, running().map(|w| 3.0 * w), running(), 5);
-    let mut seed = 99;
+    perturb(&mut c, 0.3, 99);
+    c
+}
+
+/// Adds `amplitude` × noise in [-1, 1] to every parameter.
+fn perturb(c: &mut Factored, amplitude: f64, mut seed: u64) {
     let theta: Vec<f64> = c
         .parameters()
         .iter()
-        .map(|p| p + 0.3 * noise(&mut seed))
+        .map(|p| p + amplitude * noise(&mut seed))
         .collect();
     c.set_parameters(&theta);
-    c
 }
 
 /// A point `z` at the scale of each entry (`ẑ = S z` is O(1)).
@@ -375,13 +379,7 @@ fn sqp_iterations_relinearise_the_mlp_at_each_predicted_terminal_state() {
             ..CriticSettings::default()
         };
         let mut c = Factored::new(s, running.map(|w| 10.0 * w), running, 3);
-        let mut seed = 5;
-        let theta: Vec<f64> = c
-            .parameters()
-            .iter()
-            .map(|p| p + 0.05 * noise(&mut seed))
-            .collect();
-        c.set_parameters(&theta);
+        perturb(&mut c, 0.05, 5);
         c
     };
     let mut model = Recording {
