@@ -4,6 +4,7 @@
 
 use nalgebra::Vector3;
 
+use super::dynamics::{bias, feedforward, reference_joint_speeds, LegDynamicsSettings};
 use super::foothold::{raibert, BodyMotion, FootholdSettings};
 use super::gait::Gait;
 use super::legs::{clamp_torques, stance_torques};
@@ -18,6 +19,10 @@ pub struct LegPlanner {
     gait_start: f64,
     footholds: FootholdSettings,
     swing: SwingSettings,
+    dynamics: LegDynamicsSettings,
+    /// The reference's CoM velocity and angular velocity (world frame) at the last plan.
+    velocity_des: Vector3<f64>,
+    omega_des: Vector3<f64>,
     torque_limits: [[f64; 2]; NJOINTS],
     /// Hip positions in the body frame relative to the CoM (x, y only).
     hip_offsets: [Vector3<f64>; NLEGS],
@@ -47,6 +52,7 @@ impl LegPlanner {
         gait_start: f64,
         footholds: FootholdSettings,
         swing: SwingSettings,
+        dynamics: LegDynamicsSettings,
         torque_limits: [[f64; 2]; NJOINTS],
         state: &RobotState,
     ) -> Self {
@@ -60,6 +66,9 @@ impl LegPlanner {
             gait_start,
             footholds,
             swing,
+            dynamics,
+            velocity_des: Vector3::zeros(),
+            omega_des: Vector3::zeros(),
             torque_limits,
             hip_offsets,
             liftoff: feet,
@@ -136,6 +145,8 @@ impl LegPlanner {
         let n = x_des.len();
         let tg = t - self.gait_start;
         let body = body_motion(state, x_des_now);
+        self.velocity_des = srb::block(x_des_now, V);
+        self.omega_des = state.rotation * srb::block(x_des_now, srb::OMEGA);
         let stance_time = self.gait.stance_time();
         for leg in 0..NLEGS {
             if !self.gait.in_stance(leg, tg) {
@@ -205,7 +216,14 @@ impl LegPlanner {
                 let f = leg_force(forces, leg);
                 command.forces.fixed_rows_mut::<3>(3 * leg).copy_from(&f);
                 command.swing_targets[leg] = foot.position;
+                let qd_ref = reference_joint_speeds(
+                    &foot.jacobian,
+                    &(foot.position - state.com_position),
+                    &self.velocity_des,
+                    &self.omega_des,
+                );
                 stance_torques(&foot.jacobian, &f)
+                    + feedforward(&self.dynamics, state, leg, &qd_ref)
             } else {
                 let s = self.gait.swing_progress(leg, tg).unwrap_or(1.0);
                 let mut end = self.touchdown[leg];
@@ -221,18 +239,13 @@ impl LegPlanner {
                     swing_time,
                 )
                 .position;
-                let bias = Vector3::new(
-                    state.joint_bias[3 * leg],
-                    state.joint_bias[3 * leg + 1],
-                    state.joint_bias[3 * leg + 2],
-                );
                 swing_torques(
                     &self.swing,
                     &foot.jacobian,
                     &foot.position,
                     &foot.velocity,
                     &target,
-                    &bias,
+                    &bias(state, leg),
                 )
             };
             let limits = &self.torque_limits[3 * leg..3 * leg + 3];

@@ -66,6 +66,10 @@ pub struct RobotState {
     pub joint_velocities: [f64; NJOINTS],
     /// Bias forces `C(q, q̇)` (gravity, Coriolis) at the joints, leg-major (N·m).
     pub joint_bias: [f64; NJOINTS],
+    /// Viscous damping of each joint, leg-major (N·m·s/rad).
+    pub joint_damping: [f64; NJOINTS],
+    /// Dry friction (friction loss) of each joint, leg-major (N·m).
+    pub joint_frictionloss: [f64; NJOINTS],
     /// Feet in [`LEG_NAMES`] order.
     pub feet: [FootState; 4],
 }

@@ -16,6 +16,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::locomotion::dynamics::LegDynamicsSettings;
 use crate::locomotion::foothold::FootholdSettings;
 use crate::locomotion::reference::ReferenceSettings;
 use crate::locomotion::swing::SwingSettings;
@@ -68,6 +69,9 @@ pub struct Scenario {
     /// Swing legs.
     #[serde(default)]
     pub swing: SwingSettings,
+    /// Leg-dynamics compensation in the leg stack.
+    #[serde(default)]
+    pub leg_dynamics: LegDynamicsSettings,
     /// Outputs.
     #[serde(default)]
     pub output: OutputConfig,

@@ -129,7 +129,7 @@ impl Scenario {
         }
         let (r, f, w) = (&self.reference, &self.footholds, &self.swing);
         // (key, value, low, high, low excluded, the range as printed); high is included.
-        let rows: [(&str, f64, f64, f64, bool, &str); 14] = [
+        let rows: [(&str, f64, f64, f64, bool, &str); 15] = [
             (
                 "reference.max_acceleration",
                 r.max_acceleration,
@@ -220,6 +220,14 @@ impl Scenario {
                 0.1,
                 false,
                 "[0, 0.1] m",
+            ),
+            (
+                "leg_dynamics.friction_velocity",
+                self.leg_dynamics.friction_velocity,
+                0.0,
+                10.0,
+                true,
+                "(0, 10] rad/s",
             ),
         ];
         for (key, v, lo, hi, lo_excluded, range) in rows {

@@ -111,6 +111,7 @@ impl Parts {
             scenario.gait.start,
             scenario.footholds.clone(),
             scenario.swing.clone(),
+            scenario.leg_dynamics.clone(),
             torque_limits,
             &state0,
         );

@@ -21,6 +21,8 @@ fn out_of_range_and_non_finite_values_name_their_key() {
         ("controller.critic.buffer=9223372036854775807", "`controller.critic.buffer` = 9223372036854775807 is out of range (allowed: [2, 1000000])"),
         ("controller.critic.hidden=[100, 0]", "`controller.critic.hidden` = [100, 0] is out of range (allowed: 1 to 8 layer widths in [1, 1024])"),
         ("controller.critic.learning_rate=0", "`controller.critic.learning_rate` = 0 is out of range (allowed: (0, 1])"),
+        ("leg_dynamics.friction_velocity=0", "`leg_dynamics.friction_velocity` = 0 is out of range (allowed: (0, 10] rad/s)"),
+        ("leg_dynamics.stiffness=1", "unknown field `stiffness`, expected `compensate` or `friction_velocity`"),
         ("controller.critic.batch=0", "`controller.critic.batch` = 0 is out of range (allowed: [1, 4096])"),
         ("controller.critic.model=\"cnn\"", "controller.critic: unknown variant `cnn`, expected one of `diagonal`, `full`, `mlp`"),
         ("controller.sqp_tolerance=nan", "`controller.sqp_tolerance` = NaN is out of range (allowed: > 0, finite)"),

@@ -9,6 +9,7 @@ mod critic_models;
 mod determinism;
 mod foot_jacobian;
 mod fuzz;
+mod leg_dynamics;
 mod lookup;
 mod mismatch;
 mod model_facts;

@@ -17,6 +17,8 @@ impl MujocoPlant {
         let qpos = d.qpos();
         let qvel = d.qvel();
         let bias = d.qfrc_bias();
+        let damping = d.model().dof_damping();
+        let frictionloss = d.model().dof_frictionloss();
         let mut state = RobotState {
             time: d.time(),
             com_position: Vector3::from(d.subtree_com()[trunk]),
@@ -36,6 +38,8 @@ impl MujocoPlant {
                 state.joint_positions[3 * leg + k] = qpos[b.qpos[k]];
                 state.joint_velocities[3 * leg + k] = qvel[b.dof[k]];
                 state.joint_bias[3 * leg + k] = bias[b.dof[k]];
+                state.joint_damping[3 * leg + k] = damping[b.dof[k]];
+                state.joint_frictionloss[3 * leg + k] = frictionloss[b.dof[k]];
             }
         }
         let nv = qvel.len();

@@ -1,0 +1,127 @@
+//! Leg-dynamics compensation for stance legs: the joint torques a stance leg needs on top of
+//! `−Jᵀ f` so that the foot exerts the planned force as if the leg were massless and
+//! frictionless, from the plant's own dynamics (MuJoCo's; the rigid-body plant has no legs
+//! and reports zeros):
+//!
+//! ```text
+//! τ_ff = C(q, q̇) + D q̇_ref + τ_fl · tanh(q̇_ref / ω_fl),   q̇_ref = J⁻¹ (−v_des − ω_des × r)
+//! ```
+//!
+//! `C` the bias forces (the leg's gravity and Coriolis terms), `D` the joints' viscous
+//! damping and `τ_fl` their dry friction, both evaluated at `q̇_ref`, the joint speeds a
+//! planted foot needs for the trunk to follow the reference (`r` from the CoM to the foot):
+//! a pure feed-forward. Evaluated at the measured joint speeds instead, the damping term is
+//! negative feedback on the joints, and it made the stance legs chatter (the turn's
+//! roll-rate cost rose 15×). With the compensation off, stance legs get `−Jᵀ f` alone (the
+//! behaviour before it existed): the planner's massless-leg assumption is then itself a
+//! mismatch. Swing legs always get their Cartesian PD plus `C` and keep the joints'
+//! damping: cancelling it too made the weakly damped swing PD oscillate and the trot fall
+//! within 3 s.
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::plant::RobotState;
+
+/// `[leg_dynamics]` settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LegDynamicsSettings {
+    /// Feed each stance leg's bias, damping and friction torques forward.
+    pub compensate: bool,
+    /// `ω_fl`: joint speed over which the dry-friction term saturates (rad/s).
+    pub friction_velocity: f64,
+}
+
+impl Default for LegDynamicsSettings {
+    fn default() -> Self {
+        Self {
+            compensate: false,
+            friction_velocity: 0.05,
+        }
+    }
+}
+
+/// `q̇_ref = J⁻¹ (−v_des − ω_des × r)` of a planted foot (zero where `J` is singular).
+pub fn reference_joint_speeds(
+    jacobian: &Matrix3<f64>,
+    lever: &Vector3<f64>,
+    v_des: &Vector3<f64>,
+    omega_des: &Vector3<f64>,
+) -> Vector3<f64> {
+    let foot_relative = -v_des - omega_des.cross(lever);
+    jacobian
+        .lu()
+        .solve(&foot_relative)
+        .filter(|q| q.iter().all(|v| v.is_finite()))
+        .unwrap_or_else(Vector3::zeros)
+}
+
+/// `τ_ff` of a stance `leg` at reference joint speeds `qd_ref` (zero when off).
+pub fn feedforward(
+    settings: &LegDynamicsSettings,
+    state: &RobotState,
+    leg: usize,
+    qd_ref: &Vector3<f64>,
+) -> Vector3<f64> {
+    if !settings.compensate {
+        return Vector3::zeros();
+    }
+    Vector3::from_fn(|k, _| {
+        let j = 3 * leg + k;
+        state.joint_bias[j]
+            + state.joint_damping[j] * qd_ref[k]
+            + state.joint_frictionloss[j] * (qd_ref[k] / settings.friction_velocity).tanh()
+    })
+}
+
+/// The bias forces `C(q, q̇)` of `leg` alone (what swing legs get).
+pub fn bias(state: &RobotState, leg: usize) -> Vector3<f64> {
+    Vector3::from_fn(|k, _| state.joint_bias[3 * leg + k])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn adds_bias_damping_and_friction_at_the_reference_speeds() {
+        let mut state = RobotState::default();
+        state.joint_velocities[3] = 50.0; // measured speeds do not enter
+        state.joint_damping[3] = 1.0; // leg 1, first joint
+        state.joint_frictionloss[3] = 0.2;
+        state.joint_bias[3] = 0.5;
+        let on = LegDynamicsSettings {
+            compensate: true,
+            ..LegDynamicsSettings::default()
+        };
+        let qd = Vector3::new(2.0, 0.0, 0.0);
+        let tau = feedforward(&on, &state, 1, &qd);
+        assert!(
+            (tau.x - (0.5 + 2.0 + 0.2 * (40.0f64).tanh())).abs() < 1e-12,
+            "{tau}"
+        );
+        assert_eq!(tau.y, 0.0);
+        let off = LegDynamicsSettings::default();
+        assert_eq!(feedforward(&off, &state, 1, &qd), Vector3::zeros());
+        assert_eq!(bias(&state, 1), Vector3::new(0.5, 0.0, 0.0));
+    }
+
+    #[test]
+    fn reference_speeds_keep_the_foot_planted() {
+        // J maps joint speeds to the foot's velocity relative to the trunk; with the trunk
+        // moving at v + ω × (−r), a planted foot needs J q̇ = −v − ω × r.
+        let j = Matrix3::new(0.0, -0.2, -0.1, 0.2, 0.0, 0.0, 0.0, 0.05, -0.15);
+        let (r, v, w) = (
+            Vector3::new(0.18, -0.13, -0.25),
+            Vector3::new(0.5, 0.1, 0.0),
+            Vector3::new(0.0, 0.0, 0.8),
+        );
+        let qd = reference_joint_speeds(&j, &r, &v, &w);
+        assert!((j * qd + v + w.cross(&r)).norm() < 1e-12);
+        assert_eq!(
+            reference_joint_speeds(&Matrix3::zeros(), &r, &v, &w),
+            Vector3::zeros()
+        );
+    }
+}
