@@ -5,7 +5,7 @@ CARGO ?= cargo
 MUJOCO_LIB := .mujoco/lib/libmujoco.so.3.17.0
 DEMO_OUT ?= runs
 
-.PHONY: all mujoco build demo test bench lint clean ablation critic critic-lr fuzz
+.PHONY: all mujoco build demo test bench lint clean ablation critic critic-lr envelope fuzz
 
 all: build
 
@@ -42,6 +42,12 @@ ablation: build
 critic: build
 	$(CARGO) run --release --quiet -- study studies/critic.toml --out $(DEMO_OUT)/studies/critic
 	python3 scripts/critic_report.py $(DEMO_OUT)/studies/critic
+
+# The locomotion envelope: completed fraction vs commanded speed and push (40 variants × 10
+# seeds, ≈ 25 s): runs/studies/envelope/report.md.
+envelope: build
+	$(CARGO) run --release --quiet -- study studies/envelope.toml --out $(DEMO_OUT)/studies/envelope
+	python3 scripts/envelope_report.py $(DEMO_OUT)/studies/envelope
 
 # The full and mlp critics' Adam step size (6 variants × 3 horizons × 3 step sizes × 10
 # seeds, under a minute): runs/studies/critic_lr/report.md.
