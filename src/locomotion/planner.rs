@@ -10,6 +10,7 @@ use super::gait::Gait;
 use super::legs::{clamp_torques, stance_torques};
 use super::swing::{swing_point, swing_torques, SwingSettings};
 use crate::model::srb::{self, leg_force, Forces, Levers, State, NLEGS, P, V};
+use crate::plant::terrain::Terrain;
 use crate::plant::{LegCommand, RobotState, NJOINTS};
 
 /// Per-leg planning state.
@@ -20,6 +21,7 @@ pub struct LegPlanner {
     footholds: FootholdSettings,
     swing: SwingSettings,
     dynamics: LegDynamicsSettings,
+    terrain: Terrain,
     /// The reference's CoM velocity and angular velocity (world frame) at the last plan.
     velocity_des: Vector3<f64>,
     omega_des: Vector3<f64>,
@@ -67,6 +69,7 @@ impl LegPlanner {
             footholds,
             swing,
             dynamics,
+            terrain: Terrain::default(),
             velocity_des: Vector3::zeros(),
             omega_des: Vector3::zeros(),
             torque_limits,
@@ -75,6 +78,23 @@ impl LegPlanner {
             touchdown: feet,
             was_stance: [true; NLEGS],
         }
+    }
+
+    /// The same planner over `terrain`: footholds on the ground under them, off step edges.
+    pub fn on_terrain(mut self, terrain: Terrain) -> Self {
+        self.terrain = terrain;
+        self
+    }
+
+    /// A flat-ground foothold (`z = ground_height + foot_radius`) moved off step edges (by
+    /// the foot's radius plus 2 cm) and raised onto the terrain.
+    fn on_ground(&self, foothold: Vector3<f64>) -> Vector3<f64> {
+        if self.terrain.is_flat() {
+            return foothold;
+        }
+        let margin = self.footholds.foot_radius + 0.02;
+        let (x, y) = self.terrain.off_edges(foothold.x, foothold.y, margin);
+        Vector3::new(x, y, foothold.z + self.terrain.height(x, y))
     }
 
     /// The gait.
@@ -151,13 +171,13 @@ impl LegPlanner {
         for leg in 0..NLEGS {
             if !self.gait.in_stance(leg, tg) {
                 let ttd = self.gait.time_to_touchdown(leg, tg);
-                self.touchdown[leg] = raibert(
+                self.touchdown[leg] = self.on_ground(raibert(
                     &self.footholds,
                     &body,
                     &self.hip_offsets[leg],
                     ttd,
                     stance_time,
-                );
+                ));
             }
         }
         self.gait.schedule_into(tg, delta, n, schedule);
@@ -182,13 +202,13 @@ impl LegPlanner {
                     if same_stance {
                         state.feet[leg].position
                     } else {
-                        raibert(
+                        self.on_ground(raibert(
                             &self.footholds,
                             &body,
                             &self.hip_offsets[leg],
                             (start - tg).max(0.0),
                             stance_time,
-                        )
+                        ))
                     }
                 };
                 foothold - com

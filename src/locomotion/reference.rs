@@ -13,6 +13,7 @@
 //! Θ_des,i = (0, 0, ψ_des,i),    v_des,i = Rz(ψ_des,i) (v_x, v_y, 0),   ω_des = (0, 0, ω_z)
 //! ```
 
+use crate::plant::terrain::Terrain;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -67,10 +68,15 @@ impl Default for ReferenceSettings {
 #[derive(Clone, Debug)]
 pub struct Reference {
     settings: ReferenceSettings,
+    terrain: Terrain,
     filtered: Command,
     position: Vector3<f64>,
     yaw: f64,
 }
+
+/// Nominal foot positions relative to the CoM in the heading frame (m): where the body's
+/// height above uneven ground is measured.
+const FOOTPRINT: [(f64, f64); 4] = [(0.18, -0.13), (0.18, 0.13), (-0.18, -0.13), (-0.18, 0.13)];
 
 fn step_toward(current: f64, target: f64, max_step: f64) -> f64 {
     current + (target - current).clamp(-max_step, max_step)
@@ -82,10 +88,34 @@ impl Reference {
     pub fn new(settings: ReferenceSettings, x: &State, start: Command) -> Self {
         Self {
             settings,
+            terrain: Terrain::default(),
             filtered: start,
             position: srb::block(x, P),
             yaw: x[THETA + 2],
         }
+    }
+
+    /// The same reference over `terrain`: the CoM height is kept above the mean ground
+    /// height under the four feet's nominal positions, and its vertical velocity follows it.
+    pub fn on_terrain(mut self, terrain: Terrain) -> Self {
+        self.terrain = terrain;
+        self
+    }
+
+    /// Mean terrain height under the nominal feet of a body at `p` with heading `yaw`.
+    fn ground(&self, p: &Vector3<f64>, yaw: f64) -> f64 {
+        if self.terrain.is_flat() {
+            return 0.0;
+        }
+        let r = rot_z(yaw);
+        FOOTPRINT
+            .iter()
+            .map(|(x, y)| {
+                let q = p + r * Vector3::new(*x, *y, 0.0);
+                self.terrain.height(q.x, q.y)
+            })
+            .sum::<f64>()
+            / FOOTPRINT.len() as f64
     }
 
     /// The filtered command.
@@ -125,9 +155,18 @@ impl Reference {
 
     fn state_at(&self, p: Vector3<f64>, yaw: f64) -> State {
         let c = &self.filtered;
-        let v = rot_z(yaw) * Vector3::new(c.vx, c.vy, 0.0);
+        let mut v = rot_z(yaw) * Vector3::new(c.vx, c.vy, 0.0);
+        let ground = self.ground(&p, yaw);
+        if !self.terrain.is_flat() {
+            // d(ground)/dt along the velocity, by a central difference over ±5 cm.
+            let speed = v.norm();
+            if speed > 1e-9 {
+                let d = v / speed * 0.05;
+                v.z = (self.ground(&(p + d), yaw) - self.ground(&(p - d), yaw)) / 0.1 * speed;
+            }
+        }
         srb::state(
-            Vector3::new(p.x, p.y, c.height),
+            Vector3::new(p.x, p.y, c.height + ground),
             Vector3::new(0.0, 0.0, yaw),
             v,
             Vector3::new(0.0, 0.0, c.yaw_rate),

@@ -3,7 +3,8 @@
 //! Horizontal: `p(s) = p₀ + (p₁ − p₀) b(s)` with the minimum-jerk blend
 //! `b(s) = 10 s³ − 15 s⁴ + 6 s⁵` (zero velocity and acceleration at both ends). Vertical: the
 //! same blend between the end heights plus a bump `h · 64 s³ (1 − s)³` (peak h at s = ½,
-//! zero velocity at both ends). Tracking: `τ = Jᵀ (K_p (p_d − p) + K_d (v_d − v)) + C(q, q̇)`,
+//! zero velocity at both ends); across a step (|Δz| > 3 cm) the vertical blend runs over the
+//! first half of the swing going up and the second half going down. Tracking: `τ = Jᵀ (K_p (p_d − p) + K_d (v_d − v)) + C(q, q̇)`,
 //! the last term MuJoCo's bias forces (gravity, Coriolis) of the leg.
 
 use nalgebra::{Matrix3, Vector3};
@@ -34,6 +35,10 @@ impl Default for SwingSettings {
         }
     }
 }
+
+/// Height difference between lift-off and touchdown beyond which the swing climbs (or
+/// descends) early, as across a step (m); flat ground and small bumps keep one blend.
+pub const STEP: f64 = 0.03;
 
 /// A point on a swing path.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -74,10 +79,26 @@ pub fn swing_point(
     let (b, db) = blend(s);
     let (h, dh) = bump(s);
     let d = end - start;
-    let position = start + d * b + Vector3::new(0.0, 0.0, height * h);
+    // Vertical blend: the horizontal one, except across a step (|Δz| > STEP), where the foot
+    // climbs in the first half of the swing (or keeps its height through the first half on
+    // the way down), so that it clears the edge before moving over it.
+    let (bz, dbz) = if d.z > STEP {
+        let (b2, db2) = blend((2.0 * s).min(1.0));
+        (b2, if s < 0.5 { 2.0 * db2 } else { 0.0 })
+    } else if d.z < -STEP {
+        let (b2, db2) = blend((2.0 * s - 1.0).max(0.0));
+        (b2, if s > 0.5 { 2.0 * db2 } else { 0.0 })
+    } else {
+        (b, db)
+    };
+    let position = Vector3::new(
+        start.x + d.x * b,
+        start.y + d.y * b,
+        start.z + d.z * bz + height * h,
+    );
     let ds_dt = 1.0 / duration.max(1e-6);
     let inside = if (0.0..=1.0).contains(&s) { 1.0 } else { 0.0 };
-    let velocity = (d * db + Vector3::new(0.0, 0.0, height * dh)) * ds_dt * inside;
+    let velocity = Vector3::new(d.x * db, d.y * db, d.z * dbz + height * dh) * ds_dt * inside;
     SwingPoint { position, velocity }
 }
 

@@ -13,6 +13,7 @@ pub mod latency;
 pub mod mismatch;
 pub mod mujoco;
 pub mod rigid_body;
+pub mod terrain;
 pub mod visual;
 
 pub use error::PlantError;

@@ -21,6 +21,7 @@ use crate::locomotion::foothold::FootholdSettings;
 use crate::locomotion::reference::ReferenceSettings;
 use crate::locomotion::swing::SwingSettings;
 use crate::plant::mismatch::Mismatch;
+use crate::plant::terrain::Terrain;
 
 pub use error::ScenarioError;
 pub use overrides::parse_literal;
@@ -72,6 +73,9 @@ pub struct Scenario {
     /// Leg-dynamics compensation in the leg stack.
     #[serde(default)]
     pub leg_dynamics: LegDynamicsSettings,
+    /// The ground (MuJoCo plant only; the rigid-body plant has flat ground).
+    #[serde(default)]
+    pub terrain: Terrain,
     /// Outputs.
     #[serde(default)]
     pub output: OutputConfig,

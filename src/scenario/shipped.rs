@@ -2,10 +2,13 @@
 //! directory and from an installed binary.
 
 /// Name and text of every file in `scenarios/`.
-pub const SCENARIOS: [(&str, &str); 8] = [
+pub const SCENARIOS: [(&str, &str); 11] = [
     ("bound", include_str!("../../scenarios/bound.toml")),
     ("pace", include_str!("../../scenarios/pace.toml")),
     ("push", include_str!("../../scenarios/push.toml")),
+    ("rough", include_str!("../../scenarios/rough.toml")),
+    ("slope", include_str!("../../scenarios/slope.toml")),
+    ("stairs", include_str!("../../scenarios/stairs.toml")),
     ("stand", include_str!("../../scenarios/stand.toml")),
     ("trot", include_str!("../../scenarios/trot.toml")),
     (

@@ -1,7 +1,7 @@
 //! Range checks: every value a type does not constrain, named by its key path with the
 //! allowed range.
 
-use super::{Scenario, ScenarioError};
+use super::{PlantKind, Scenario, ScenarioError};
 
 /// `v ≥ 0` and finite (NaN fails).
 fn non_negative(v: f64) -> bool {
@@ -45,6 +45,16 @@ impl Scenario {
         }
         if let Err((field, range, value)) = self.randomize.check() {
             return Err(self.range(&format!("randomize.{field}"), value, range));
+        }
+        if let Err((field, range, value)) = self.terrain.check() {
+            return Err(self.range(field, value, range));
+        }
+        if self.plant.kind == PlantKind::RigidBody && !self.terrain.is_flat() {
+            return Err(ScenarioError::Invalid {
+                path: self.source.clone(),
+                field: "terrain.kind".into(),
+                message: "the rigid-body plant has flat ground only; uneven terrain needs plant.kind = \"mujoco\"".into(),
+            });
         }
         if let Err((field, range, value)) = self.controller.critic.check() {
             return Err(self.range(&format!("controller.{field}"), value, range));

@@ -12,8 +12,16 @@ use crate::locomotion::reference::{Command, Reference};
 use crate::plant::latency::Delayed;
 use crate::plant::mujoco::MujocoPlant;
 use crate::plant::rigid_body::RigidBodyPlant;
+use crate::plant::terrain::Terrain;
 use crate::plant::Plant;
 use crate::scenario::{ControllerKind, PlantKind, Scenario};
+
+/// The scenario's terrain with its rough field sampled (seed: its own, else the scenario's).
+pub fn terrain_of(scenario: &Scenario) -> Terrain {
+    let mut terrain = scenario.terrain.clone();
+    terrain.resolve(scenario.seed);
+    terrain
+}
 
 /// Motor ranges `[min, max]` per joint, leg-major (N·m).
 type TorqueLimits = [[f64; 2]; crate::plant::NJOINTS];
@@ -26,7 +34,7 @@ fn build_plant(
     draws: &Draws,
 ) -> Result<(Box<dyn Plant>, TorqueLimits), RunError> {
     let path = options.mjcf.as_ref().unwrap_or(&scenario.plant.mjcf);
-    let mut mujoco = MujocoPlant::load_with(path, &scenario.mismatch)?;
+    let mut mujoco = MujocoPlant::load_with(path, &scenario.mismatch, &terrain_of(scenario))?;
     if draws.initial != Default::default() {
         let (p, yaw, v, w) = draws.initial_vectors();
         mujoco.perturb_base(p, yaw, v, w);
@@ -114,14 +122,16 @@ impl Parts {
             scenario.leg_dynamics.clone(),
             torque_limits,
             &state0,
-        );
+        )
+        .on_terrain(terrain_of(scenario));
         let rest = Command {
             vx: 0.0,
             vy: 0.0,
             yaw_rate: 0.0,
             height: state0.com_position.z,
         };
-        let reference = Reference::new(scenario.reference.clone(), &state0.srb_state(), rest);
+        let reference = Reference::new(scenario.reference.clone(), &state0.srb_state(), rest)
+            .on_terrain(terrain_of(scenario));
         Ok(Self {
             scenario: scenario.clone(),
             draws,

@@ -23,6 +23,8 @@ fn out_of_range_and_non_finite_values_name_their_key() {
         ("controller.critic.learning_rate=0", "`controller.critic.learning_rate` = 0 is out of range (allowed: (0, 1])"),
         ("leg_dynamics.friction_velocity=0", "`leg_dynamics.friction_velocity` = 0 is out of range (allowed: (0, 10] rad/s)"),
         ("leg_dynamics.stiffness=1", "unknown field `stiffness`, expected `compensate` or `friction_velocity`"),
+        ("terrain.slope_deg=45", "`terrain.slope_deg` = 45 is out of range (allowed: [-30, 30]°)"),
+        ("terrain.kind=\"lava\"", "after overrides [\"terrain.kind=\\\"lava\\\"\"]: unknown variant `lava`, expected one of `flat`, `slope`, `steps`, `rough`"),
         ("controller.critic.batch=0", "`controller.critic.batch` = 0 is out of range (allowed: [1, 4096])"),
         ("controller.critic.model=\"cnn\"", "controller.critic: unknown variant `cnn`, expected one of `diagonal`, `full`, `mlp`"),
         ("controller.sqp_tolerance=nan", "`controller.sqp_tolerance` = NaN is out of range (allowed: > 0, finite)"),
@@ -155,7 +157,7 @@ fn a_friction_mismatch_that_cannot_act_is_refused() {
         floor_friction: Some(0.4),
         ..Mismatch::default()
     };
-    let e = MujocoPlant::load_with(&scene, &floor_only)
+    let e = MujocoPlant::load_with(&scene, &floor_only, &Default::default())
         .err()
         .unwrap()
         .to_string();
@@ -167,7 +169,7 @@ fn a_friction_mismatch_that_cannot_act_is_refused() {
         foot_friction: Some(0.4),
         ..Mismatch::default()
     };
-    let e = MujocoPlant::load_with(&scene, &feet_only)
+    let e = MujocoPlant::load_with(&scene, &feet_only, &Default::default())
         .err()
         .unwrap()
         .to_string();
@@ -177,5 +179,6 @@ fn a_friction_mismatch_that_cannot_act_is_refused() {
         foot_friction: Some(0.4),
         ..Mismatch::default()
     };
-    MujocoPlant::load_with(&scene, &both).expect("floor and feet at 0.4 together are accepted");
+    MujocoPlant::load_with(&scene, &both, &Default::default())
+        .expect("floor and feet at 0.4 together are accepted");
 }

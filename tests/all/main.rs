@@ -28,5 +28,6 @@ mod simulation;
 mod standing_mpc;
 mod standing_pd;
 mod study;
+mod terrain;
 mod turning;
 mod walking;

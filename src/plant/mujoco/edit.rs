@@ -9,14 +9,19 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use super::MujocoPlant;
 use crate::model::params::SrbParams;
 use crate::plant::mismatch::{add_point_mass, Inertial, Mismatch};
+use crate::plant::terrain::Terrain;
 use crate::plant::PlantError;
 
 impl MujocoPlant {
     /// Loads `path` with `mismatch` applied to the simulated robot. [`Plant::srb_params`]
     /// stays the nominal model's (what a controller that does not know of the mismatch plans
     /// with); [`MujocoPlant::actual_srb_params`] gives the changed robot's.
-    pub fn load_with(path: impl AsRef<Path>, mismatch: &Mismatch) -> Result<Self, PlantError> {
-        let mut plant = Self::load(path)?;
+    pub fn load_with(
+        path: impl AsRef<Path>,
+        mismatch: &Mismatch,
+        terrain: &Terrain,
+    ) -> Result<Self, PlantError> {
+        let mut plant = Self::load_on(path, terrain)?;
         if mismatch.is_nominal_plant() {
             return Ok(plant);
         }

@@ -31,7 +31,8 @@ impl MujocoPlant {
                     t if t == mjtGeom::mjGEOM_BOX as i32 => Shape::Box(Vector3::from(size)),
                     _ => return None,
                 };
-                if index.is_none() && shape != Shape::Plane {
+                // World geoms: the floor and terrain boxes (heightfields are not drawn).
+                if index.is_none() && !matches!(shape, Shape::Plane | Shape::Box(_)) {
                     return None;
                 }
                 let q = model.geom_quat()[g];

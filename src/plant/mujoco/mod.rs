@@ -23,9 +23,11 @@ mod geometry;
 mod inspect;
 pub mod shipped;
 mod state;
+mod terrain;
 
 pub use inspect::ModelInfo;
 
+use super::terrain::Terrain;
 use super::visual::{BodyPose, Visual};
 use super::{
     JointTorques, LegCommand, Plant, PlantError, RobotState, JOINT_SUFFIXES, LEG_NAMES, NJOINTS,
@@ -116,6 +118,30 @@ impl MujocoPlant {
                 })?
             }
         };
+        Self::bind(path, model)
+    }
+
+    /// Loads the scene at `path` with `terrain` added to it (see `terrain.rs`).
+    pub fn load_on(path: impl AsRef<Path>, terrain: &Terrain) -> Result<Self, PlantError> {
+        let path = path.as_ref().to_path_buf();
+        if terrain.is_flat() {
+            return Self::load(path);
+        }
+        let builtin = path
+            .to_str()
+            .is_some_and(|p| p.starts_with(shipped::PREFIX));
+        if !builtin && !path.is_file() {
+            return Err(PlantError::FileNotFound { path });
+        }
+        let model = terrain::load(&path, terrain).map_err(|message| PlantError::Load {
+            path: path.clone(),
+            message: one_line(&message),
+        })?;
+        Self::bind(path, model)
+    }
+
+    /// Binds a compiled model: finds the trunk, legs, feet and actuators.
+    fn bind(path: PathBuf, model: MjModel) -> Result<Self, PlantError> {
         let timestep = model.ffi().opt.timestep;
         if !(timestep.is_finite() && timestep > 0.0 && timestep <= 0.1) {
             return Err(PlantError::BadObject {
