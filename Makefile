@@ -37,14 +37,14 @@ ablation: build
 	$(CARGO) run --release --quiet -- study studies/ablation.toml --out $(DEMO_OUT)/studies/ablation
 	python3 scripts/ablation_report.py $(DEMO_OUT)/studies/ablation
 
-# Live learning (each critic model) vs a frozen critic under mismatch (36 variants × 4
+# Live learning (each critic model) vs a frozen critic under mismatch (45 variants × 4
 # horizons × 10 seeds, about three minutes on 2 cores): runs/studies/critic/{aggregate.csv,report.md,*.png}.
 critic: build
 	$(CARGO) run --release --quiet -- study studies/critic.toml --out $(DEMO_OUT)/studies/critic
 	python3 scripts/critic_report.py $(DEMO_OUT)/studies/critic
 
-# The locomotion envelope: completed fraction vs commanded speed and push (40 variants × 10
-# seeds, ≈ 25 s): runs/studies/envelope/report.md.
+# The locomotion envelope: completed fraction vs commanded speed, push and terrain (64
+# variants × 10 seeds, ≈ 45 s): runs/studies/envelope/report.md.
 envelope: build
 	$(CARGO) run --release --quiet -- study studies/envelope.toml --out $(DEMO_OUT)/studies/envelope
 	python3 scripts/envelope_report.py $(DEMO_OUT)/studies/envelope

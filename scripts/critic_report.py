@@ -3,7 +3,7 @@
 critic beat the diagonal one? (studies/critic.toml)
 
 Reads OUT/results.csv and writes OUT/report.md (and prints it): per condition (nominal,
-payload, latency, floor friction) and horizon, the mean running cost of MPC, of the critic
+payload, latency, floor friction, rough ground) and horizon, the mean running cost of MPC, of the critic
 frozen at 10× and 1× and of each critic model learning from there (mean ± 95 % CI over
 seeds, Student t; completed fraction in brackets when < 1), then the paired differences
 (same seeds, same perturbations; negative = the first is better): learning − frozen for each
@@ -21,13 +21,13 @@ from collections import defaultdict
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from ablation_report import fmt, spread  # noqa: E402  (one Student t table for both)
 
-CONDITIONS = ["nominal", "payload4", "latency20ms", "floor_mu04"]
+CONDITIONS = ["nominal", "payload4", "latency20ms", "floor_mu04", "rough3cm"]
 CONTROLLERS = ["mpc", "fixed10", "rql10", "full10", "mlp10", "fixed1", "rql1", "full1", "mlp1"]
 # (first, second) pairs of the paired-difference tables.
 LEARNING = [(f"{m}{s}", f"fixed{s}") for s in ("10", "1") for m in ("rql", "full", "mlp")]
 MODELS = [(a + s, b + s) for s in ("10", "1") for a, b in (("full", "rql"), ("mlp", "rql"), ("mlp", "full"))]
 LABEL = {"nominal": "nominal", "payload4": "4 kg payload", "latency20ms": "20 ms latency",
-         "floor_mu04": "floor μ 0.4"}
+         "floor_mu04": "floor μ 0.4", "rough3cm": "rough ground ±3 cm"}
 
 
 def main(out):

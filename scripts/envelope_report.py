@@ -18,7 +18,10 @@ AXES = [("vx", "forward speed (m/s)", "mean_forward_speed_mps"),
         ("vy", "lateral speed (m/s)", "mean_lateral_speed_mps"),
         ("yaw", "yaw rate at 0.5 m/s (rad/s)", "mean_yaw_rate_rps"),
         ("pushy", "lateral push, 0.2 s (N)", None),
-        ("pushx", "forward push, 0.2 s (N)", None)]
+        ("pushx", "forward push, 0.2 s (N)", None),
+        ("rough", "rough ground amplitude (m)", None),
+        ("slope", "hill slope (°)", None),
+        ("steps", "step height (m), with the stairs scenario's swing", None)]
 
 
 def main(out):
