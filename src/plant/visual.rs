@@ -16,6 +16,20 @@ pub enum Shape {
     Cylinder(f64, f64),
     /// Infinite plane z = 0.
     Plane,
+    /// A heightfield: `half_size` (x, y), top height, and `rows × cols` elevations in
+    /// [0, 1], row-major, row 0 at −y, column 0 at −x (MuJoCo's own data order).
+    Heightfield {
+        /// Half sizes along x and y (m).
+        half_size: [f64; 2],
+        /// Height of elevation 1 above the geom's origin (m).
+        top: f64,
+        /// Rows (along y).
+        rows: usize,
+        /// Columns (along x).
+        cols: usize,
+        /// Elevations in [0, 1].
+        data: Vec<f32>,
+    },
 }
 
 /// A shape attached to a body.

@@ -142,3 +142,45 @@ fn the_mujoco_scene_has_the_ground_the_terrain_query_gives() {
         );
     }
 }
+
+#[test]
+fn the_recorded_heightfield_is_the_ground_the_robot_walks_on() {
+    use quadlab::plant::mujoco::MujocoPlant;
+    use quadlab::plant::terrain::TerrainKind;
+    use quadlab::plant::visual::Shape;
+    use quadlab::plant::Plant;
+    let mut t = Terrain::default();
+    t.kind = TerrainKind::Rough;
+    t.resolve(0);
+    let plant = MujocoPlant::load_on("<shipped>/scene_flat.xml", &t).unwrap();
+    let visual = plant.visual();
+    let geom = visual
+        .geoms
+        .iter()
+        .find(|g| matches!(g.shape, Shape::Heightfield { .. }))
+        .expect("the heightfield is drawn");
+    let Shape::Heightfield {
+        half_size,
+        top,
+        rows,
+        cols,
+        data,
+    } = &geom.shape
+    else {
+        unreachable!()
+    };
+    // Vertex (r, c) at x = ±half_size[0] across columns, y across rows (row 0 at −y).
+    let mut worst: f64 = 0.0;
+    for r in (0..*rows).step_by(7) {
+        for c in (0..*cols).step_by(5) {
+            let x = geom.position.x + half_size[0] * (2.0 * c as f64 / (*cols - 1) as f64 - 1.0);
+            let y = geom.position.y + half_size[1] * (2.0 * r as f64 / (*rows - 1) as f64 - 1.0);
+            let z = geom.position.z + f64::from(data[r * cols + c]) * top;
+            worst = worst.max((z - t.height(x, y)).abs());
+        }
+    }
+    assert!(
+        worst < 1e-5,
+        "drawn vertices differ from the ground by {worst:e} m"
+    );
+}

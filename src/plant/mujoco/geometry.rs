@@ -29,10 +29,31 @@ impl MujocoPlant {
                     t if t == mjtGeom::mjGEOM_CAPSULE as i32 => Shape::Capsule(size[0], size[1]),
                     t if t == mjtGeom::mjGEOM_CYLINDER as i32 => Shape::Cylinder(size[0], size[1]),
                     t if t == mjtGeom::mjGEOM_BOX as i32 => Shape::Box(Vector3::from(size)),
+                    t if t == mjtGeom::mjGEOM_HFIELD as i32 => {
+                        let h = usize::try_from(model.geom_dataid()[g]).ok()?;
+                        let (rows, cols) = (
+                            model.hfield_nrow()[h] as usize,
+                            model.hfield_ncol()[h] as usize,
+                        );
+                        let adr = model.hfield_adr()[h] as usize;
+                        let s = model.hfield_size()[h];
+                        Shape::Heightfield {
+                            half_size: [s[0], s[1]],
+                            top: s[2],
+                            rows,
+                            cols,
+                            data: model.hfield_data()[adr..adr + rows * cols].to_vec(),
+                        }
+                    }
                     _ => return None,
                 };
-                // World geoms: the floor and terrain boxes (heightfields are not drawn).
-                if index.is_none() && !matches!(shape, Shape::Plane | Shape::Box(_)) {
+                // World geoms: the floor and the terrain (boxes, heightfields).
+                if index.is_none()
+                    && !matches!(
+                        shape,
+                        Shape::Plane | Shape::Box(_) | Shape::Heightfield { .. }
+                    )
+                {
                     return None;
                 }
                 let q = model.geom_quat()[g];

@@ -105,6 +105,63 @@ impl RerunSink {
                     )
                     .with_colors([c]),
                 ),
+                Shape::Heightfield {
+                    half_size,
+                    top,
+                    rows,
+                    cols,
+                    data,
+                } => {
+                    let (rows, cols) = (*rows, *cols);
+                    let at = |i: usize, n: usize, half: f64| {
+                        (half * (2.0 * i as f64 / (n.max(2) - 1) as f64 - 1.0)) as f32
+                    };
+                    let positions: Vec<[f32; 3]> = (0..rows)
+                        .flat_map(|r| (0..cols).map(move |c| (r, c)))
+                        .map(|(r, c)| {
+                            [
+                                at(c, cols, half_size[0]),
+                                at(r, rows, half_size[1]),
+                                data[r * cols + c] * *top as f32,
+                            ]
+                        })
+                        .collect();
+                    // Normals from central differences of the grid, for shading.
+                    let (dx, dy) = (
+                        2.0 * half_size[0] / (cols.max(2) - 1) as f64,
+                        2.0 * half_size[1] / (rows.max(2) - 1) as f64,
+                    );
+                    let z = |r: usize, c: usize| f64::from(data[r * cols + c]) * *top;
+                    let normals: Vec<[f32; 3]> = (0..rows)
+                        .flat_map(|r| (0..cols).map(move |c| (r, c)))
+                        .map(|(r, c)| {
+                            let (c0, c1) = (c.saturating_sub(1), (c + 1).min(cols - 1));
+                            let (r0, r1) = (r.saturating_sub(1), (r + 1).min(rows - 1));
+                            let gx = (z(r, c1) - z(r, c0)) / (dx * (c1 - c0).max(1) as f64);
+                            let gy = (z(r1, c) - z(r0, c)) / (dy * (r1 - r0).max(1) as f64);
+                            let n = nalgebra::Vector3::new(-gx, -gy, 1.0).normalize();
+                            [n.x as f32, n.y as f32, n.z as f32]
+                        })
+                        .collect();
+                    let index = |r: usize, c: usize| (r * cols + c) as u32;
+                    let triangles: Vec<[u32; 3]> = (0..rows.saturating_sub(1))
+                        .flat_map(|r| (0..cols.saturating_sub(1)).map(move |c| (r, c)))
+                        .flat_map(|(r, c)| {
+                            [
+                                [index(r, c), index(r, c + 1), index(r + 1, c + 1)],
+                                [index(r, c), index(r + 1, c + 1), index(r + 1, c)],
+                            ]
+                        })
+                        .collect();
+                    self.log(
+                        &path,
+                        None,
+                        &archetypes::Mesh3D::new(positions)
+                            .with_triangle_indices(triangles)
+                            .with_vertex_normals(normals)
+                            .with_albedo_factor(c.0),
+                    )
+                }
                 Shape::Plane => self.log(
                     &path,
                     None,
