@@ -57,16 +57,31 @@ pub fn reference_joint_speeds(
         .unwrap_or_else(Vector3::zeros)
 }
 
-/// `τ_ff` of a stance `leg` at reference joint speeds `qd_ref` (zero when off).
+/// `τ_ff` of a stance `leg` while the reference moves the CoM at `v_des` and turns at
+/// `omega_des` (world frame); zero, and nothing computed, when the compensation is off.
 pub fn feedforward(
+    settings: &LegDynamicsSettings,
+    state: &RobotState,
+    leg: usize,
+    v_des: &Vector3<f64>,
+    omega_des: &Vector3<f64>,
+) -> Vector3<f64> {
+    if !settings.compensate {
+        return Vector3::zeros();
+    }
+    let foot = &state.feet[leg];
+    let lever = foot.position - state.com_position;
+    let qd_ref = reference_joint_speeds(&foot.jacobian, &lever, v_des, omega_des);
+    at_speeds(settings, state, leg, &qd_ref)
+}
+
+/// `τ_ff` of `leg` at reference joint speeds `qd_ref`.
+fn at_speeds(
     settings: &LegDynamicsSettings,
     state: &RobotState,
     leg: usize,
     qd_ref: &Vector3<f64>,
 ) -> Vector3<f64> {
-    if !settings.compensate {
-        return Vector3::zeros();
-    }
     Vector3::from_fn(|k, _| {
         let j = 3 * leg + k;
         state.joint_bias[j]
@@ -96,14 +111,26 @@ mod tests {
             ..LegDynamicsSettings::default()
         };
         let qd = Vector3::new(2.0, 0.0, 0.0);
-        let tau = feedforward(&on, &state, 1, &qd);
+        let tau = at_speeds(&on, &state, 1, &qd);
         assert!(
             (tau.x - (0.5 + 2.0 + 0.2 * (40.0f64).tanh())).abs() < 1e-12,
             "{tau}"
         );
         assert_eq!(tau.y, 0.0);
+        // Through `feedforward`: with an identity Jacobian, a planted foot under a trunk
+        // moving at v = (−2, 0, 0) needs q̇ = −v = (2, 0, 0): the same torque.
+        state.feet[1].jacobian = Matrix3::identity();
+        let v = Vector3::new(-2.0, 0.0, 0.0);
+        let tau = feedforward(&on, &state, 1, &v, &Vector3::zeros());
+        assert!(
+            (tau.x - (0.5 + 2.0 + 0.2 * (40.0f64).tanh())).abs() < 1e-12,
+            "{tau}"
+        );
         let off = LegDynamicsSettings::default();
-        assert_eq!(feedforward(&off, &state, 1, &qd), Vector3::zeros());
+        assert_eq!(
+            feedforward(&off, &state, 1, &v, &Vector3::zeros()),
+            Vector3::zeros()
+        );
         assert_eq!(bias(&state, 1), Vector3::new(0.5, 0.0, 0.0));
     }
 

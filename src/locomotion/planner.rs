@@ -4,7 +4,7 @@
 
 use nalgebra::Vector3;
 
-use super::dynamics::{bias, feedforward, reference_joint_speeds, LegDynamicsSettings};
+use super::dynamics::{bias, feedforward, LegDynamicsSettings};
 use super::foothold::{raibert, BodyMotion, FootholdSettings};
 use super::gait::Gait;
 use super::legs::{clamp_torques, stance_torques};
@@ -236,14 +236,14 @@ impl LegPlanner {
                 let f = leg_force(forces, leg);
                 command.forces.fixed_rows_mut::<3>(3 * leg).copy_from(&f);
                 command.swing_targets[leg] = foot.position;
-                let qd_ref = reference_joint_speeds(
-                    &foot.jacobian,
-                    &(foot.position - state.com_position),
-                    &self.velocity_des,
-                    &self.omega_des,
-                );
                 stance_torques(&foot.jacobian, &f)
-                    + feedforward(&self.dynamics, state, leg, &qd_ref)
+                    + feedforward(
+                        &self.dynamics,
+                        state,
+                        leg,
+                        &self.velocity_des,
+                        &self.omega_des,
+                    )
             } else {
                 let s = self.gait.swing_progress(leg, tg).unwrap_or(1.0);
                 let mut end = self.touchdown[leg];

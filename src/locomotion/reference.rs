@@ -13,12 +13,12 @@
 //! Θ_des,i = (0, 0, ψ_des,i),    v_des,i = Rz(ψ_des,i) (v_x, v_y, 0),   ω_des = (0, 0, ω_z)
 //! ```
 
-use crate::plant::terrain::Terrain;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::model::rotation::rot_z;
 use crate::model::srb::{self, State, P, THETA};
+use crate::plant::terrain::Terrain;
 
 /// A velocity command.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -32,9 +32,10 @@ fn build_plant(
     scenario: &Scenario,
     options: &SimOptions,
     draws: &Draws,
+    terrain: &Terrain,
 ) -> Result<(Box<dyn Plant>, TorqueLimits), RunError> {
     let path = options.mjcf.as_ref().unwrap_or(&scenario.plant.mjcf);
-    let mut mujoco = MujocoPlant::load_with(path, &scenario.mismatch, &terrain_of(scenario))?;
+    let mut mujoco = MujocoPlant::load_with(path, &scenario.mismatch, terrain)?;
     if draws.initial != Default::default() {
         let (p, yaw, v, w) = draws.initial_vectors();
         mujoco.perturb_base(p, yaw, v, w);
@@ -88,7 +89,9 @@ pub(super) struct Parts {
 impl Parts {
     pub(super) fn build(scenario: &Scenario, options: &SimOptions) -> Result<Self, RunError> {
         let draws = Draws::new(scenario.seed, &scenario.randomize, &scenario.commands);
-        let (plant, torque_limits) = build_plant(scenario, options, &draws)?;
+        // Sampled once: the scene, the leg stack and the reference share one ground.
+        let terrain = terrain_of(scenario);
+        let (plant, torque_limits) = build_plant(scenario, options, &draws, &terrain)?;
         let plant = Delayed::new(plant, scenario.mismatch.latency_ticks);
         let dt = plant.timestep();
         let settings = scenario.controller.mpc.clone();
@@ -123,7 +126,7 @@ impl Parts {
             torque_limits,
             &state0,
         )
-        .on_terrain(terrain_of(scenario));
+        .on_terrain(terrain.clone());
         let rest = Command {
             vx: 0.0,
             vy: 0.0,
@@ -131,7 +134,7 @@ impl Parts {
             height: state0.com_position.z,
         };
         let reference = Reference::new(scenario.reference.clone(), &state0.srb_state(), rest)
-            .on_terrain(terrain_of(scenario));
+            .on_terrain(terrain);
         Ok(Self {
             scenario: scenario.clone(),
             draws,
