@@ -153,32 +153,20 @@ fn mjcf_properties_the_plant_relies_on_are_checked_at_load() {
 fn a_friction_mismatch_that_cannot_act_is_refused() {
     use quadlab::plant::mismatch::Mismatch;
     let scene = format!("{ROOT}/mjcf/scene_flat.xml");
-    let floor_only = Mismatch {
-        floor_friction: Some(0.4),
-        ..Mismatch::default()
+    let load = |floor_friction, foot_friction| {
+        let m = Mismatch {
+            floor_friction,
+            foot_friction,
+            ..Mismatch::default()
+        };
+        MujocoPlant::load_with(&scene, &m, &Default::default()).map(|_| ())
     };
-    let e = MujocoPlant::load_with(&scene, &floor_only, &Default::default())
-        .err()
-        .unwrap()
-        .to_string();
+    let e = load(Some(0.4), None).unwrap_err().to_string();
     assert_eq!(
         e,
         "invalid mismatch: `floor_friction` = 0.4 has no effect: MuJoCo uses the larger of two geoms' friction and the feet's is 0.8; set both `floor_friction` and `foot_friction`"
     );
-    let feet_only = Mismatch {
-        foot_friction: Some(0.4),
-        ..Mismatch::default()
-    };
-    let e = MujocoPlant::load_with(&scene, &feet_only, &Default::default())
-        .err()
-        .unwrap()
-        .to_string();
+    let e = load(None, Some(0.4)).unwrap_err().to_string();
     assert!(e.contains("`foot_friction` = 0.4 has no effect"), "{e}");
-    let both = Mismatch {
-        floor_friction: Some(0.4),
-        foot_friction: Some(0.4),
-        ..Mismatch::default()
-    };
-    MujocoPlant::load_with(&scene, &both, &Default::default())
-        .expect("floor and feet at 0.4 together are accepted");
+    load(Some(0.4), Some(0.4)).expect("floor and feet at 0.4 together are accepted");
 }

@@ -41,12 +41,9 @@ pub use self::diagonal::Diagonal;
 pub use self::factored::Factored;
 pub use self::network::Network;
 pub use self::saved::SavedCritic;
-use super::mpc::{TerminalModel, NZ as MPC_NZ};
-use crate::model::srb::{leg_force, Forces, State, NLEGS, NX};
-
-/// Number of entries of `z` with the force term.
-pub const NZ: usize = NX + 3;
-const _: () = assert!(NZ == MPC_NZ);
+use super::mpc::TerminalModel;
+pub use super::mpc::{z_vector, NZ};
+use crate::model::srb::NX;
 
 /// Which entries of `z` the critic uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -237,19 +234,6 @@ impl CriticSettings {
         }
         Ok(())
     }
-}
-
-/// `z = [x − x_des; Σ f − m g]`.
-pub fn z_vector(x: &State, x_des: &State, u: &Forces, weight: f64) -> [f64; NZ] {
-    let total: nalgebra::Vector3<f64> = (0..NLEGS).map(|i| leg_force(u, i)).sum();
-    let mut z = [0.0; NZ];
-    for k in 0..NX {
-        z[k] = x[k] - x_des[k];
-    }
-    z[NX] = total.x;
-    z[NX + 1] = total.y;
-    z[NX + 2] = total.z - weight;
-    z
 }
 
 /// `φ(z) = z ∘ z`, restricted to the active features (inactive entries are zero).

@@ -29,6 +29,16 @@ impl Layer {
     fn bias(&self) -> usize {
         self.offset + self.inputs * self.outputs
     }
+
+    /// `W` in `params`.
+    fn weights<'p>(&self, params: &'p [f64]) -> &'p [f64] {
+        &params[self.offset..self.bias()]
+    }
+
+    /// `b` in `params`.
+    fn biases<'p>(&self, params: &'p [f64]) -> &'p [f64] {
+        &params[self.bias()..self.bias() + self.outputs]
+    }
 }
 
 /// The network's shapes and scratch (its parameters live in the caller's slice).
@@ -128,10 +138,7 @@ impl Network {
     /// `(weights, bias)` of layer `l` in `params`.
     pub fn layer<'p>(&self, params: &'p [f64], l: usize) -> (&'p [f64], &'p [f64]) {
         let layer = &self.layers[l];
-        (
-            &params[layer.offset..layer.bias()],
-            &params[layer.bias()..layer.bias() + layer.outputs],
-        )
+        (layer.weights(params), layer.biases(params))
     }
 
     /// Mutable `(weights, bias)` of layer `l`.
@@ -161,10 +168,7 @@ impl Network {
         self.acts[0].copy_from_slice(x);
         let last = self.layers.len() - 1;
         for (l, layer) in self.layers.iter().enumerate() {
-            let (w, b) = (
-                &params[layer.offset..layer.bias()],
-                &params[layer.bias()..layer.bias() + layer.outputs],
-            );
+            let (w, b) = (layer.weights(params), layer.biases(params));
             let (before, after) = self.acts.split_at_mut(l + 1);
             let input = &before[l];
             let output = &mut after[0];
@@ -200,7 +204,7 @@ impl Network {
                 break;
             }
             // δₗ₋₁ = (Wₗᵀ δₗ) ∘ σ′(preₗ₋₁).
-            let w = &params[layer.offset..layer.bias()];
+            let w = layer.weights(params);
             prev[..layer.inputs].fill(0.0);
             for (row, e) in w.chunks_exact(layer.inputs).zip(cur.iter()) {
                 for (p, wv) in prev.iter_mut().zip(row) {
@@ -222,11 +226,11 @@ impl Network {
         let [t, next] = &mut self.product;
         // T = W_L (m × inputs of the last layer).
         let top = &self.layers[last];
-        t[..m * top.inputs].copy_from_slice(&params[top.offset..top.bias()]);
+        t[..m * top.inputs].copy_from_slice(top.weights(params));
         let mut width = top.inputs;
         for l in (0..last).rev() {
             let layer = &self.layers[l];
-            let w = &params[layer.offset..layer.bias()];
+            let w = layer.weights(params);
             let slopes = &self.pre[l];
             next[..m * layer.inputs].fill(0.0);
             for r in 0..m {

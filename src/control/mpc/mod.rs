@@ -43,6 +43,19 @@ use crate::model::srb::{leg_force, Forces, Levers, Linearization, SrbModel, Stat
 /// Entries of the Q-function's argument `z = [x̂_N − x_des,N; Σ f_N − m g]`.
 pub const NZ: usize = NX + 3;
 
+/// `z = [x − x_des; Σ f − m g]`, the terminal cost's argument (`weight` = m g).
+pub fn z_vector(x: &State, x_des: &State, u: &Forces, weight: f64) -> [f64; NZ] {
+    let total: Vector3<f64> = (0..NLEGS).map(|i| leg_force(u, i)).sum();
+    let mut z = [0.0; NZ];
+    for k in 0..NX {
+        z[k] = x[k] - x_des[k];
+    }
+    z[NX] = total.x;
+    z[NX + 1] = total.y;
+    z[NX + 2] = total.z - weight;
+    z
+}
+
 /// The cost on the last step.
 // Kept inline (1.9 kB for the quadratic) rather than boxed: a critic sets it every tick and
 // a box would allocate every tick.
@@ -694,16 +707,12 @@ impl Mpc {
         out: &MpcOutput,
     ) -> Result<(), MpcError> {
         let last = self.settings.horizon - 1;
-        let total: Vector3<f64> = (0..NLEGS)
-            .map(|leg| leg_force(&out.forces[last], leg))
-            .sum();
-        let mut z_bar = SVector::<f64, NZ>::zeros();
-        for k in 0..NX {
-            z_bar[k] = out.states[last][k] - input.x_des[last][k];
-        }
-        z_bar[NX] = total.x;
-        z_bar[NX + 1] = total.y;
-        z_bar[NX + 2] = total.z - self.model.params().mg();
+        let z_bar = SVector::<f64, NZ>::from(z_vector(
+            &out.states[last],
+            &input.x_des[last],
+            &out.forces[last],
+            self.model.params().mg(),
+        ));
         let Terminal::Quadratic { m, g } = &mut self.terminal else {
             unreachable!("solve_with set a quadratic terminal");
         };
