@@ -85,11 +85,6 @@ impl Rql {
         self.critic = Critic::new(self.critic.settings().clone(), w, self.running);
     }
 
-    /// The critic.
-    pub fn critic_model(&self) -> &Critic {
-        &self.critic
-    }
-
     /// Writes the critic's parameters to `path` as JSON.
     pub fn save_weights(&self, path: &Path) -> Result<(), MpcError> {
         self.critic

@@ -28,7 +28,7 @@ use nalgebra::{SMatrix, SVector};
 use super::box_qp::bounded_quadratic_min;
 use super::replay::Replay;
 use super::saved::SavedCritic;
-use super::{features, relative_change, CriticModel, CriticReport, CriticSettings, NZ};
+use super::{features, relative_change, CriticReport, CriticSettings, NZ};
 
 /// The diagonal critic: weights and replay buffer.
 #[derive(Clone, Debug)]
@@ -89,7 +89,6 @@ impl Diagonal {
     /// Telemetry snapshot.
     pub fn report(&self) -> CriticReport {
         CriticReport {
-            model: CriticModel::Diagonal,
             weights: self.w,
             td_residual: self.td_residual,
             buffer_fill: self.transitions(),

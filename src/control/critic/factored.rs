@@ -162,7 +162,8 @@ impl Factored {
             .sum()
     }
 
-    /// `Q(z)`.
+    /// `Q(z)`, for tests and diagnostics (it evaluates on a copy, since the network keeps its
+    /// activations in scratch; nothing per tick calls it).
     pub fn q(&self, z: &[f64; NZ]) -> f64 {
         self.clone().evaluate(z)
     }
@@ -254,7 +255,6 @@ impl Factored {
     /// Telemetry snapshot.
     pub fn report(&self) -> CriticReport {
         CriticReport {
-            model: self.settings.model,
             weights: self.last_diagonal,
             td_residual: self.td_residual,
             buffer_fill: self.replay.transitions(),

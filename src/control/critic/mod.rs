@@ -244,8 +244,6 @@ pub fn features(z: &[f64; NZ], set: Features) -> [f64; NZ] {
 /// The critic's state after an update, for telemetry.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CriticReport {
-    /// The model.
-    pub model: CriticModel,
     /// Current diagonal weights (15; inactive ones are 0): `w` for `diagonal`; the diagonal
     /// of the terminal cost's Hessian/2 in `z` for `full`, and of the `mlp`'s Gauss-Newton
     /// model at the last predicted terminal state (at `z = 0` before the first plan).
@@ -315,14 +313,6 @@ impl Critic {
         match self {
             Critic::Diagonal(c) => c.settings(),
             Critic::Factored(c) => c.settings(),
-        }
-    }
-
-    /// `Q(z)`.
-    pub fn q(&self, z: &[f64; NZ]) -> f64 {
-        match self {
-            Critic::Diagonal(c) => c.q(z),
-            Critic::Factored(c) => c.q(z),
         }
     }
 
