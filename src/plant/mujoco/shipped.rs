@@ -26,10 +26,16 @@ pub fn default_scene() -> std::path::PathBuf {
 
 /// Loads shipped scene `name` (with the files it includes) from memory.
 pub(super) fn load(name: &str) -> Result<MjModel, String> {
+    MjModel::from_xml_vfs(name, &vfs_without(None)?).map_err(|e| e.to_string())
+}
+
+/// A virtual file system holding every shipped file but `skip` (which a caller adds in its
+/// own version).
+pub(super) fn vfs_without(skip: Option<&str>) -> Result<MjVfs, String> {
     let mut vfs = MjVfs::new();
-    for (file, text) in FILES {
+    for (file, text) in FILES.iter().filter(|(f, _)| Some(*f) != skip) {
         vfs.add_from_buffer(file, text.as_bytes())
             .map_err(|e| format!("{file}: {e}"))?;
     }
-    MjModel::from_xml_vfs(name, &vfs).map_err(|e| e.to_string())
+    Ok(vfs)
 }

@@ -147,25 +147,21 @@ pub(super) fn scene_text(scene: &str, terrain: &Terrain) -> Result<String, Strin
 /// Compiles the scene at `path` (shipped or on disk) with `terrain` added; the files it
 /// includes come from the shipped set or from the scene's folder.
 pub(super) fn load(path: &Path, terrain: &Terrain) -> Result<MjModel, String> {
-    let mut vfs = MjVfs::new();
     let shipped_name = path
         .to_str()
         .and_then(|p| p.strip_prefix(shipped::PREFIX))
         .map(str::to_string);
-    let (name, scene) = match shipped_name {
+    let (mut vfs, name, scene) = match shipped_name {
         Some(name) => {
             let text = shipped::FILES
                 .iter()
                 .find(|(f, _)| *f == name)
                 .map(|(_, t)| t.to_string())
                 .ok_or_else(|| format!("no shipped file `{name}`"))?;
-            for (file, text) in shipped::FILES.iter().filter(|(f, _)| *f != name) {
-                vfs.add_from_buffer(file, text.as_bytes())
-                    .map_err(|e| format!("{file}: {e}"))?;
-            }
-            (name, text)
+            (shipped::vfs_without(Some(&name))?, name, text)
         }
         None => {
+            let mut vfs = MjVfs::new();
             let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
             let dir = path.parent().unwrap_or(Path::new("."));
             let name = path
@@ -182,7 +178,7 @@ pub(super) fn load(path: &Path, terrain: &Terrain) -> Result<MjModel, String> {
                         .map_err(|e| format!("{file}: {e}"))?;
                 }
             }
-            (name, text)
+            (vfs, name, text)
         }
     };
     let text = scene_text(&scene, terrain)?;
