@@ -29,6 +29,9 @@ use crate::plant::RobotState;
 pub struct LegDynamicsSettings {
     /// Feed each stance leg's bias, damping and friction torques forward.
     pub compensate: bool,
+    /// Also feed swing legs' damping and friction torques forward, at the joint speeds of
+    /// their paths.
+    pub swing: bool,
     /// `ω_fl`: joint speed over which the dry-friction term saturates (rad/s).
     pub friction_velocity: f64,
 }
@@ -36,7 +39,8 @@ pub struct LegDynamicsSettings {
 impl Default for LegDynamicsSettings {
     fn default() -> Self {
         Self {
-            compensate: false,
+            compensate: true,
+            swing: false,
             friction_velocity: 0.05,
         }
     }
@@ -70,9 +74,33 @@ pub fn feedforward(
         return Vector3::zeros();
     }
     let foot = &state.feet[leg];
+    if !foot.contact {
+        return bias(state, leg);
+    }
     let lever = foot.position - state.com_position;
     let qd_ref = reference_joint_speeds(&foot.jacobian, &lever, v_des, omega_des);
     at_speeds(settings, state, leg, &qd_ref)
+}
+
+/// `τ_ff` of a swing `leg` whose foot should move at `v_target` (world) while the reference
+/// moves the CoM at `v_des` and turns at `omega_des`: the damping and friction torques at the
+/// joint speeds that move the foot so relative to the reference trunk, plus the bias; the
+/// bias alone when the compensation is off.
+pub fn swing_feedforward(
+    settings: &LegDynamicsSettings,
+    state: &RobotState,
+    leg: usize,
+    v_target: &Vector3<f64>,
+    v_des: &Vector3<f64>,
+    omega_des: &Vector3<f64>,
+) -> Vector3<f64> {
+    if !(settings.compensate && settings.swing) {
+        return bias(state, leg);
+    }
+    let foot = &state.feet[leg];
+    let lever = foot.position - state.com_position;
+    let qd = reference_joint_speeds(&foot.jacobian, &lever, &(v_des - v_target), omega_des);
+    at_speeds(settings, state, leg, &qd)
 }
 
 /// `τ_ff` of `leg` at reference joint speeds `qd_ref`.

@@ -4,7 +4,7 @@
 
 use nalgebra::Vector3;
 
-use super::dynamics::{bias, feedforward, LegDynamicsSettings};
+use super::dynamics::{feedforward, swing_feedforward, LegDynamicsSettings};
 use super::foothold::{raibert, BodyMotion, FootholdSettings};
 use super::gait::Gait;
 use super::legs::{clamp_torques, stance_torques};
@@ -265,7 +265,14 @@ impl LegPlanner {
                     &foot.position,
                     &foot.velocity,
                     &target,
-                    &bias(state, leg),
+                    &swing_feedforward(
+                        &self.dynamics,
+                        state,
+                        leg,
+                        &target.velocity,
+                        &self.velocity_des,
+                        &self.omega_des,
+                    ),
                 )
             };
             let limits = &self.torque_limits[3 * leg..3 * leg + 3];

@@ -29,8 +29,8 @@ impl Default for SwingSettings {
     fn default() -> Self {
         Self {
             height: 0.08,
-            kp: 300.0,
-            kd: 8.0,
+            kp: 600.0,
+            kd: 12.0,
             touchdown_depth: 0.01,
         }
     }

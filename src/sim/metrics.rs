@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::locomotion::reference::Command;
 use crate::model::rotation::rot_z;
 use crate::model::srb::{self, State, THETA, V};
 use crate::sim::histogram::TimeHistogram;
@@ -24,6 +25,47 @@ pub struct Metrics {
     solve_ms: TimeHistogram,
     qp_iterations: u64,
     fallbacks: usize,
+    window: Window,
+}
+
+/// Sums over the tracking window: the last [`TRACKING_WINDOW`] seconds of the run.
+#[derive(Clone, Debug, Default)]
+struct Window {
+    /// When the window opens (s).
+    opens: f64,
+    ticks: usize,
+    first_yaw: Option<(f64, f64)>,
+    last_yaw: (f64, f64),
+    measured: [f64; 2],
+    commanded: [f64; 3],
+}
+
+/// The length of the window over which command tracking is scored (s).
+pub const TRACKING_WINDOW: f64 = 5.0;
+
+/// Command tracking over the last [`TRACKING_WINDOW`] seconds of a run (the whole run when
+/// it is shorter; absent when the run ended before the window opened).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Tracking {
+    /// The window's length (s): the run's last 5 s, or less when the run ended before.
+    pub window_s: f64,
+    /// Mean commanded (forward, lateral) speed in the heading frame (m/s) and yaw rate
+    /// (rad/s) over the window.
+    pub commanded: [f64; 3],
+    /// Mean measured (forward, lateral) speed in the heading frame (m/s), and the yaw change
+    /// over the window's time (rad/s).
+    pub measured: [f64; 3],
+}
+
+impl Tracking {
+    /// `|measured − commanded| / |commanded|` per axis, or `None` for an axis not commanded
+    /// (|command| < 1e-6).
+    pub fn relative_error(&self) -> [Option<f64>; 3] {
+        std::array::from_fn(|i| {
+            let c = self.commanded[i];
+            (c.abs() >= 1e-6).then(|| (self.measured[i] - c).abs() / c.abs())
+        })
+    }
 }
 
 /// The numbers a run reports (keys fixed: scripts depend on them).
@@ -76,6 +118,9 @@ pub struct Summary {
     pub final_position: [f64; 3],
     /// Final yaw, unwrapped (rad).
     pub final_yaw_rad: f64,
+    /// Command tracking over the run's last 5 s (absent when it ended before them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tracking: Option<Tracking>,
     /// The RQL critic at the end of the run (absent for MPC).
     pub critic: Option<CriticSummary>,
     /// The model mismatch the run used.
@@ -135,6 +180,37 @@ impl Summary {
 }
 
 impl Metrics {
+    /// Metrics for a run of `duration` s: command tracking is scored over its last
+    /// [`TRACKING_WINDOW`] seconds.
+    pub fn new(duration: f64) -> Self {
+        Self {
+            window: Window {
+                opens: duration - TRACKING_WINDOW,
+                ..Window::default()
+            },
+            ..Self::default()
+        }
+    }
+
+    /// Adds the command in force at tick time `t` to the tracking window (call once per tick,
+    /// after [`Metrics::tick`]).
+    pub fn track(&mut self, t: f64, x: &State, command: &Command) {
+        let w = &mut self.window;
+        if t + 1e-9 < w.opens {
+            return;
+        }
+        let yaw = (t, x[THETA + 2]);
+        w.first_yaw.get_or_insert(yaw);
+        w.last_yaw = yaw;
+        let heading = rot_z(x[THETA + 2]).transpose() * srb::block(x, V);
+        w.ticks += 1;
+        w.measured[0] += heading.x;
+        w.measured[1] += heading.y;
+        w.commanded[0] += command.vx;
+        w.commanded[1] += command.vy;
+        w.commanded[2] += command.yaw_rate;
+    }
+
     /// Adds one tick: the state (yaw unwrapped), the desired state, its running cost, the
     /// planner time and iterations, and whether it fell back.
     pub fn tick(
@@ -161,6 +237,23 @@ impl Metrics {
         self.solve_ms.add(solve_time * 1e3);
         self.qp_iterations += qp_iterations as u64;
         self.fallbacks += fallback as usize;
+    }
+
+    fn tracking(&self) -> Option<Tracking> {
+        let w = &self.window;
+        let (t0, yaw0) = w.first_yaw?;
+        let (t1, yaw1) = w.last_yaw;
+        let n = w.ticks as f64;
+        let span = t1 - t0;
+        Some(Tracking {
+            window_s: span,
+            commanded: w.commanded.map(|c| c / n),
+            measured: [
+                w.measured[0] / n,
+                w.measured[1] / n,
+                if span > 0.0 { (yaw1 - yaw0) / span } else { 0.0 },
+            ],
+        })
     }
 
     /// Planner ticks so far.
@@ -212,6 +305,7 @@ impl Metrics {
             mpc_ticks: self.ticks,
             final_position: [last[0], last[1], last[2]],
             final_yaw_rad: last[THETA + 2],
+            tracking: self.tracking(),
             critic: None,
             mismatch: Default::default(),
             randomization: None,

@@ -222,6 +222,7 @@ impl<'a> Simulation<'a> {
             .chain(&draws.pushes)
             .cloned()
             .collect();
+        let metrics = Metrics::new(scenario.duration);
         Self {
             commands: CommandTimeline::new(draws.jittered(&scenario.commands), rest),
             disturbances: Disturbances::new(pushes),
@@ -234,7 +235,7 @@ impl<'a> Simulation<'a> {
             planner,
             legs,
             reference,
-            metrics: Metrics::default(),
+            metrics,
             sink,
             stop: options.stop.clone(),
             dt,
@@ -432,6 +433,7 @@ impl<'a> Simulation<'a> {
             plan.qp_iterations,
             fallback,
         );
+        self.metrics.track(t, &x_true, &target);
         if fallback {
             self.sink.event(
                 t,
