@@ -33,7 +33,7 @@ impl Default for FootholdSettings {
         Self {
             // √(h/g) at h ≈ 0.25 m: the capture-point gain.
             feedback_gain: 0.16,
-            max_reach: 0.3,
+            max_reach: 0.4,
             ground_height: 0.0,
             foot_radius: 0.02,
         }

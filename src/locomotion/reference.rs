@@ -17,7 +17,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::model::rotation::rot_z;
-use crate::model::srb::{self, State, P, THETA};
+use crate::model::srb::{self, State, P, THETA, V};
 use crate::plant::terrain::Terrain;
 
 /// A velocity command.
@@ -49,6 +49,11 @@ pub struct ReferenceSettings {
     pub max_lateral_lead: f64,
     /// Largest yaw difference of the reference pose from the trunk (rad).
     pub max_yaw_lead: f64,
+    /// Largest difference of the reference velocity from the measured one, per axis of the
+    /// heading frame (m/s): after a push the reference starts near the velocity the robot
+    /// has and returns to the command at `max_acceleration`, instead of asking for the
+    /// command at once.
+    pub max_velocity_lead: f64,
 }
 
 impl Default for ReferenceSettings {
@@ -57,9 +62,10 @@ impl Default for ReferenceSettings {
             max_acceleration: 2.0,
             max_yaw_acceleration: 4.0,
             max_height_rate: 0.2,
-            max_lead: 0.1,
-            max_lateral_lead: 0.3,
+            max_lead: 0.05,
+            max_lateral_lead: 0.05,
             max_yaw_lead: 0.2,
+            max_velocity_lead: 0.4,
         }
     }
 }
@@ -130,6 +136,10 @@ impl Reference {
         let f = &mut self.filtered;
         f.vx = step_toward(f.vx, target.vx, s.max_acceleration * delta);
         f.vy = step_toward(f.vy, target.vy, s.max_acceleration * delta);
+        let measured = rot_z(self.yaw).transpose() * srb::block(x, V);
+        let leash = s.max_velocity_lead;
+        f.vx = f.vx.clamp(measured.x - leash, measured.x + leash);
+        f.vy = f.vy.clamp(measured.y - leash, measured.y + leash);
         f.yaw_rate = step_toward(f.yaw_rate, target.yaw_rate, s.max_yaw_acceleration * delta);
         f.height = step_toward(f.height, target.height, s.max_height_rate * delta);
         self.yaw += f.yaw_rate * delta;

@@ -139,7 +139,7 @@ impl Scenario {
         }
         let (r, f, w) = (&self.reference, &self.footholds, &self.swing);
         // (key, value, low, high, low excluded, the range as printed); high is included.
-        let rows: [(&str, f64, f64, f64, bool, &str); 15] = [
+        let rows: [(&str, f64, f64, f64, bool, &str); 16] = [
             (
                 "reference.max_acceleration",
                 r.max_acceleration,
@@ -187,6 +187,14 @@ impl Scenario {
                 std::f64::consts::PI,
                 true,
                 "(0, π] rad",
+            ),
+            (
+                "reference.max_velocity_lead",
+                r.max_velocity_lead,
+                0.0,
+                100.0,
+                true,
+                "(0, 100] m/s",
             ),
             (
                 "footholds.feedback_gain",
