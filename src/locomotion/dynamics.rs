@@ -134,10 +134,8 @@ mod tests {
         state.joint_damping[3] = 1.0; // leg 1, first joint
         state.joint_frictionloss[3] = 0.2;
         state.joint_bias[3] = 0.5;
-        let on = LegDynamicsSettings {
-            compensate: true,
-            ..LegDynamicsSettings::default()
-        };
+        let on = LegDynamicsSettings::default();
+        assert!(on.compensate, "on by default");
         let qd = Vector3::new(2.0, 0.0, 0.0);
         let tau = at_speeds(&on, &state, 1, &qd);
         assert!(
@@ -148,13 +146,42 @@ mod tests {
         // Through `feedforward`: with an identity Jacobian, a planted foot under a trunk
         // moving at v = (−2, 0, 0) needs q̇ = −v = (2, 0, 0): the same torque.
         state.feet[1].jacobian = Matrix3::identity();
+        state.feet[1].contact = true;
         let v = Vector3::new(-2.0, 0.0, 0.0);
         let tau = feedforward(&on, &state, 1, &v, &Vector3::zeros());
         assert!(
             (tau.x - (0.5 + 2.0 + 0.2 * (40.0f64).tanh())).abs() < 1e-12,
             "{tau}"
         );
-        let off = LegDynamicsSettings::default();
+        // A stance leg whose foot has not touched down gets its bias only.
+        state.feet[1].contact = false;
+        assert_eq!(
+            feedforward(&on, &state, 1, &v, &Vector3::zeros()),
+            Vector3::new(0.5, 0.0, 0.0)
+        );
+        // A swing foot asked to move at (1, 0, 0) under a trunk moving at v: J q̇ = 1 − v = 3.
+        assert_eq!(
+            swing_feedforward(&on, &state, 1, &Vector3::x(), &v, &Vector3::zeros()),
+            Vector3::new(0.5, 0.0, 0.0),
+            "the swing feed-forward is off by default"
+        );
+        let swing = LegDynamicsSettings {
+            swing: true,
+            ..on.clone()
+        };
+        let tau = swing_feedforward(&swing, &state, 1, &Vector3::x(), &v, &Vector3::zeros());
+        assert!(
+            (tau.x - (0.5 + 3.0 + 0.2 * (60.0f64).tanh())).abs() < 1e-12,
+            "{tau}"
+        );
+        let off = LegDynamicsSettings {
+            compensate: false,
+            ..on.clone()
+        };
+        assert_eq!(
+            swing_feedforward(&off, &state, 1, &Vector3::x(), &v, &Vector3::zeros()),
+            Vector3::new(0.5, 0.0, 0.0)
+        );
         assert_eq!(
             feedforward(&off, &state, 1, &v, &Vector3::zeros()),
             Vector3::zeros()

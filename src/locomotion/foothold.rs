@@ -136,6 +136,6 @@ mod tests {
             0.0,
             0.15,
         );
-        assert!(((p - Vector3::new(0.18, 0.13, 0.02)).norm() - 0.3).abs() < 1e-12);
+        assert!(((p - Vector3::new(0.18, 0.13, 0.02)).norm() - s.max_reach).abs() < 1e-12);
     }
 }

@@ -226,14 +226,51 @@ mod tests {
             yaw_rate: 0.0,
             height: 0.25,
         };
+        // A robot that keeps up: its measured velocity is the reference's.
+        let mut x = x;
         let mut r = Reference::new(ReferenceSettings::default(), &x, start);
         let target = Command { vx: 1.0, ..start };
         r.advance(&target, &x, 0.03);
         assert!((r.command().vx - 0.06).abs() < 1e-12);
+        let heading = rot_z(x[THETA + 2]);
         for _ in 0..100 {
+            x.fixed_rows_mut::<3>(V)
+                .copy_from(&(heading * Vector3::new(r.command().vx, 0.0, 0.0)));
             r.advance(&target, &x, 0.03);
         }
         assert_eq!(r.command().vx, 1.0);
+    }
+
+    #[test]
+    fn the_reference_velocity_stays_near_the_measured_one() {
+        let mut x = at_rest();
+        let settings = ReferenceSettings::default();
+        let lead = settings.max_velocity_lead;
+        let cmd = Command {
+            vx: 1.0,
+            vy: 0.0,
+            yaw_rate: 0.0,
+            height: 0.25,
+        };
+        // A robot that stands still holds the reference within the lead of rest.
+        let mut r = Reference::new(settings, &x, cmd);
+        r.advance(&cmd, &x, 0.03);
+        assert!((r.command().vx - lead).abs() < 1e-12, "{}", r.command().vx);
+        // Pushed sideways to 1.5 m/s (heading 0.5 rad): the reference starts at 1.5 − lead
+        // and returns toward the command's 0 at the acceleration limit.
+        let heading = rot_z(x[THETA + 2]);
+        x.fixed_rows_mut::<3>(V)
+            .copy_from(&(heading * Vector3::new(1.0, 1.5, 0.0)));
+        r.advance(&cmd, &x, 0.03);
+        assert!(
+            (r.command().vy - (1.5 - lead)).abs() < 1e-12,
+            "{}",
+            r.command().vy
+        );
+        x.fixed_rows_mut::<3>(V)
+            .copy_from(&(heading * Vector3::new(1.0, 0.0, 0.0)));
+        r.advance(&cmd, &x, 0.03);
+        assert!((r.command().vy - lead).abs() < 1e-12, "{}", r.command().vy);
     }
 
     #[test]
@@ -271,8 +308,9 @@ mod tests {
             r.advance(&cmd, &x, 0.03);
         }
         let lead = srb::block(&r.current(), P) - srb::block(&x, P);
-        // Heading 0.5 rad: the lead is along the heading, clamped to 0.1 m.
-        assert!((lead.xy().norm() - 0.1).abs() < 1e-9, "{lead}");
+        // Heading 0.5 rad: the lead is along the heading, clamped to `max_lead`.
+        let max = ReferenceSettings::default().max_lead;
+        assert!((lead.xy().norm() - max).abs() < 1e-9, "{lead}");
         assert!((lead.y.atan2(lead.x) - 0.5).abs() < 1e-9);
     }
 }

@@ -153,6 +153,6 @@ mod tests {
             &target,
             &Vector3::zeros(),
         );
-        assert!((tau - Vector3::new(0.0, 0.0, 30.0)).norm() < 1e-12);
+        assert!((tau - Vector3::new(0.0, 0.0, 0.1 * s.kp)).norm() < 1e-12);
     }
 }

@@ -251,7 +251,11 @@ impl Metrics {
             measured: [
                 w.measured[0] / n,
                 w.measured[1] / n,
-                if span > 0.0 { (yaw1 - yaw0) / span } else { 0.0 },
+                if span > 0.0 {
+                    (yaw1 - yaw0) / span
+                } else {
+                    0.0
+                },
             ],
         })
     }

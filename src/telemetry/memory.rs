@@ -20,6 +20,10 @@ pub struct TickScalars {
     pub solve_time: f64,
     /// QP iterations.
     pub qp_iterations: u32,
+    /// Which legs the gait has in stance (FR, FL, RR, RL).
+    pub stance: [bool; 4],
+    /// Foot positions (world, m).
+    pub feet: [[f64; 3]; 4],
 }
 
 /// Keeps every tick's scalars and every event.
@@ -43,6 +47,8 @@ impl Sink for MemorySink {
             accumulated_cost: r.accumulated_cost,
             solve_time: r.plan.solve_time,
             qp_iterations: r.plan.qp_iterations,
+            stance: r.stance,
+            feet: std::array::from_fn(|leg| r.state.feet[leg].position.into()),
         });
     }
 

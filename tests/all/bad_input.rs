@@ -22,7 +22,7 @@ fn out_of_range_and_non_finite_values_name_their_key() {
         ("controller.critic.hidden=[100, 0]", "`controller.critic.hidden` = [100, 0] is out of range (allowed: 1 to 8 layer widths in [1, 1024])"),
         ("controller.critic.learning_rate=0", "`controller.critic.learning_rate` = 0 is out of range (allowed: (0, 1])"),
         ("leg_dynamics.friction_velocity=0", "`leg_dynamics.friction_velocity` = 0 is out of range (allowed: (0, 10] rad/s)"),
-        ("leg_dynamics.stiffness=1", "unknown field `stiffness`, expected `compensate` or `friction_velocity`"),
+        ("leg_dynamics.stiffness=1", "unknown field `stiffness`, expected one of `compensate`, `swing`, `friction_velocity`"),
         ("terrain.slope_deg=45", "`terrain.slope_deg` = 45 is out of range (allowed: [-30, 30]°)"),
         ("terrain.kind=\"lava\"", "after overrides [\"terrain.kind=\\\"lava\\\"\"]: unknown variant `lava`, expected one of `flat`, `slope`, `steps`, `rough`"),
         ("controller.critic.batch=0", "`controller.critic.batch` = 0 is out of range (allowed: [1, 4096])"),

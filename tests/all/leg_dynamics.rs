@@ -1,6 +1,7 @@
-//! Leg-dynamics compensation (`leg_dynamics.compensate`): on MuJoCo it removes most of the
-//! trot's pitch bias, which comes from the joints' damping and friction the planner does not
-//! model; on the rigid-body plant (no legs) it changes nothing.
+//! Leg-dynamics compensation (`leg_dynamics.compensate`, on by default): on MuJoCo it removes
+//! most of the trot's pitch bias, which comes from the joints' damping and friction the
+//! planner does not model; the swing feed-forward (`leg_dynamics.swing`, off by default)
+//! halves what is left; on the rigid-body plant (no legs) neither changes anything.
 
 use crate::common;
 
@@ -17,7 +18,7 @@ fn compensation_takes_the_trot_pitch_below_one_and_a_half_degrees() {
     let (_, on, sink) = run_scenario("trot", &["leg_dynamics.compensate=true"]);
     assert_completed(&off, "trot without compensation");
     assert_completed(&on, "trot with compensation");
-    // Measured: 4.43° off, 1.21° on.
+    // Measured: 4.80° off, 1.38° on.
     assert!(
         off.rms_pitch_deg > 3.0,
         "the bias it removes: {:.2}°",
@@ -35,10 +36,41 @@ fn compensation_takes_the_trot_pitch_below_one_and_a_half_degrees() {
 }
 
 #[test]
+fn the_swing_feedforward_lowers_the_pitch_further() {
+    let (_, stance, _) = run_scenario("trot", &[]);
+    let (_, swing, _) = run_scenario("trot", &["leg_dynamics.swing=true"]);
+    assert_completed(&swing, "trot with the swing feed-forward");
+    // Measured: 1.38° stance only, 0.74° with the swing legs too.
+    assert!(
+        swing.rms_pitch_deg < 0.75 * stance.rms_pitch_deg,
+        "{:.2}° vs {:.2}°",
+        swing.rms_pitch_deg,
+        stance.rms_pitch_deg
+    );
+    // Without the compensation the swing switch does nothing.
+    let (_, off, _) = run_scenario("trot", &["leg_dynamics.compensate=false"]);
+    let (_, off_swing, _) = run_scenario(
+        "trot",
+        &["leg_dynamics.compensate=false", "leg_dynamics.swing=true"],
+    );
+    assert_eq!(
+        off.accumulated_running_cost,
+        off_swing.accumulated_running_cost
+    );
+}
+
+#[test]
 fn the_rigid_body_plant_is_unchanged_by_the_switch() {
     let rigid = "plant.kind=\"rigid_body\"";
     let (_, off, _) = run_scenario("trot", &[rigid, "leg_dynamics.compensate=false"]);
-    let (_, on, _) = run_scenario("trot", &[rigid, "leg_dynamics.compensate=true"]);
+    let (_, on, _) = run_scenario(
+        "trot",
+        &[
+            rigid,
+            "leg_dynamics.compensate=true",
+            "leg_dynamics.swing=true",
+        ],
+    );
     assert_eq!(off.final_position, on.final_position);
     assert_eq!(off.accumulated_running_cost, on.accumulated_running_cost);
 }

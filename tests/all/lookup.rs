@@ -59,7 +59,7 @@ fn a_shipped_scenario_runs_by_name_from_another_directory() {
     assert_eq!(text.lines().count(), SCENARIOS.len(), "{text}");
     assert!(
         text.lines()
-            .any(|l| l.starts_with("push ") && l.contains("60 N lateral push")),
+            .any(|l| l.starts_with("push ") && l.contains("two 0.2 s pushes on the trunk")),
         "{text}"
     );
 }

@@ -25,6 +25,7 @@ mod rql_actor;
 mod rql_closed_loop;
 mod scenario_files;
 mod simulation;
+mod speed_tracking;
 mod standing_mpc;
 mod standing_pd;
 mod study;

@@ -88,9 +88,9 @@ fn run_writes_its_outputs_and_exit_codes_follow_the_status() {
     // A fall is a result: exit 0, status in the summary…
     let fall = quadlab(&[
         "run",
-        "scenarios/pace.toml",
+        "scenarios/push.toml",
         "--set",
-        "controller.mu=0.3",
+        "pushes=[{t=2.0,duration=0.2,force=[0.0,400.0,0.0]}]",
         "--set",
         "output.record=false",
         "--out",
@@ -103,9 +103,9 @@ fn run_writes_its_outputs_and_exit_codes_follow_the_status() {
     // …unless --require-stable.
     let strict = quadlab(&[
         "run",
-        "scenarios/pace.toml",
+        "scenarios/push.toml",
         "--set",
-        "controller.mu=0.3",
+        "pushes=[{t=2.0,duration=0.2,force=[0.0,400.0,0.0]}]",
         "--require-stable",
     ]);
     assert_eq!(strict.status.code(), Some(1));

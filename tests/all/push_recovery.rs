@@ -1,47 +1,92 @@
-//! A 60 N lateral push on the trunk for 0.2 s during a 0.5 m/s trot: the robot does not
-//! fall and is back to the commanded speed within 2 s.
+//! Pushes on the trunk during the 0.5 m/s trot (scenarios/push.toml): 100 N sideways for
+//! 0.2 s, then 200 N forward for 0.2 s. The robot does not fall, and within 2 s of each
+//! push the gait is back at the command; the same two pushes are survived from five seeds of
+//! the randomised start and observation noise.
 
 use crate::common;
 
 use common::run::{assert_completed, run_scenario};
+use quadlab::telemetry::memory::MemorySink;
 use quadlab::telemetry::Event;
 
-#[test]
-fn recovers_from_a_lateral_push() {
-    let (scenario, summary, sink) = run_scenario("push", &[]);
-    assert_completed(&summary, "push");
-    let push = &scenario.pushes[0];
-    assert_eq!(push.force, [0.0, 60.0, 0.0]);
-    let end = push.t + push.duration;
-    // The push did something: lateral speed peaks well above 0.3 m/s.
-    let peak = sink
-        .ticks
-        .iter()
-        .filter(|t| t.time >= push.t)
-        .map(|t| t.x[7].abs())
-        .fold(0.0, f64::max);
-    assert!(peak > 0.3, "peak lateral speed {peak:.3} m/s");
-    // Within 2 s of its end the gait is back: over the following second the forward speed
-    // is within 15 % of the command and the lateral speed near zero.
+/// Mean (forward, lateral) velocity over `[from, to)`.
+fn mean_velocity(sink: &MemorySink, from: f64, to: f64) -> (f64, f64) {
     let window: Vec<_> = sink
         .ticks
         .iter()
-        .filter(|t| t.time >= end + 2.0 && t.time < end + 3.0)
+        .filter(|t| t.time >= from && t.time < to)
         .collect();
     assert!(window.len() > 20);
     let n = window.len() as f64;
-    let vx = window.iter().map(|t| t.x[6]).sum::<f64>() / n;
-    let vy = window.iter().map(|t| t.x[7]).sum::<f64>() / n;
-    assert!(
-        (vx - 0.5).abs() < 0.075,
-        "forward speed {vx:.3} m/s after the push"
-    );
-    assert!(vy.abs() < 0.1, "lateral speed {vy:.3} m/s after the push");
-    assert!(
-        sink.events
-            .iter()
-            .any(|(t, e)| matches!(e, Event::Push { .. }) && (*t - 5.0).abs() < 1e-9),
-        "{:?}",
-        sink.events
-    );
+    (
+        window.iter().map(|t| t.x[6]).sum::<f64>() / n,
+        window.iter().map(|t| t.x[7]).sum::<f64>() / n,
+    )
+}
+
+/// Largest |velocity| along `axis` (6 forward, 7 lateral) in `[from, to)`.
+fn peak(sink: &MemorySink, axis: usize, from: f64, to: f64) -> f64 {
+    sink.ticks
+        .iter()
+        .filter(|t| t.time >= from && t.time < to)
+        .map(|t| t.x[axis].abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn recovers_from_a_lateral_and_a_forward_push() {
+    let (scenario, summary, sink) = run_scenario("push", &[]);
+    assert_completed(&summary, "push");
+    let [side, ahead] = [&scenario.pushes[0], &scenario.pushes[1]];
+    assert_eq!((side.force, side.duration), ([0.0, 100.0, 0.0], 0.2));
+    assert_eq!((ahead.force, ahead.duration), ([200.0, 0.0, 0.0], 0.2));
+    // The pushes did something: 20 N·s sideways and 40 N·s forward on 12.45 kg.
+    let lateral = peak(&sink, 7, side.t, side.t + 1.0);
+    assert!(lateral > 0.8, "peak lateral speed {lateral:.3} m/s");
+    let forward = peak(&sink, 6, ahead.t, ahead.t + 1.0);
+    assert!(forward > 1.5, "peak forward speed {forward:.3} m/s");
+    // Within 2 s of each push's end, over the following second, the forward speed is within
+    // 15 % of the command and the lateral speed near zero.
+    for push in [side, ahead] {
+        let end = push.t + push.duration;
+        let (vx, vy) = mean_velocity(&sink, end + 2.0, end + 3.0);
+        assert!(
+            (vx - 0.5).abs() < 0.075,
+            "forward speed {vx:.3} m/s after {:?}",
+            push.force
+        );
+        assert!(
+            vy.abs() < 0.1,
+            "lateral speed {vy:.3} m/s after {:?}",
+            push.force
+        );
+    }
+    let pushes: Vec<f64> = sink
+        .events
+        .iter()
+        .filter(|(_, e)| matches!(e, Event::Push { .. }))
+        .map(|(t, _)| *t)
+        .collect();
+    assert_eq!(pushes, [4.0, 8.0]);
+}
+
+#[test]
+fn both_pushes_are_survived_from_five_seeds() {
+    for seed in 0..5 {
+        for force in ["[0.0,100.0,0.0]", "[200.0,0.0,0.0]"] {
+            let seed_set = format!("seed={seed}");
+            let push = format!("pushes=[{{t=5.0,duration=0.2,force={force}}}]");
+            let (_, summary, _) = run_scenario(
+                "trot_randomized",
+                &[
+                    seed_set.as_str(),
+                    push.as_str(),
+                    "randomize.pushes=[]",
+                    "randomize.command={}",
+                    "duration=10.0",
+                ],
+            );
+            assert_completed(&summary, &format!("seed {seed}, push {force} N"));
+        }
+    }
 }

@@ -162,9 +162,13 @@ fn identical_runs_write_identical_files() {
 
 #[test]
 fn a_fall_is_the_last_event_and_the_file_decodes_whole() {
-    // Pace at the paper's μ = 0.3 cannot hold the roll (see scenarios/pace.toml): it falls.
+    // 400 N sideways for 0.2 s (80 N·s) is beyond any step: the trot falls.
     let path = temp("fall.rrd");
-    let summary = record("pace", &["controller.mu=0.3"], &path);
+    let summary = record(
+        "push",
+        &["pushes=[{t=2.0,duration=0.2,force=[0.0,400.0,0.0]}]"],
+        &path,
+    );
     assert_eq!(summary.status, Status::Fell);
     let rec = read_recording(&path).unwrap();
     assert_eq!(rec.blueprints, 1);
