@@ -43,8 +43,9 @@ critic: build
 	$(CARGO) run --release --quiet -- study studies/critic.toml --out $(DEMO_OUT)/studies/critic
 	python3 scripts/critic_report.py $(DEMO_OUT)/studies/critic
 
-# The locomotion envelope: completed fraction vs commanded speed, push and terrain (64
-# variants × 10 seeds, ≈ 45 s): runs/studies/envelope/report.md.
+# The locomotion envelope: completed fraction and last-5-s tracking vs commanded speed,
+# push and terrain (100 variants × 10 seeds, ≈ 100 s; scripts/envelope_study.py writes the
+# study file): runs/studies/envelope/report.md.
 envelope: build
 	$(CARGO) run --release --quiet -- study studies/envelope.toml --out $(DEMO_OUT)/studies/envelope
 	python3 scripts/envelope_report.py $(DEMO_OUT)/studies/envelope

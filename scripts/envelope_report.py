@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""The locomotion envelope (studies/envelope.toml): completed fraction over seeds per
-controller and command or push, with the mean measured velocity (whole run, standing start
-and acceleration included, so below the command even when tracked) as mean ± 95 % CI.
+"""The locomotion envelope (studies/envelope.toml): per controller and cell, the completed
+fraction over seeds; for the speed cells also the velocity measured over the last 5 s of
+the completed runs (mean ± 95 % CI) and how many of them are within 10 % of the command on
+every commanded axis; for pushes, the largest force survived in every seed.
 
     scripts/envelope_report.py runs/studies/envelope
 """
@@ -14,9 +15,13 @@ from collections import defaultdict
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from ablation_report import fmt, spread  # noqa: E402
 
-AXES = [("vx", "forward speed (m/s)", "mean_forward_speed_mps"),
-        ("vy", "lateral speed (m/s)", "mean_lateral_speed_mps"),
-        ("yaw", "yaw rate at 0.5 m/s (rad/s)", "mean_yaw_rate_rps"),
+# (axis prefix in the variant name, table title, metric tracked over the last 5 s)
+AXES = [("vx", "forward speed (m/s)", "tracking_vx_mps"),
+        ("vy", "lateral speed (m/s)", "tracking_vy_mps"),
+        ("yaw", "yaw rate in place (rad/s)", "tracking_yaw_rate_rps"),
+        ("turn0.5_", "yaw rate at 0.5 m/s (rad/s)", "tracking_yaw_rate_rps"),
+        ("turn1_", "yaw rate at 1.0 m/s (rad/s)", "tracking_yaw_rate_rps"),
+        ("turn2_", "yaw rate at 2.0 m/s (rad/s)", "tracking_yaw_rate_rps"),
         ("pushy", "lateral push, 0.2 s (N)", None),
         ("pushx", "forward push, 0.2 s (N)", None),
         ("rough", "rough ground amplitude (m)", None),
@@ -24,12 +29,29 @@ AXES = [("vx", "forward speed (m/s)", "mean_forward_speed_mps"),
         ("steps", "step height (m), with the stairs scenario's swing", None)]
 
 
+def parse(variant):
+    ctrl, rest = variant.split("_", 1)
+    for axis, _, _ in AXES:
+        m = re.fullmatch(re.escape(axis) + r"(-?[0-9.]+)", rest)
+        if m:
+            return ctrl, axis, float(m.group(1))
+    raise ValueError(f"variant {variant}")
+
+
+def largest_survived(runs, ctrl, axis):
+    ok = [v for (c, a, v), rs in runs.items()
+          if c == ctrl and a == axis and all(r["status"] == "completed" for r in rs)]
+    return max(ok) if ok else None
+
+
 def main(out):
     runs = defaultdict(list)
     for r in csv.DictReader(open(os.path.join(out, "results.csv"))):
-        m = re.fullmatch(r"(mpc|rql)_([a-z]+)(-?[0-9.]+)", r["variant"])
-        runs[(m.group(1), m.group(2), float(m.group(3)))].append(r)
-    lines = ["# Locomotion envelope (MuJoCo, N = 10, 10 seeds of the randomised trot)", ""]
+        runs[parse(r["variant"])].append(r)
+    seeds = len(next(iter(runs.values())))
+    lines = [f"# Locomotion envelope (MuJoCo, N = 10, {seeds} seeds of the randomised trot)", "",
+             "Cells: completed fraction; for speeds, (the velocity over the last 5 s, mean ± 95 % CI"
+             " over completed runs; k/n within 10 % on every commanded axis).", ""]
     for axis, label, metric in AXES:
         values = sorted({v for (_, a, v) in runs if a == axis})
         lines += [f"## {label}", "",
@@ -39,16 +61,23 @@ def main(out):
             cells = []
             for v in values:
                 rs = runs[(ctrl, axis, v)]
-                done = sum(r["status"] == "completed" for r in rs) / len(rs)
-                cell = f"{done:.1f}"
-                if metric:
-                    ok = [float(r[metric]) for r in rs if r["status"] == "completed"]
-                    if ok:
-                        m, h, _ = spread(ok)
-                        cell += f" ({fmt(m, h)})"
+                done = [r for r in rs if r["status"] == "completed"]
+                cell = f"{len(done) / len(rs):.1f}"
+                if metric and done:
+                    m, h, _ = spread([float(r[metric]) for r in done])
+                    within = sum(float(r["tracking_max_error"] or "nan") <= 0.10 for r in done)
+                    cell += f" ({fmt(m, h)}; {within}/{len(rs)})"
                 cells.append(cell)
             lines.append(f"| {ctrl.upper()} | " + " | ".join(cells) + " |")
         lines.append("")
+    lines += ["## Largest push survived in every seed (0.2 s, during the 0.5 m/s trot)", "",
+              "| controller | lateral | forward |", "|---|---|---|"]
+    for ctrl in ["mpc", "rql"]:
+        cells = []
+        for axis in ["pushy", "pushx"]:
+            f = largest_survived(runs, ctrl, axis)
+            cells.append("none" if f is None else f"{f:g} N ({f * 0.2:g} N·s)")
+        lines.append(f"| {ctrl.upper()} | " + " | ".join(cells) + " |")
     text = "\n".join(lines) + "\n"
     open(os.path.join(out, "report.md"), "w").write(text)
     print(text)

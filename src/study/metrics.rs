@@ -50,7 +50,7 @@ impl Value {
 type Getter = fn(&Summary) -> Value;
 
 /// Every metric, in column order: name and how to read it.
-const METRICS: [(&str, Getter); 20] = [
+const METRICS: [(&str, Getter); 24] = [
     ("status", |s| Value::Status(s.status)),
     ("sim_time_s", |s| Value::Real(s.sim_time_s)),
     ("distance_m", |s| Value::Real(s.distance_m)),
@@ -83,7 +83,23 @@ const METRICS: [(&str, Getter); 20] = [
     ("critic_updates", |s| {
         Value::Count(s.critic.as_ref().map_or(0, |c| c.updates))
     }),
+    ("tracking_vx_mps", |s| tracked(s, 0)),
+    ("tracking_vy_mps", |s| tracked(s, 1)),
+    ("tracking_yaw_rate_rps", |s| tracked(s, 2)),
+    ("tracking_max_error", |s| {
+        Value::Real(s.tracking.as_ref().map_or(f64::NAN, |t| {
+            t.relative_error()
+                .into_iter()
+                .flatten()
+                .fold(f64::NAN, f64::max)
+        }))
+    }),
 ];
+
+/// Axis `axis` of the velocity measured over the tracking window (NaN without one).
+fn tracked(s: &Summary, axis: usize) -> Value {
+    Value::Real(s.tracking.as_ref().map_or(f64::NAN, |t| t.measured[axis]))
+}
 
 /// The metric names, in column order.
 pub const NAMES: [&str; METRICS.len()] = {
