@@ -30,7 +30,7 @@ impl Default for SwingSettings {
         Self {
             height: 0.08,
             kp: 600.0,
-            kd: 12.0,
+            kd: 16.0,
             touchdown_depth: 0.01,
         }
     }
