@@ -2,7 +2,7 @@
 """The locomotion envelope (studies/envelope.toml): per controller and cell, the completed
 fraction over seeds; for the speed cells also the velocity measured over the last 5 s of
 the completed runs (mean ± 95 % CI) and how many of them are within 10 % of the command on
-every commanded axis; for pushes, the largest force survived in every seed.
+every commanded axis; for pushes, the largest force survived in every seed and in 90 % of them.
 
     scripts/envelope_report.py runs/studies/envelope
 """
@@ -38,9 +38,11 @@ def parse(variant):
     raise ValueError(f"variant {variant}")
 
 
-def largest_survived(runs, ctrl, axis):
+def largest_survived(runs, ctrl, axis, fraction):
+    """The largest force whose cell completed in at least `fraction` of its seeds."""
     ok = [v for (c, a, v), rs in runs.items()
-          if c == ctrl and a == axis and all(r["status"] == "completed" for r in rs)]
+          if c == ctrl and a == axis
+          and sum(r["status"] == "completed" for r in rs) >= fraction * len(rs)]
     return max(ok) if ok else None
 
 
@@ -70,13 +72,15 @@ def main(out):
                 cells.append(cell)
             lines.append(f"| {ctrl.upper()} | " + " | ".join(cells) + " |")
         lines.append("")
-    lines += ["## Largest push survived in every seed (0.2 s, during the 0.5 m/s trot)", "",
-              "| controller | lateral | forward |", "|---|---|---|"]
+    lines += ["## Largest push survived (0.2 s, during the 0.5 m/s trot)", "",
+              "| controller | lateral, every seed | lateral, ≥ 90 % of seeds "
+              "| forward, every seed | forward, ≥ 90 % of seeds |", "|---|---|---|---|---|"]
     for ctrl in ["mpc", "rql"]:
         cells = []
         for axis in ["pushy", "pushx"]:
-            f = largest_survived(runs, ctrl, axis)
-            cells.append("none" if f is None else f"{f:g} N ({f * 0.2:g} N·s)")
+            for fraction in [1.0, 0.9]:
+                f = largest_survived(runs, ctrl, axis, fraction)
+                cells.append("none" if f is None else f"{f:g} N ({f * 0.2:g} N·s)")
         lines.append(f"| {ctrl.upper()} | " + " | ".join(cells) + " |")
     text = "\n".join(lines) + "\n"
     open(os.path.join(out, "report.md"), "w").write(text)
