@@ -18,7 +18,7 @@ fn compensation_takes_the_trot_pitch_below_one_and_a_half_degrees() {
     let (_, on, sink) = run_scenario("trot", &["leg_dynamics.compensate=true"]);
     assert_completed(&off, "trot without compensation");
     assert_completed(&on, "trot with compensation");
-    // Measured: 4.80° off, 1.38° on.
+    // Measured: 4.52° off, 1.34° on.
     assert!(
         off.rms_pitch_deg > 3.0,
         "the bias it removes: {:.2}°",
@@ -40,7 +40,7 @@ fn the_swing_feedforward_lowers_the_pitch_further() {
     let (_, stance, _) = run_scenario("trot", &[]);
     let (_, swing, _) = run_scenario("trot", &["leg_dynamics.swing=true"]);
     assert_completed(&swing, "trot with the swing feed-forward");
-    // Measured: 1.38° stance only, 0.74° with the swing legs too.
+    // Measured: 1.34° stance only, 0.72° with the swing legs too.
     assert!(
         swing.rms_pitch_deg < 0.75 * stance.rms_pitch_deg,
         "{:.2}° vs {:.2}°",
