@@ -1,7 +1,7 @@
-//! Leg-dynamics compensation for stance legs: the joint torques a stance leg needs on top of
-//! `−Jᵀ f` so that the foot exerts the planned force as if the leg were massless and
-//! frictionless, from the plant's own dynamics (MuJoCo's; the rigid-body plant has no legs
-//! and reports zeros):
+//! Leg-dynamics compensation: the joint torques a leg needs on top of its command so that
+//! the foot exerts the planned force (stance) or follows its path (swing) as if the leg were
+//! massless and frictionless, from the plant's own dynamics (MuJoCo's; the rigid-body plant
+//! has no legs and reports zeros):
 //!
 //! ```text
 //! τ_ff = C(q, q̇) + D q̇_ref + τ_fl · tanh(q̇_ref / ω_fl),   q̇_ref = J⁻¹ (−v_des − ω_des × r)
@@ -10,13 +10,15 @@
 //! `C` the bias forces (the leg's gravity and Coriolis terms), `D` the joints' viscous
 //! damping and `τ_fl` their dry friction, both evaluated at `q̇_ref`, the joint speeds a
 //! planted foot needs for the trunk to follow the reference (`r` from the CoM to the foot):
-//! a pure feed-forward. Evaluated at the measured joint speeds instead, the damping term is
+//! a pure feed-forward. Only a stance leg whose foot is in contact gets it; one scheduled in
+//! stance but still in the air gets `C` alone (the damping term would swing a free leg at
+//! the planted speeds). Evaluated at the measured joint speeds instead, the damping term is
 //! negative feedback on the joints, and it made the stance legs chatter (the turn's
-//! roll-rate cost rose 15×). With the compensation off, stance legs get `−Jᵀ f` alone (the
-//! behaviour before it existed): the planner's massless-leg assumption is then itself a
-//! mismatch. Swing legs always get their Cartesian PD plus `C` and keep the joints'
-//! damping: cancelling it too made the weakly damped swing PD oscillate and the trot fall
-//! within 3 s.
+//! roll-rate cost rose 15×). With the compensation off, stance legs get `−Jᵀ f` alone: the
+//! planner's massless-leg assumption is then itself a mismatch. Swing legs get their
+//! Cartesian PD plus `C`, and with `swing` also the damping and friction at the joint speeds
+//! of their path relative to the reference trunk (relative to the measured trunk, the
+//! observation noise drove the legs).
 
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
