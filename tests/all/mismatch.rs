@@ -57,7 +57,8 @@ fn a_two_kilogram_payload_is_felt_and_recorded() {
     };
     let (z0, z1) = (mean_z(&base_sink), mean_z(&heavy_sink));
     // The controller plans for 12.45 kg and carries 14.45: the body sags (the MPC's height
-    // feedback takes most of it back) and the running cost rises. Measured: −1.0 mm, +36 %.
+    // feedback takes most of it back) and the running cost rises. Measured: −1.0 mm, 2.5e-5 →
+    // 6.2e-3 per tick.
     let lower = z1 < z0 - 0.0005;
     let costlier = heavy.mean_running_cost > 1.2 * base.mean_running_cost;
     assert!(
