@@ -75,13 +75,11 @@ pub fn feedforward(
     if !settings.compensate {
         return Vector3::zeros();
     }
-    let foot = &state.feet[leg];
-    if !foot.contact {
+    if !state.feet[leg].contact {
         return bias(state, leg);
     }
-    let lever = foot.position - state.com_position;
-    let qd_ref = reference_joint_speeds(&foot.jacobian, &lever, v_des, omega_des);
-    at_speeds(settings, state, leg, &qd_ref)
+    // A planted foot moves at zero in the world.
+    at_foot_velocity(settings, state, leg, &Vector3::zeros(), v_des, omega_des)
 }
 
 /// `τ_ff` of a swing `leg` whose foot should move at `v_target` (world) while the reference
@@ -99,9 +97,22 @@ pub fn swing_feedforward(
     if !(settings.compensate && settings.swing) {
         return bias(state, leg);
     }
+    at_foot_velocity(settings, state, leg, v_target, v_des, omega_des)
+}
+
+/// `τ_ff` of `leg` at the joint speeds that move its foot at `v_foot` (world) under a trunk
+/// moving at `v_des` and turning at `omega_des`.
+fn at_foot_velocity(
+    settings: &LegDynamicsSettings,
+    state: &RobotState,
+    leg: usize,
+    v_foot: &Vector3<f64>,
+    v_des: &Vector3<f64>,
+    omega_des: &Vector3<f64>,
+) -> Vector3<f64> {
     let foot = &state.feet[leg];
     let lever = foot.position - state.com_position;
-    let qd = reference_joint_speeds(&foot.jacobian, &lever, &(v_des - v_target), omega_des);
+    let qd = reference_joint_speeds(&foot.jacobian, &lever, &(v_des - v_foot), omega_des);
     at_speeds(settings, state, leg, &qd)
 }
 
