@@ -10,6 +10,7 @@ a paired comparison over seeds (every variant sees the same seeded perturbations
 """
 import csv
 import math
+import os
 import sys
 from collections import defaultdict
 
@@ -36,6 +37,13 @@ def fmt(m, h, digits=3):
     if not math.isfinite(m):
         return "—"
     return f"{m:.{digits}g} ± {h:.2g}"
+
+
+def write_report(out, lines):
+    """Writes `lines` to OUT/report.md and prints them."""
+    text = "\n".join(lines) + "\n"
+    open(os.path.join(out, "report.md"), "w").write(text)
+    print(text)
 
 
 def main(out):
@@ -112,9 +120,7 @@ def main(out):
             best = min(fixed, key=lambda v: cell(plant, v, n, "mean_running_cost")[0]) if fixed else "—"
             lines.append(f"| {n} | {fmt(*t[:2])} | {fmt(*l10[:2])} | {fmt(*l1[:2])} | {best} |")
         lines.append("")
-    text = "\n".join(lines) + "\n"
-    open(f"{out}/report.md", "w").write(text)
-    print(text)
+    write_report(out, lines)
 
 
 if __name__ == "__main__":

@@ -14,7 +14,7 @@ import sys
 from collections import defaultdict
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from ablation_report import fmt, spread  # noqa: E402
+from ablation_report import fmt, spread, write_report  # noqa: E402
 
 LR = "controller.critic.learning_rate"
 
@@ -42,9 +42,7 @@ def main(out):
                     frac = sum(d.values()) / max(1, len(d))
                     cells.append(fmt(m, h) + (f" [{frac:.1f}]" if frac < 1 else ""))
                 lines.append(f"| {cond} | {model} | {lr:g} | " + " | ".join(cells) + " |")
-    text = "\n".join(lines) + "\n"
-    open(os.path.join(out, "report.md"), "w").write(text)
-    print(text)
+    write_report(out, lines)
 
 
 if __name__ == "__main__":

@@ -19,7 +19,7 @@ import sys
 from collections import defaultdict
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from ablation_report import fmt, spread  # noqa: E402  (one Student t table for both)
+from ablation_report import fmt, spread, write_report  # noqa: E402  (one Student t table for both)
 
 CONDITIONS = ["nominal", "payload4", "latency20ms", "floor_mu04", "rough3cm"]
 CONTROLLERS = ["mpc", "fixed10", "rql10", "full10", "mlp10", "fixed1", "rql1", "full1", "mlp1"]
@@ -72,9 +72,7 @@ def main(out):
         for k in ["fixed10", "rql10", "full10", "mlp10"]:
             lines.append(f"| {LABEL[c]} | {k} | " + " | ".join(
                 fmt(*paired(f"{c}_{k}", f"nominal_{k}", n)[:2]) for n in horizons) + " |")
-    text = "\n".join(lines) + "\n"
-    open(os.path.join(out, "report.md"), "w").write(text)
-    print(text)
+    write_report(out, lines)
 
 
 if __name__ == "__main__":

@@ -13,7 +13,7 @@ import sys
 from collections import defaultdict
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from ablation_report import fmt, spread  # noqa: E402
+from ablation_report import fmt, spread, write_report  # noqa: E402
 
 # (axis prefix in the variant name, table title, metric tracked over the last 5 s)
 AXES = [("vx", "forward speed (m/s)", "tracking_vx_mps"),
@@ -82,9 +82,7 @@ def main(out):
                 f = largest_survived(runs, ctrl, axis, fraction)
                 cells.append("none" if f is None else f"{f:g} N ({f * 0.2:g} N·s)")
         lines.append(f"| {ctrl.upper()} | " + " | ".join(cells) + " |")
-    text = "\n".join(lines) + "\n"
-    open(os.path.join(out, "report.md"), "w").write(text)
-    print(text)
+    write_report(out, lines)
 
 
 if __name__ == "__main__":
