@@ -18,6 +18,8 @@ fn out_of_range_and_non_finite_values_name_their_key() {
     let cases: &[(&str, &str)] = &[
         ("reference.max_acceleration=-1", "`reference.max_acceleration` = -1 is out of range (allowed: (0, 100] m/s²)"),
         ("reference.max_lead=nan", "`reference.max_lead` = NaN is out of range (allowed: (0, 10] m)"),
+        ("reference.max_velocity_lead=0", "`reference.max_velocity_lead` = 0 is out of range (allowed: (0, 100] m/s)"),
+        ("leg_dynamics.swing=1", "after overrides [\"leg_dynamics.swing=1\"]: invalid type: integer `1`, expected a boolean"),
         ("controller.critic.buffer=9223372036854775807", "`controller.critic.buffer` = 9223372036854775807 is out of range (allowed: [2, 1000000])"),
         ("controller.critic.hidden=[100, 0]", "`controller.critic.hidden` = [100, 0] is out of range (allowed: 1 to 8 layer widths in [1, 1024])"),
         ("controller.critic.learning_rate=0", "`controller.critic.learning_rate` = 0 is out of range (allowed: (0, 1])"),
