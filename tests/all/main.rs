@@ -10,6 +10,7 @@ mod determinism;
 mod foot_jacobian;
 mod fuzz;
 mod leg_dynamics;
+mod long_horizon;
 mod lookup;
 mod mismatch;
 mod model_facts;

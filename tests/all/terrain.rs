@@ -21,7 +21,10 @@ impl Sink for Feet {
             .state
             .feet
             .iter()
-            .filter(|f| f.contact && f.force.z > 20.0)
+            // Resting on a tread: loaded, the force within 45° of vertical (the scene's
+            // μ = 0.8 bounds a tread's tangential force; a foot pressed against a riser's
+            // face pushes mostly sideways and is not resting where the query is).
+            .filter(|f| f.contact && f.force.z > 20.0 && f.force.xy().norm() <= f.force.z)
         {
             self.contacts
                 .push([f.position.x, f.position.y, f.position.z]);

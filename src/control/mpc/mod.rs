@@ -304,8 +304,9 @@ pub struct Mpc {
     stages: Vec<Stage>,
     riccati_fallbacks: usize,
     z: Vec<f64>,
-    /// The last plan (empty: none), the next tick's warm start.
+    /// The last plan's forces and states (empty: none), the next tick's warm start.
     previous: Vec<Forces>,
+    previous_states: Vec<State>,
     fallbacks: usize,
     p_values: Vec<f64>,
     a_values: Vec<f64>,
@@ -339,6 +340,7 @@ impl Mpc {
             riccati_fallbacks: 0,
             z: Vec::new(),
             previous: Vec::new(),
+            previous_states: Vec::new(),
             fallbacks: 0,
             p_values: Vec::new(),
             a_values: Vec::new(),
@@ -372,6 +374,7 @@ impl Mpc {
     /// shifted plan.
     pub fn forget_plan(&mut self) {
         self.previous.clear();
+        self.previous_states.clear();
     }
 
     /// Number of ticks that fell back because the QP did not solve.
@@ -430,15 +433,25 @@ impl Mpc {
         Ok(())
     }
 
-    /// The initial guess of the forces into `out`: the previous plan shifted by one step
-    /// (its last step repeated), else static forces; swing feet zeroed. Returns whether it
-    /// is the shifted plan.
-    fn initial_forces_into(&self, contacts: &[[bool; NLEGS]], out: &mut Vec<Forces>) -> bool {
+    /// The initial guess of the trajectory into `out`, the point the first SQP iteration
+    /// linearises at: the previous plan's forces and states shifted by one step (the last
+    /// step repeated), else static forces and the reference states; swing feet zeroed.
+    /// Returns whether it is the shifted plan.
+    ///
+    /// The states are *not* rolled out from the forces (single shooting): an open-loop
+    /// rollout of a force guess drifts away quadratically (a torque imbalance of 1.5 N·m,
+    /// the A1's 1.2 cm CoM offset under an even split, pitches the trunk by ~1 rad in
+    /// 0.75 s), and linearising the SRB along such a trajectory (Euler angles towards
+    /// gimbal lock, rotated gravity and levers) makes the QP plan nonsense beyond ~0.9 s
+    /// of prediction. Each step's dynamics are linearised at its own guess instead
+    /// (multiple shooting): the defects enter the QP's equality constraints.
+    fn initial_guess_into(&self, input: &MpcInput, out: &mut MpcOutput) -> bool {
         let weight = self.model.params().mg();
+        let contacts = input.contacts;
         let n = contacts.len();
-        let shifted = self.previous.len() == n;
-        out.clear();
-        out.extend((0..n).map(|i| {
+        let shifted = self.previous.len() == n && self.previous_states.len() == n;
+        out.forces.clear();
+        out.forces.extend((0..n).map(|i| {
             let mut u = if shifted {
                 self.previous[(i + 1).min(n - 1)]
             } else {
@@ -450,6 +463,14 @@ impl Mpc {
                 }
             }
             u
+        }));
+        out.states.clear();
+        out.states.extend((0..n).map(|i| {
+            if shifted {
+                self.previous_states[(i + 1).min(n - 1)]
+            } else {
+                input.x_des[i]
+            }
         }));
         shifted
     }
@@ -467,10 +488,12 @@ impl Mpc {
         );
     }
 
-    /// Keeps `forces` as the plan the next tick is warm-started from.
-    fn remember(&mut self, forces: &[Forces]) {
+    /// Keeps `out`'s plan (forces and states) as the next tick's warm start.
+    fn remember(&mut self, out: &MpcOutput) {
         self.previous.clear();
-        self.previous.extend_from_slice(forces);
+        self.previous.extend_from_slice(&out.forces);
+        self.previous_states.clear();
+        self.previous_states.extend_from_slice(&out.states);
     }
 
     /// One tick: plans forces over the horizon.
@@ -511,7 +534,7 @@ impl Mpc {
             out.forces.clear();
             out.forces.resize(n, Forces::zeros());
             self.predict(input, out);
-            self.remember(&out.forces);
+            self.remember(out);
             out.outcome = Outcome::NoStance;
             out.status = QpStatus::Unsolved;
             out.qp_iterations = 0;
@@ -520,8 +543,7 @@ impl Mpc {
             return Ok(());
         }
 
-        self.initial_forces_into(input.contacts, &mut out.forces);
-        self.predict(input, out);
+        self.initial_guess_into(input, out);
 
         let key = CacheKey::new(input.contacts, self.terminal.pattern());
         if !self.cache.contains_key(&key) {
@@ -590,15 +612,16 @@ impl Mpc {
             Outcome::Optimal
         } else {
             self.fallbacks += 1;
-            let outcome = if self.initial_forces_into(input.contacts, &mut out.forces) {
+            let outcome = if self.initial_guess_into(input, out) {
                 Outcome::FallbackShifted
             } else {
                 Outcome::FallbackStatic
             };
+            // The forces go to the legs open loop: predict what they do.
             self.predict(input, out);
             outcome
         };
-        self.remember(&out.forces);
+        self.remember(out);
         out.outcome = outcome;
         out.status = status;
         out.qp_iterations = qp_iterations;
