@@ -1,6 +1,7 @@
 //! The leg stack around the force planner: gait, body reference, footholds, swing and
 //! stance legs, and the planner that ties them into the MPC's inputs.
 
+pub mod contact;
 pub mod dynamics;
 pub mod foothold;
 pub mod gait;

@@ -4,6 +4,7 @@
 
 use nalgebra::Vector3;
 
+use super::contact::{ContactSource, ContactTracker, LegContact};
 use super::dynamics::{feedforward, swing_feedforward, LegDynamicsSettings};
 use super::foothold::{raibert, BodyMotion, FootholdSettings};
 use super::gait::Gait;
@@ -31,7 +32,13 @@ pub struct LegPlanner {
     liftoff: [Vector3<f64>; NLEGS],
     touchdown: [Vector3<f64>; NLEGS],
     was_stance: [bool; NLEGS],
+    contacts: ContactTracker,
 }
+
+/// How fast a late foot keeps reaching down past its foothold (m/s), and how far at most (m).
+pub const REACH_SPEED: f64 = 2.0;
+/// See [`REACH_SPEED`].
+pub const REACH_DEPTH: f64 = 0.08;
 
 /// The body motion the footholds are planned for.
 fn body_motion(state: &RobotState, x_des_now: &State) -> BodyMotion {
@@ -77,7 +84,26 @@ impl LegPlanner {
             liftoff: feet,
             touchdown: feet,
             was_stance: [true; NLEGS],
+            contacts: ContactTracker::new(ContactSource::Schedule),
         }
+    }
+
+    /// The same planner with its contact state from `source`.
+    pub fn with_contacts(mut self, source: ContactSource) -> Self {
+        self.contacts = ContactTracker::new(source);
+        self
+    }
+
+    /// Reconciles the schedule at `t` with the feet's sensors in `state`.
+    fn sense(&mut self, state: &RobotState, t: f64) -> [LegContact; NLEGS] {
+        let sensed = std::array::from_fn(|leg| state.feet[leg].contact);
+        self.contacts
+            .update(self.stance(t), self.swing_progress(t), sensed)
+    }
+
+    /// Each leg's contact state at the last step.
+    pub fn leg_contacts(&self) -> &[LegContact; NLEGS] {
+        self.contacts.legs()
     }
 
     /// The same planner over `terrain`: footholds on the ground under them, off step edges.
@@ -181,8 +207,32 @@ impl LegPlanner {
             }
         }
         self.gait.schedule_into(tg, delta, n, schedule);
-        let current_stance_start: [f64; NLEGS] =
-            std::array::from_fn(|leg| self.gait.stance_start(leg, tg));
+        // The first stage plans with the contacts the robot has: a late foot gets no force;
+        // an early one is a stance foot until the schedule's next stance begins (which it
+        // then continues).
+        let legs = self.sense(state, t);
+        for leg in 0..NLEGS {
+            match legs[leg] {
+                LegContact::Late => schedule[0][leg] = false,
+                LegContact::Early => {
+                    for stage in schedule.iter_mut().take_while(|c| !c[leg]) {
+                        stage[leg] = true;
+                    }
+                }
+                LegContact::Stance | LegContact::Swing => {}
+            }
+        }
+        // The stance the foot is on the ground for now (its start time), if any: its stages
+        // use the foot's position as the lever.
+        let planted: [Option<f64>; NLEGS] = std::array::from_fn(|leg| match legs[leg] {
+            LegContact::Stance => Some(self.gait.stance_start(leg, tg)),
+            LegContact::Early => Some(tg + self.gait.time_to_touchdown(leg, tg)),
+            LegContact::Late | LegContact::Swing => None,
+        });
+        let late_start: [Option<f64>; NLEGS] = std::array::from_fn(|leg| {
+            (legs[leg] == LegContact::Late).then(|| self.gait.stance_start(leg, tg))
+        });
+        let same = |a: f64, b: f64| a == b || (a - b).abs() < 1e-9;
         levers.clear();
         levers.extend((0..n).map(|i| {
             let com = if i == 0 {
@@ -194,13 +244,15 @@ impl LegPlanner {
             std::array::from_fn(|leg| {
                 let foothold = if !schedule[i][leg] {
                     self.touchdown[leg]
+                } else if !self.gait.in_stance(leg, t_mid) {
+                    // An early foot's stages before its scheduled stance.
+                    state.feet[leg].position
                 } else {
                     let start = self.gait.stance_start(leg, t_mid);
-                    let same_stance = self.gait.in_stance(leg, tg)
-                        && (start == current_stance_start[leg]
-                            || (start - current_stance_start[leg]).abs() < 1e-9);
-                    if same_stance {
+                    if planted[leg].is_some_and(|s| same(s, start)) {
                         state.feet[leg].position
+                    } else if late_start[leg].is_some_and(|s| same(s, start)) {
+                        self.touchdown[leg]
                     } else {
                         self.on_ground(raibert(
                             &self.footholds,
@@ -220,19 +272,20 @@ impl LegPlanner {
     /// exert `forces`, swing legs track their paths.
     pub fn command(&mut self, state: &RobotState, forces: &Forces, t: f64, dt: f64) -> LegCommand {
         let tg = t - self.gait_start;
-        let stance = self.stance(t);
+        let scheduled = self.stance(t);
+        let legs = self.sense(state, t);
         let mut command = LegCommand {
-            stance,
+            stance: legs.map(LegContact::bears_load),
             ..LegCommand::default()
         };
         let swing_time = self.gait.swing_time();
         for leg in 0..NLEGS {
             let foot = &state.feet[leg];
-            if self.was_stance[leg] && !stance[leg] {
+            if self.was_stance[leg] && !scheduled[leg] {
                 self.liftoff[leg] = foot.position;
             }
-            self.was_stance[leg] = stance[leg];
-            let tau = if stance[leg] {
+            self.was_stance[leg] = scheduled[leg];
+            let tau = if command.stance[leg] {
                 let f = leg_force(forces, leg);
                 command.forces.fixed_rows_mut::<3>(3 * leg).copy_from(&f);
                 command.swing_targets[leg] = foot.position;
@@ -245,11 +298,25 @@ impl LegPlanner {
                         &self.omega_des,
                     )
             } else {
-                let s = self.gait.swing_progress(leg, tg).unwrap_or(1.0);
+                let lead = self.swing.lead / swing_time.max(1e-9);
+                let s = self
+                    .gait
+                    .swing_progress(leg, tg)
+                    .map_or(1.0, |s| (s + lead).min(1.0));
                 let mut end = self.touchdown[leg];
                 end.z -= self.swing.touchdown_depth;
-                let target =
+                // Past its scheduled touchdown and still in the air: keep reaching down.
+                let reach = if legs[leg] == LegContact::Late {
+                    REACH_SPEED * (tg - self.gait.stance_start(leg, tg))
+                } else {
+                    0.0
+                };
+                end.z -= reach.min(REACH_DEPTH);
+                let mut target =
                     swing_point(&self.liftoff[leg], &end, self.swing.height, s, swing_time);
+                if reach > 0.0 && reach < REACH_DEPTH {
+                    target.velocity.z -= REACH_SPEED;
+                }
                 let s_next = (s + dt / swing_time.max(1e-9)).min(1.0);
                 command.swing_targets[leg] = swing_point(
                     &self.liftoff[leg],

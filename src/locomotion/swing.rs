@@ -23,6 +23,10 @@ pub struct SwingSettings {
     /// How far below the foothold the path ends (m), so the foot reliably meets the ground
     /// by the scheduled touchdown; a foot still in the air keeps pressing down this far.
     pub touchdown_depth: f64,
+    /// How far ahead of the clock the swing path is tracked (s): the Cartesian PD follows a
+    /// moving target about `kd / kp` behind it, so a path tracked on the clock lands that
+    /// late; led by about that much, the foot reaches the ground on time.
+    pub lead: f64,
 }
 
 impl Default for SwingSettings {
@@ -32,6 +36,7 @@ impl Default for SwingSettings {
             kp: 600.0,
             kd: 16.0,
             touchdown_depth: 0.01,
+            lead: 0.0,
         }
     }
 }

@@ -38,9 +38,11 @@ pub struct FootState {
     /// `∂position/∂q_leg`: the 3×3 Jacobian with respect to this leg's (hip, thigh, calf)
     /// joints, world frame.
     pub jacobian: Matrix3<f64>,
-    /// Whether the foot touches the ground.
+    /// The foot's contact sensor: the MuJoCo plant's foot is in contact while the vertical
+    /// ground force on it exceeds `plant.contact_threshold`; the rigid-body plant's while it
+    /// stands or is on its ground.
     pub contact: bool,
-    /// Ground reaction force on the foot, world frame (N); zero without contact.
+    /// Ground reaction force on the foot, world frame (N); zero off the ground.
     pub force: Vector3<f64>,
 }
 

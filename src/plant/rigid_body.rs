@@ -24,6 +24,8 @@ pub struct RigidBodyPlant {
     mu: f64,
     feet: [Vector3<f64>; NLEGS],
     contact: [bool; NLEGS],
+    /// The height of the feet standing on the (flat) ground: where a swing foot touches.
+    ground: f64,
     applied: Forces,
     external: (Vector3<f64>, Vector3<f64>),
     previous_feet: [Vector3<f64>; NLEGS],
@@ -52,6 +54,7 @@ impl RigidBodyPlant {
             mu,
             feet,
             contact: [true; NLEGS],
+            ground: feet.iter().map(|f| f.z).fold(f64::INFINITY, f64::min),
             applied: Forces::zeros(),
             external: (Vector3::zeros(), Vector3::zeros()),
             previous_feet: feet,
@@ -130,7 +133,8 @@ impl RigidBodyPlant {
                 self.feet[leg] = swing_targets[leg];
             }
         }
-        self.contact = *stance;
+        // A stance foot stands; a swing foot touches once its target reaches the ground.
+        self.contact = std::array::from_fn(|leg| stance[leg] || self.feet[leg].z <= self.ground);
         self.applied = u;
         self.state = self.compute_state();
         Ok(())

@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::critic::CriticSettings;
 use crate::control::mpc::MpcSettings;
+use crate::locomotion::contact::ContactSource;
 use crate::locomotion::gait::{Gait, GaitError, BUILT_IN};
 
 /// Which plant simulates the robot.
@@ -30,6 +31,12 @@ pub struct PlantConfig {
     pub mjcf: PathBuf,
     /// Ground friction of the rigid-body plant.
     pub rigid_body_friction: f64,
+    /// The feet's contact sensor (N): a foot is in contact while the vertical ground
+    /// reaction force on it exceeds this (MuJoCo plant; the rigid-body plant's feet touch
+    /// when they are on its flat ground). Default 15 N, an eighth of the A1's weight: above
+    /// what a swinging foot brushing the ground gives, below half of the ~60 N a trotting
+    /// stance foot carries.
+    pub contact_threshold: f64,
 }
 
 impl Default for PlantConfig {
@@ -38,6 +45,7 @@ impl Default for PlantConfig {
             kind: PlantKind::Mujoco,
             mjcf: crate::plant::mujoco::shipped::default_scene(),
             rigid_body_friction: 0.8,
+            contact_threshold: 15.0,
         }
     }
 }
@@ -102,6 +110,11 @@ pub struct GaitConfig {
     pub offsets: Option<[f64; 4]>,
     /// When the gait starts (s); the robot stands before.
     pub start: f64,
+    /// Which contacts the force planner plans with: `schedule` (default, the gait clock
+    /// alone) or `measured` (a foot scheduled in stance carries force only once its sensor
+    /// reports contact, and keeps reaching down until then; a swing foot that lands in the
+    /// second half of its swing becomes a stance foot).
+    pub contact: ContactSource,
 }
 
 impl Default for GaitConfig {
@@ -112,6 +125,7 @@ impl Default for GaitConfig {
             duty: None,
             offsets: None,
             start: 0.3,
+            contact: ContactSource::Schedule,
         }
     }
 }

@@ -139,7 +139,7 @@ impl Scenario {
         }
         let (r, f, w) = (&self.reference, &self.footholds, &self.swing);
         // (key, value, low, high, low excluded, the range as printed); high is included.
-        let rows: [(&str, f64, f64, f64, bool, &str); 16] = [
+        let rows: [(&str, f64, f64, f64, bool, &str); 18] = [
             (
                 "reference.max_acceleration",
                 r.max_acceleration,
@@ -238,6 +238,15 @@ impl Scenario {
                 0.1,
                 false,
                 "[0, 0.1] m",
+            ),
+            ("swing.lead", w.lead, 0.0, 0.1, false, "[0, 0.1] s"),
+            (
+                "plant.contact_threshold",
+                self.plant.contact_threshold,
+                0.0,
+                1000.0,
+                true,
+                "(0, 1000] N",
             ),
             (
                 "leg_dynamics.friction_velocity",

@@ -36,6 +36,7 @@ fn build_plant(
 ) -> Result<(Box<dyn Plant>, TorqueLimits), RunError> {
     let path = options.mjcf.as_ref().unwrap_or(&scenario.plant.mjcf);
     let mut mujoco = MujocoPlant::load_with(path, &scenario.mismatch, terrain)?;
+    mujoco.set_contact_threshold(scenario.plant.contact_threshold);
     if draws.initial != Default::default() {
         let (p, yaw, v, w) = draws.initial_vectors();
         mujoco.perturb_base(p, yaw, v, w);
@@ -126,7 +127,8 @@ impl Parts {
             torque_limits,
             &state0,
         )
-        .on_terrain(terrain.clone());
+        .on_terrain(terrain.clone())
+        .with_contacts(scenario.gait.contact);
         let rest = Command {
             vx: 0.0,
             vy: 0.0,

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::locomotion::reference::Command;
 use crate::model::rotation::rot_z;
-use crate::model::srb::{self, State, THETA, V};
+use crate::model::srb::{self, Forces, State, THETA, V};
 use crate::sim::histogram::TimeHistogram;
 
 pub use crate::telemetry::Status;
@@ -26,6 +26,11 @@ pub struct Metrics {
     qp_iterations: u64,
     fallbacks: usize,
     window: Window,
+    /// Leg-ticks scheduled in stance, and those of them whose foot sensed no contact.
+    scheduled_stance: usize,
+    stance_without_contact: usize,
+    /// Σ f_z dt of the commanded stance forces on feet without contact (N·s).
+    force_without_contact: f64,
 }
 
 /// Sums over the tracking window: the last [`TRACKING_WINDOW`] seconds of the run.
@@ -121,6 +126,13 @@ pub struct Summary {
     /// Command tracking over the run's last 5 s (absent when it ended before them).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tracking: Option<Tracking>,
+    /// Planner ticks × legs scheduled in stance whose foot sensed no contact, over those
+    /// scheduled in stance.
+    #[serde(default)]
+    pub stance_without_contact_fraction: f64,
+    /// Normal impulse commanded on stance feet whose sensor reported no contact (N·s).
+    #[serde(default)]
+    pub force_without_contact_ns: f64,
     /// The RQL critic at the end of the run (absent for MPC).
     pub critic: Option<CriticSummary>,
     /// The model mismatch the run used.
@@ -239,6 +251,30 @@ impl Metrics {
         self.fallbacks += fallback as usize;
     }
 
+    /// Adds one planner tick's contact schedule against the feet's sensors.
+    pub fn contacts(&mut self, scheduled: &[bool; 4], sensed: &[bool; 4]) {
+        for (s, c) in scheduled.iter().zip(sensed) {
+            self.scheduled_stance += *s as usize;
+            self.stance_without_contact += (*s && !*c) as usize;
+        }
+    }
+
+    /// Adds one physics step of `dt`: the normal forces commanded on stance feet whose
+    /// sensors report no contact.
+    pub fn unsupported_force(
+        &mut self,
+        forces: &Forces,
+        stance: &[bool; 4],
+        sensed: &[bool; 4],
+        dt: f64,
+    ) {
+        for leg in 0..4 {
+            if stance[leg] && !sensed[leg] {
+                self.force_without_contact += forces[3 * leg + 2].max(0.0) * dt;
+            }
+        }
+    }
+
     fn tracking(&self) -> Option<Tracking> {
         let w = &self.window;
         let (t0, yaw0) = w.first_yaw?;
@@ -310,6 +346,9 @@ impl Metrics {
             final_position: [last[0], last[1], last[2]],
             final_yaw_rad: last[THETA + 2],
             tracking: self.tracking(),
+            stance_without_contact_fraction: self.stance_without_contact as f64
+                / self.scheduled_stance.max(1) as f64,
+            force_without_contact_ns: self.force_without_contact,
             critic: None,
             mismatch: Default::default(),
             randomization: None,

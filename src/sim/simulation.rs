@@ -322,6 +322,12 @@ impl<'a> Simulation<'a> {
             self.planner_tick(t, state, &truth)?;
         }
         let command = self.legs.command(state, &self.forces, t, self.dt);
+        let sensed = state.feet.each_ref().map(|f| f.contact);
+        self.metrics
+            .unsupported_force(&command.forces, &command.stance, &sensed, self.dt);
+        if planned {
+            self.metrics.contacts(&self.legs.stance(t), &sensed);
+        }
         if planned && self.ticks_wanted {
             self.telemetry_tick(t, &truth, &command.stance, &command.torques);
         }

@@ -50,7 +50,7 @@ impl Value {
 type Getter = fn(&Summary) -> Value;
 
 /// Every metric, in column order: name and how to read it.
-const METRICS: [(&str, Getter); 24] = [
+const METRICS: [(&str, Getter); 26] = [
     ("status", |s| Value::Status(s.status)),
     ("sim_time_s", |s| Value::Real(s.sim_time_s)),
     ("distance_m", |s| Value::Real(s.distance_m)),
@@ -82,6 +82,12 @@ const METRICS: [(&str, Getter); 24] = [
     }),
     ("critic_updates", |s| {
         Value::Count(s.critic.as_ref().map_or(0, |c| c.updates))
+    }),
+    ("stance_without_contact_fraction", |s| {
+        Value::Real(s.stance_without_contact_fraction)
+    }),
+    ("force_without_contact_ns", |s| {
+        Value::Real(s.force_without_contact_ns)
     }),
     ("tracking_vx_mps", |s| tracked(s, 0)),
     ("tracking_vy_mps", |s| tracked(s, 1)),

@@ -12,6 +12,7 @@ mod fuzz;
 mod leg_dynamics;
 mod long_horizon;
 mod lookup;
+mod measured_contact;
 mod mismatch;
 mod model_facts;
 mod mpc_planner;

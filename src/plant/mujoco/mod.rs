@@ -68,7 +68,15 @@ pub struct MujocoPlant {
     srb: SrbParams,
     /// Workspace for the foot Jacobians (3 × nv).
     jacp: Vec<f64>,
+    /// The feet's contact sensor threshold on the vertical ground force (N).
+    contact_threshold: f64,
+    /// The ground reaction force on each foot over the last step (world, N).
+    foot_forces: [Vector3<f64>; 4],
 }
+
+/// The feet's contact sensor threshold until [`MujocoPlant::set_contact_threshold`] (N; the
+/// scenario default, `plant.contact_threshold`).
+pub const CONTACT_THRESHOLD: f64 = 15.0;
 
 fn missing(path: &Path, kind: &'static str, name: &str) -> PlantError {
     PlantError::MissingObject {
@@ -281,6 +289,8 @@ impl MujocoPlant {
                 gravity: 0.0,
             },
             jacp: Vec::new(),
+            contact_threshold: CONTACT_THRESHOLD,
+            foot_forces: [Vector3::zeros(); 4],
         };
         plant.reset()?;
         plant.srb = plant.composite_params();
@@ -301,6 +311,7 @@ impl MujocoPlant {
                 message: format!("cannot reset to keyframe `{STAND_KEY}`: {e}"),
             })?;
         self.data.forward();
+        self.read_foot_forces();
         self.warning_baseline = self.warning_counts();
         self.refresh_state();
         self.check_warnings()
@@ -309,6 +320,13 @@ impl MujocoPlant {
     /// The current state.
     pub fn state(&self) -> &RobotState {
         &self.state
+    }
+
+    /// The feet's contact sensor: a foot reports contact while the vertical ground force on
+    /// it exceeds `newtons` (the state is re-read at once).
+    pub fn set_contact_threshold(&mut self, newtons: f64) {
+        self.contact_threshold = newtons;
+        self.refresh_state();
     }
 
     /// SRB parameters of the loaded model at the `stand` pose: total mass and composite
@@ -353,6 +371,8 @@ impl MujocoPlant {
         let time = self.data.time();
         self.data.step2();
         self.check_warnings_at(time)?;
+        // The contact forces solved in this step, before mj_step1 finds the next contacts.
+        self.read_foot_forces();
         self.data.step1();
         self.check_warnings_at(time)?;
         self.refresh_state();
@@ -406,6 +426,7 @@ impl MujocoPlant {
             qvel[dof + 3 + k] += angular_velocity[k];
         }
         self.data.forward();
+        self.read_foot_forces();
         self.refresh_state();
     }
 
@@ -427,6 +448,7 @@ impl MujocoPlant {
             }
         }
         self.data.forward();
+        self.read_foot_forces();
         self.refresh_state();
     }
 

@@ -77,6 +77,23 @@ impl MujocoPlant {
                 force: Vector3::zeros(),
             };
         }
+        for (leg, foot) in state.feet.iter_mut().enumerate() {
+            foot.force = self.foot_forces[leg];
+        }
+        // The foot's contact sensor: what a real robot has, a threshold on the foot force.
+        for foot in state.feet.iter_mut() {
+            foot.contact = foot.force.z > self.contact_threshold;
+        }
+        self.state = state;
+    }
+
+    /// Reads the ground reaction force on each foot from the contacts and their solved
+    /// forces. Only valid where `efc_force` belongs to `contact` — after `mj_forward` or
+    /// after `mj_step2` (before the next `mj_step1` finds new contacts, whose rows would
+    /// index last step's forces): the forces the feet felt over that step.
+    pub(super) fn read_foot_forces(&mut self) {
+        let d = &self.data;
+        let mut forces = [Vector3::zeros(); 4];
         for (i, c) in d.contact().iter().enumerate() {
             let leg = self
                 .legs
@@ -97,9 +114,8 @@ impl MujocoPlant {
             } else {
                 -world
             };
-            state.feet[leg].contact = true;
-            state.feet[leg].force += on_foot;
+            forces[leg] += on_foot;
         }
-        self.state = state;
+        self.foot_forces = forces;
     }
 }
