@@ -5,7 +5,7 @@ CARGO ?= cargo
 MUJOCO_LIB := .mujoco/lib/libmujoco.so.3.17.0
 DEMO_OUT ?= runs
 
-.PHONY: all mujoco build demo test bench lint clean ablation critic critic-lr envelope fuzz
+.PHONY: all mujoco build demo test bench lint clean ablation critic critic-lr envelope fuzz horizon-long contact
 
 all: build
 
@@ -55,6 +55,16 @@ envelope: build
 critic-lr: build
 	$(CARGO) run --release --quiet -- study studies/critic_lr.toml --out $(DEMO_OUT)/studies/critic_lr
 	python3 scripts/critic_lr_report.py $(DEMO_OUT)/studies/critic_lr
+
+# Every horizon works: MPC and the frozen 3x critic, N = 2..40, 0.5/1.0/1.5 m/s, 10 seeds
+# (540 cases, about three minutes on one core): runs/studies/horizon_long/aggregate.csv.
+horizon-long: build
+	$(CARGO) run --release --quiet -- study studies/horizon_long.toml --out $(DEMO_OUT)/studies/horizon_long
+
+# Measured contact vs the gait clock, swing lead 0 / kd/kp, flat and 8/12 cm steps, 10 seeds
+# (120 cases, about ten seconds): runs/studies/contact/aggregate.csv.
+contact: build
+	$(CARGO) run --release --quiet -- study studies/contact.toml --out $(DEMO_OUT)/studies/contact
 
 # In-process fuzzing of scenario texts, --set overrides, study files and MJCF mutations
 # (tests/all/fuzz.rs); QUADLAB_FUZZ_INPUTS sets the count (default 1,000,000).
