@@ -79,11 +79,6 @@ impl ContactTracker {
         }
     }
 
-    /// The contact source.
-    pub fn source(&self) -> ContactSource {
-        self.source
-    }
-
     /// Updates from the schedule now (`scheduled`, and each swinging leg's progress through
     /// its swing) and the feet's sensors (`sensed`); returns each leg's state. Calling it
     /// again with the same inputs changes nothing.

@@ -101,11 +101,6 @@ impl LegPlanner {
             .update(self.stance(t), self.swing_progress(t), sensed)
     }
 
-    /// Each leg's contact state at the last step.
-    pub fn leg_contacts(&self) -> &[LegContact; NLEGS] {
-        self.contacts.legs()
-    }
-
     /// The same planner over `terrain`: footholds on the ground under them, off step edges.
     pub fn on_terrain(mut self, terrain: Terrain) -> Self {
         self.terrain = terrain;

@@ -4,7 +4,8 @@
 use std::path::Path;
 use std::time::Instant;
 
-use super::simulation::{run, RunError, SimOptions};
+use super::run::run;
+use super::simulation::{RunError, SimOptions};
 use super::stop::StopToken;
 use crate::locomotion::joint_hold::JointHold;
 use crate::plant::mujoco::MujocoPlant;

@@ -9,12 +9,12 @@ pub mod metrics;
 pub mod parallel;
 pub mod random;
 pub mod record;
+mod run;
 pub mod simulation;
 pub mod stop;
 pub mod termination;
 pub mod timeline;
 
-pub use simulation::{
-    run, run_with_progress, PlannerTick, Progress, RunError, SimOptions, Simulation,
-};
+pub use run::{run, run_with_progress};
+pub use simulation::{PlannerTick, Progress, RunError, SimOptions, Simulation};
 pub use stop::StopToken;

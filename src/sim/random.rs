@@ -8,6 +8,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::model::srb::{State, NX};
+use crate::plant::RobotState;
 use crate::scenario::randomize::{ObservationNoise, Randomize};
 use crate::scenario::{CommandPoint, Push};
 
@@ -174,6 +175,20 @@ impl Observer {
         let draw = self.draw.as_mut()?;
         Some(State::from_fn(|k, _| self.std[k] * draw.normal()))
     }
+}
+
+/// `truth` with `noise` added to the SRB part of the state (CoM position and velocity,
+/// Euler angles, body angular velocity); the feet and joints stay exact.
+pub fn observed(truth: &RobotState, noise: &State) -> RobotState {
+    let mut s = truth.clone();
+    for k in 0..3 {
+        s.com_position[k] += noise[k];
+        s.euler[k] += noise[3 + k];
+        s.com_velocity[k] += noise[6 + k];
+        s.omega_body[k] += noise[9 + k];
+    }
+    s.rotation = crate::model::rotation::rotation_zyx(&s.euler);
+    s
 }
 
 #[cfg(test)]

@@ -32,7 +32,8 @@ use thiserror::Error;
 use super::build::Parts;
 use super::disturbance::Disturbances;
 use super::metrics::{Metrics, Status, Summary};
-use super::random::{Draws, Observer};
+use super::random::{observed, Draws, Observer};
+use super::run::abandon;
 use super::stop::StopToken;
 use super::termination::FallCheck;
 use super::timeline::CommandTimeline;
@@ -127,7 +128,7 @@ pub struct Simulation<'a> {
     draws: Draws,
     fall: FallCheck,
     metrics: Metrics,
-    sink: &'a mut dyn Sink,
+    pub(super) sink: &'a mut dyn Sink,
     stop: StopToken,
     dt: f64,
     delta: f64,
@@ -153,20 +154,6 @@ pub struct Simulation<'a> {
     wall: Instant,
 }
 
-/// `truth` with `noise` added to the SRB part of the state (CoM position and velocity,
-/// Euler angles, body angular velocity); the feet and joints stay exact.
-fn observed(truth: &RobotState, noise: &State) -> RobotState {
-    let mut s = truth.clone();
-    for k in 0..3 {
-        s.com_position[k] += noise[k];
-        s.euler[k] += noise[3 + k];
-        s.com_velocity[k] += noise[6 + k];
-        s.omega_body[k] += noise[9 + k];
-    }
-    s.rotation = crate::model::rotation::rotation_zyx(&s.euler);
-    s
-}
-
 impl<'a> Simulation<'a> {
     /// Builds the plant, the planner and the leg stack for `scenario`, reporting to `sink`
     /// (which learns of the start here).
@@ -178,7 +165,7 @@ impl<'a> Simulation<'a> {
         Ok(Self::start(Parts::build(scenario, options)?, options, sink))
     }
 
-    fn start(parts: Parts, options: &SimOptions, sink: &'a mut dyn Sink) -> Self {
+    pub(super) fn start(parts: Parts, options: &SimOptions, sink: &'a mut dyn Sink) -> Self {
         let Parts {
             scenario,
             draws,
@@ -529,40 +516,4 @@ impl<'a> Simulation<'a> {
         );
         Ok(summary)
     }
-}
-
-/// Runs `scenario` to its end, reporting to `sink`; the sink is finished whatever happens
-/// (an error is logged to it first).
-pub fn run(
-    scenario: &Scenario,
-    options: &SimOptions,
-    sink: &mut dyn Sink,
-) -> Result<Summary, RunError> {
-    run_with_progress(scenario, options, sink, &mut |_| {})
-}
-
-/// [`run`], calling `progress` with the simulation time after every planner tick.
-pub fn run_with_progress(
-    scenario: &Scenario,
-    options: &SimOptions,
-    sink: &mut dyn Sink,
-    progress: &mut dyn FnMut(f64),
-) -> Result<Summary, RunError> {
-    let parts = match Parts::build(scenario, options) {
-        Ok(parts) => parts,
-        Err(e) => return Err(abandon(sink, e)),
-    };
-    let mut sim = Simulation::start(parts, options, sink);
-    match sim.run_to_end(progress) {
-        Ok(_) => sim.finish(),
-        Err(e) => Err(abandon(sim.sink, e)),
-    }
-}
-
-/// Logs `error` to `sink` and finishes it (the run's error wins over the sink's), for a run
-/// that cannot go on.
-fn abandon(sink: &mut dyn Sink, error: RunError) -> RunError {
-    sink.event(0.0, &Event::Error(error.to_string()));
-    let _ = sink.finish();
-    error
 }

@@ -14,7 +14,7 @@
 
 use std::path::{Path, PathBuf};
 
-use mujoco_rs::mujoco_c::{mjtBias, mjtJoint, mjtTrn, mjtWarning};
+use mujoco_rs::mujoco_c::{mjtBias, mjtJoint, mjtTrn};
 use mujoco_rs::prelude::*;
 use nalgebra::{Matrix3, Vector3};
 
@@ -24,6 +24,10 @@ mod inspect;
 pub mod shipped;
 mod state;
 mod terrain;
+mod warnings;
+
+pub use state::CONTACT_THRESHOLD;
+use warnings::WARNING_NAMES;
 
 pub use inspect::ModelInfo;
 
@@ -74,10 +78,6 @@ pub struct MujocoPlant {
     foot_forces: [Vector3<f64>; 4],
 }
 
-/// The feet's contact sensor threshold until [`MujocoPlant::set_contact_threshold`] (N; the
-/// scenario default, `plant.contact_threshold`).
-pub const CONTACT_THRESHOLD: f64 = 15.0;
-
 fn missing(path: &Path, kind: &'static str, name: &str) -> PlantError {
     PlantError::MissingObject {
         path: path.to_path_buf(),
@@ -85,16 +85,6 @@ fn missing(path: &Path, kind: &'static str, name: &str) -> PlantError {
         name: name.to_string(),
     }
 }
-
-const WARNING_NAMES: [&str; mjtWarning::mjNWARNING as usize] = [
-    "mjWARN_INERTIA",
-    "mjWARN_CONTACTFULL",
-    "mjWARN_CNSTRFULL",
-    "mjWARN_BADQPOS",
-    "mjWARN_BADQVEL",
-    "mjWARN_BADQACC",
-    "mjWARN_BADCTRL",
-];
 
 impl MujocoPlant {
     /// Loads `path`, binds every object by name and resets to the `stand` keyframe.
@@ -322,13 +312,6 @@ impl MujocoPlant {
         &self.state
     }
 
-    /// The feet's contact sensor: a foot reports contact while the vertical ground force on
-    /// it exceeds `newtons` (the state is re-read at once).
-    pub fn set_contact_threshold(&mut self, newtons: f64) {
-        self.contact_threshold = newtons;
-        self.refresh_state();
-    }
-
     /// SRB parameters of the loaded model at the `stand` pose: total mass and composite
     /// inertia about the CoM in the trunk frame.
     pub fn srb_params(&self) -> &SrbParams {
@@ -484,31 +467,6 @@ impl MujocoPlant {
         let mut params = SrbParams::composite(&bodies, &self.state.rotation);
         params.gravity = -model.ffi().opt.gravity[2];
         params
-    }
-
-    fn warning_counts(&self) -> Vec<i32> {
-        self.data.warning()[..WARNING_NAMES.len()]
-            .iter()
-            .map(|w| w.number)
-            .collect()
-    }
-
-    fn check_warnings(&self) -> Result<(), PlantError> {
-        self.check_warnings_at(self.data.time())
-    }
-
-    fn check_warnings_at(&self, time: f64) -> Result<(), PlantError> {
-        let warnings = self.data.warning();
-        for (i, name) in WARNING_NAMES.iter().enumerate() {
-            if warnings[i].number > self.warning_baseline[i] {
-                return Err(PlantError::Diverged {
-                    time,
-                    warning: name,
-                    info: warnings[i].lastinfo,
-                });
-            }
-        }
-        Ok(())
     }
 }
 

@@ -6,7 +6,18 @@ use super::{mat3, MujocoPlant};
 use crate::model::rotation::euler_zyx;
 use crate::plant::{FootState, RobotState};
 
+/// The feet's contact sensor threshold until [`MujocoPlant::set_contact_threshold`] (N; the
+/// scenario default, `plant.contact_threshold`).
+pub const CONTACT_THRESHOLD: f64 = 15.0;
+
 impl MujocoPlant {
+    /// The feet's contact sensor: a foot reports contact while the vertical ground force on
+    /// it exceeds `newtons` (the state is re-read at once).
+    pub fn set_contact_threshold(&mut self, newtons: f64) {
+        self.contact_threshold = newtons;
+        self.refresh_state();
+    }
+
     /// Re-reads the plain state from `mjData` (positions and velocities must be current).
     pub(super) fn refresh_state(&mut self) {
         self.data.subtree_vel();
