@@ -5,7 +5,7 @@ CARGO ?= cargo
 MUJOCO_LIB := .mujoco/lib/libmujoco.so.3.17.0
 DEMO_OUT ?= runs
 
-.PHONY: all mujoco build demo test bench lint clean ablation critic critic-lr envelope fuzz horizon-long contact
+.PHONY: all mujoco build demo test bench lint clean ablation critic critic-lr envelope fuzz horizon-long contact latency
 
 all: build
 
@@ -65,6 +65,11 @@ horizon-long: build
 # (120 cases, about ten seconds): runs/studies/contact/aggregate.csv.
 contact: build
 	$(CARGO) run --release --quiet -- study studies/contact.toml --out $(DEMO_OUT)/studies/contact
+
+# Delay compensation: 0/10/20/30 ms of latency, compensated or not, MPC and the frozen 3x
+# critic, 10 seeds (140 cases, about twenty seconds): runs/studies/latency/aggregate.csv.
+latency: build
+	$(CARGO) run --release --quiet -- study studies/latency.toml --out $(DEMO_OUT)/studies/latency
 
 # In-process fuzzing of scenario texts, --set overrides, study files and MJCF mutations
 # (tests/all/fuzz.rs); QUADLAB_FUZZ_INPUTS sets the count (default 1,000,000).

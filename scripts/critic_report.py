@@ -21,12 +21,13 @@ from collections import defaultdict
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from ablation_report import fmt, spread, write_report  # noqa: E402  (one Student t table for both)
 
-CONDITIONS = ["nominal", "payload4", "latency20ms", "floor_mu04", "rough3cm"]
+CONDITIONS = ["nominal", "payload4", "latency20ms", "latency20ms_comp", "floor_mu04", "rough3cm"]
 CONTROLLERS = ["mpc", "fixed10", "rql10", "full10", "mlp10", "fixed1", "rql1", "full1", "mlp1"]
 # (first, second) pairs of the paired-difference tables.
 LEARNING = [(f"{m}{s}", f"fixed{s}") for s in ("10", "1") for m in ("rql", "full", "mlp")]
 MODELS = [(a + s, b + s) for s in ("10", "1") for a, b in (("full", "rql"), ("mlp", "rql"), ("mlp", "full"))]
 LABEL = {"nominal": "nominal", "payload4": "4 kg payload", "latency20ms": "20 ms latency",
+         "latency20ms_comp": "20 ms latency, compensated",
          "floor_mu04": "floor μ 0.4", "rough3cm": "rough ground ±3 cm"}
 
 

@@ -2,6 +2,7 @@
 
 pub mod cost;
 pub mod critic;
+pub mod delay;
 pub mod mpc;
 pub mod qp;
 pub mod riccati;

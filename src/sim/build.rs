@@ -4,11 +4,13 @@
 
 use super::random::Draws;
 use super::simulation::{RunError, SimOptions};
-use crate::control::mpc::Mpc;
+use crate::control::delay::DelayCompensator;
+use crate::control::mpc::{Mpc, MpcError};
 use crate::control::rql::Rql;
 use crate::control::ForcePlanner;
 use crate::locomotion::planner::LegPlanner;
 use crate::locomotion::reference::{Command, Reference};
+use crate::model::srb::SrbModel;
 use crate::plant::latency::Delayed;
 use crate::plant::mujoco::MujocoPlant;
 use crate::plant::rigid_body::RigidBodyPlant;
@@ -80,6 +82,7 @@ pub(super) struct Parts {
     pub(super) draws: Draws,
     pub(super) plant: Delayed<Box<dyn Plant>>,
     pub(super) planner: Box<dyn ForcePlanner>,
+    pub(super) delay: DelayCompensator,
     pub(super) legs: LegPlanner,
     pub(super) reference: Reference,
     pub(super) rest: Command,
@@ -108,6 +111,11 @@ impl Parts {
             params.mass = m;
         }
         params.inertia *= scenario.mismatch.srb_inertia_scale;
+        let delay = DelayCompensator::new(
+            SrbModel::new(params.clone()).ok_or(MpcError::SingularInertia)?,
+            settings.latency_s,
+            dt,
+        );
         let planner: Box<dyn ForcePlanner> = match scenario.controller.kind {
             ControllerKind::Mpc => Box::new(Mpc::new(params, settings)?),
             ControllerKind::Rql => {
@@ -142,6 +150,7 @@ impl Parts {
             draws,
             plant,
             planner,
+            delay,
             legs,
             reference,
             rest,

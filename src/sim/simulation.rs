@@ -37,6 +37,7 @@ use super::run::abandon;
 use super::stop::StopToken;
 use super::termination::FallCheck;
 use super::timeline::CommandTimeline;
+use crate::control::delay::DelayCompensator;
 use crate::control::mpc::{MpcError, MpcInput, MpcOutput, Outcome};
 use crate::control::ForcePlanner;
 use crate::locomotion::gait::GaitError;
@@ -120,6 +121,7 @@ pub struct Simulation<'a> {
     scenario: Scenario,
     plant: Delayed<Box<dyn Plant>>,
     planner: Box<dyn ForcePlanner>,
+    delay: DelayCompensator,
     legs: LegPlanner,
     reference: Reference,
     commands: CommandTimeline,
@@ -171,6 +173,7 @@ impl<'a> Simulation<'a> {
             draws,
             plant,
             planner,
+            delay,
             legs,
             reference,
             rest,
@@ -220,6 +223,7 @@ impl<'a> Simulation<'a> {
             scenario,
             plant,
             planner,
+            delay,
             legs,
             reference,
             metrics,
@@ -309,6 +313,7 @@ impl<'a> Simulation<'a> {
             self.planner_tick(t, state, &truth)?;
         }
         let command = self.legs.command(state, &self.forces, t, self.dt);
+        self.delay.sent(&command.forces);
         let sensed = state.feet.each_ref().map(|f| f.contact);
         self.metrics
             .unsupported_force(&command.forces, &command.stance, &sensed, self.dt);
@@ -394,9 +399,14 @@ impl<'a> Simulation<'a> {
             &mut self.contacts,
             &mut self.levers,
         );
+        // With a known actuation delay, plan from the state the next command will meet.
+        let com = state.com_position;
+        let x0 = self
+            .delay
+            .predict(&x, &state.feet.each_ref().map(|f| f.position - com));
         self.planner.plan(
             &MpcInput {
-                x0: &x,
+                x0: &x0,
                 x_des: &tick.x_des,
                 levers: &self.levers,
                 contacts: &self.contacts,

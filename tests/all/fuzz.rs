@@ -96,6 +96,7 @@ const KEYS: &[&str] = &[
     "plant.contact_threshold",
     "gait.contact",
     "swing.lead",
+    "controller.latency_s",
     "controller.critic.hidden",
     "controller.critic.batch",
     "gait.name",

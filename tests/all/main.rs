@@ -9,6 +9,7 @@ mod critic_models;
 mod determinism;
 mod foot_jacobian;
 mod fuzz;
+mod latency_compensation;
 mod leg_dynamics;
 mod long_horizon;
 mod lookup;

@@ -63,6 +63,10 @@ pub struct MpcSettings {
     pub qp_tolerance: f64,
     /// QP solver: `auto` (default), `riccati` or `clarabel`.
     pub solver: QpMethod,
+    /// The actuation delay the controller compensates (s): it plans from the state its SRB
+    /// model predicts that far ahead under the forces already sent (`control::delay`).
+    /// Default 0.
+    pub latency_s: f64,
 }
 
 impl Default for MpcSettings {
@@ -84,6 +88,7 @@ impl Default for MpcSettings {
             qp_max_iterations: 50,
             qp_tolerance: 1e-6,
             solver: QpMethod::default(),
+            latency_s: 0.0,
         }
     }
 }
@@ -154,6 +159,9 @@ impl MpcSettings {
         }
         if !(self.qp_tolerance > 0.0 && self.qp_tolerance < 1.0) {
             return bad("qp_tolerance", "(0, 1)", self.qp_tolerance.to_string());
+        }
+        if !(self.latency_s >= 0.0 && self.latency_s <= 1.0) {
+            return bad("latency_s", "[0, 1] s", self.latency_s.to_string());
         }
         if self.solver == QpMethod::Riccati && self.friction == FrictionModel::Cone {
             return bad(
