@@ -156,6 +156,60 @@ impl Gait {
     }
 }
 
+/// Phases closer than this to a boundary count as on it (gaits are sampled at the physics
+/// step, so exact instants are met only to round-off).
+const PHASE_EPS: f64 = 1e-6;
+
+/// Whether a leg at `phase` of `gait` is in mid-swing (off the ground and not just lifting
+/// or just landing).
+fn mid_swing(gait: &Gait, phase: f64) -> bool {
+    gait.duty < 1.0 && phase > gait.duty + PHASE_EPS && phase < 1.0 - PHASE_EPS
+}
+
+/// When a gait change asked for at `t` takes effect, and the new gait's start time:
+///
+/// - the switch time `t_s` is the first instant from `t` on at which no leg of the old gait
+///   (started at `old_start`) is in mid-swing: every leg stands, or is just lifting or just
+///   landing (for trot, pace and bound: a pair's touchdown; for walk: any touchdown; for
+///   stand or before the old gait starts: `t` itself);
+/// - the new gait is started so that at `t_s` it, too, has no leg in mid-swing: one leg is
+///   just lifting and the others stand (its phase τ = duty − oⱼ for the first leg j that
+///   allows it), so no leg is asked to be part-way through a swing it never began.
+pub fn switch_time(old: &Gait, old_start: f64, new: &Gait, t: f64) -> (f64, f64) {
+    let clear = |g: &Gait, start: f64, at: f64| {
+        at < start || (0..NLEGS).all(|leg| !mid_swing(g, g.phase(leg, at - start)))
+    };
+    let t_s = if clear(old, old_start, t) {
+        t
+    } else {
+        // Touchdown and lift-off instants of every leg within one period after t.
+        let mut candidates: Vec<f64> = (0..NLEGS)
+            .flat_map(|leg| {
+                [0.0, old.duty].map(|phase| {
+                    let cycles = (t - old_start) / old.period + old.offsets[leg] - phase;
+                    old_start + (cycles.ceil() - old.offsets[leg] + phase) * old.period
+                })
+            })
+            .collect();
+        candidates.sort_by(f64::total_cmp);
+        candidates
+            .into_iter()
+            .find(|&at| at >= t - 1e-12 && clear(old, old_start, at))
+            .unwrap_or(t)
+    };
+    let tau = if new.duty >= 1.0 {
+        0.0
+    } else {
+        (0..NLEGS)
+            .map(|j| (new.duty - new.offsets[j]).rem_euclid(1.0))
+            .find(|&tau| {
+                (0..NLEGS).all(|leg| !mid_swing(new, (tau + new.offsets[leg]).rem_euclid(1.0)))
+            })
+            .unwrap_or(0.0)
+    };
+    (t_s, t_s - tau * new.period)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -222,5 +276,31 @@ mod tests {
             g.validate().unwrap_err().to_string(),
             "gait `trot`: `duty` = 1.5 is out of range (allowed: (0, 1])"
         );
+    }
+
+    #[test]
+    fn a_gait_change_waits_for_no_leg_in_mid_swing_and_starts_the_new_gait_on_a_lift_off() {
+        let trot = Gait::built_in("trot").unwrap();
+        let walk = Gait::built_in("walk").unwrap();
+        let stand = Gait::built_in("stand").unwrap();
+        // Trot started at 0: at 0.2 s FR and RL swing (phase 0.67); the pair lands at 0.3.
+        let (ts, start) = switch_time(&trot, 0.0, &walk, 0.2);
+        assert!((ts - 0.3).abs() < 1e-9, "{ts}");
+        // At the switch the walk has exactly one leg lifting and none in mid-swing.
+        let phases: Vec<f64> = (0..4).map(|l| walk.phase(l, ts - start)).collect();
+        assert!(phases.iter().all(|p| !mid_swing(&walk, *p)), "{phases:?}");
+        assert_eq!(
+            phases
+                .iter()
+                .filter(|p| (**p - walk.duty).abs() < 1e-9)
+                .count(),
+            1
+        );
+        // From stand the change is immediate; to stand it waits for a touchdown.
+        assert_eq!(switch_time(&stand, 0.0, &trot, 1.234).0, 1.234);
+        let (ts, _) = switch_time(&trot, 0.0, &stand, 0.01);
+        assert!((ts - 0.15).abs() < 1e-9, "{ts}");
+        // Before the old gait starts every leg stands.
+        assert_eq!(switch_time(&trot, 5.0, &walk, 1.0).0, 1.0);
     }
 }

@@ -7,7 +7,7 @@ use nalgebra::Vector3;
 use super::contact::{ContactSource, ContactTracker, LegContact};
 use super::dynamics::{feedforward, swing_feedforward, LegDynamicsSettings};
 use super::foothold::{raibert, BodyMotion, FootholdSettings};
-use super::gait::Gait;
+use super::gait::{switch_time, Gait};
 use super::legs::{clamp_torques, stance_torques};
 use super::swing::{swing_point, swing_torques, SwingSettings};
 use crate::model::srb::{self, leg_force, Forces, Levers, State, NLEGS, P, V};
@@ -33,6 +33,8 @@ pub struct LegPlanner {
     touchdown: [Vector3<f64>; NLEGS],
     was_stance: [bool; NLEGS],
     contacts: ContactTracker,
+    /// A gait change asked for and not yet in force: when, the gait and its start time.
+    next_gait: Option<(f64, Gait, f64)>,
 }
 
 /// How fast a late foot keeps reaching down past its foothold (m/s), and how far at most (m).
@@ -85,6 +87,7 @@ impl LegPlanner {
             touchdown: feet,
             was_stance: [true; NLEGS],
             contacts: ContactTracker::new(ContactSource::Schedule),
+            next_gait: None,
         }
     }
 
@@ -121,6 +124,28 @@ impl LegPlanner {
     /// The gait.
     pub fn gait(&self) -> &Gait {
         &self.gait
+    }
+
+    /// Changes to `gait`, asked for at `t`: it takes over at the first instant from `t` on
+    /// at which neither gait has a leg in mid-swing ([`switch_time`]), which is returned.
+    /// Until then (and over a horizon that reaches past it) the planner keeps the old gait.
+    pub fn change_gait(&mut self, t: f64, gait: Gait) -> f64 {
+        let (at, start) = switch_time(&self.gait, self.gait_start, &gait, t);
+        self.next_gait = Some((at, gait, start));
+        at
+    }
+
+    /// Puts a pending gait change in force once its time has come.
+    fn advance_gait(&mut self, t: f64) {
+        if self
+            .next_gait
+            .as_ref()
+            .is_some_and(|(at, _, _)| t >= at - 1e-9)
+        {
+            let (_, gait, start) = self.next_gait.take().expect("checked above");
+            self.gait = gait;
+            self.gait_start = start;
+        }
     }
 
     /// Scheduled stance of every leg at time `t`.
@@ -183,6 +208,7 @@ impl LegPlanner {
         schedule: &mut Vec<[bool; NLEGS]>,
         levers: &mut Vec<Levers>,
     ) {
+        self.advance_gait(t);
         let n = x_des.len();
         let tg = t - self.gait_start;
         let body = body_motion(state, x_des_now);
@@ -266,6 +292,7 @@ impl LegPlanner {
     /// The legs' command for one physics step of length `dt` from time `t`: stance legs
     /// exert `forces`, swing legs track their paths.
     pub fn command(&mut self, state: &RobotState, forces: &Forces, t: f64, dt: f64) -> LegCommand {
+        self.advance_gait(t);
         let tg = t - self.gait_start;
         let scheduled = self.stance(t);
         let legs = self.sense(state, t);

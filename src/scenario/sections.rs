@@ -178,6 +178,11 @@ pub struct CommandPoint {
     /// CoM height (m); unset keeps the height at the start of the run.
     #[serde(default)]
     pub height: Option<f64>,
+    /// A built-in gait to change to (`stand`, `trot`, `pace`, `bound`, `walk`, `pronk`);
+    /// unset keeps the gait. The change happens at the first instant from `t` on at which no
+    /// leg is in mid-swing (`locomotion::gait::switch_time`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gait: Option<String>,
 }
 
 /// A push on the trunk.

@@ -2,8 +2,9 @@
 //! directory and from an installed binary.
 
 /// Name and text of every file in `scenarios/`.
-pub const SCENARIOS: [(&str, &str); 11] = [
+pub const SCENARIOS: [(&str, &str); 12] = [
     ("bound", include_str!("../../scenarios/bound.toml")),
+    ("gaits", include_str!("../../scenarios/gaits.toml")),
     ("pace", include_str!("../../scenarios/pace.toml")),
     ("push", include_str!("../../scenarios/push.toml")),
     ("rough", include_str!("../../scenarios/rough.toml")),

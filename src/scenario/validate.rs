@@ -2,6 +2,7 @@
 //! allowed range.
 
 use super::{PlantKind, Scenario, ScenarioError};
+use crate::locomotion::gait::BUILT_IN;
 
 /// `v ≥ 0` and finite (NaN fails).
 fn non_negative(v: f64) -> bool {
@@ -94,6 +95,15 @@ impl Scenario {
             if let Some(h) = c.height {
                 if !(0.1..=0.4).contains(&h) {
                     return Err(self.range(&field("height"), h, "[0.1, 0.4] m"));
+                }
+            }
+            if let Some(name) = &c.gait {
+                if !BUILT_IN.contains(&name.as_str()) {
+                    return Err(self.range(
+                        &field("gait"),
+                        format!("{name:?}"),
+                        "one of stand, trot, pace, bound, walk, pronk",
+                    ));
                 }
             }
             if i > 0 && c.t < self.commands[i - 1].t {

@@ -40,7 +40,7 @@ use super::timeline::CommandTimeline;
 use crate::control::delay::DelayCompensator;
 use crate::control::mpc::{MpcError, MpcInput, MpcOutput, Outcome};
 use crate::control::ForcePlanner;
-use crate::locomotion::gait::GaitError;
+use crate::locomotion::gait::{Gait, GaitError};
 use crate::locomotion::planner::LegPlanner;
 use crate::locomotion::reference::Reference;
 use crate::model::rotation::unwrap_near;
@@ -383,6 +383,11 @@ impl<'a> Simulation<'a> {
         let (target, changed) = self.commands.at(t);
         if let Some(e) = changed {
             self.sink.event(t, &e);
+            if let Some(name) = self.commands.gait() {
+                let at = self.legs.change_gait(t, Gait::built_in(name)?);
+                let name = name.to_string();
+                self.sink.event(t, &Event::Gait { name, at });
+            }
         }
         let x = state.srb_state();
         let x_des_now = self.reference.current();

@@ -28,6 +28,11 @@ impl CommandTimeline {
         self.rest
     }
 
+    /// The gait the command in force at the last [`CommandTimeline::at`] asks for, if any.
+    pub fn gait(&self) -> Option<&str> {
+        self.current.and_then(|i| self.points[i].gait.as_deref())
+    }
+
     /// The command in force at `t`, and an event when it differs from the last call's.
     pub fn at(&mut self, t: f64) -> (Command, Option<Event>) {
         let index = self.points.iter().rposition(|c| c.t <= t + 1e-12);
@@ -62,6 +67,7 @@ mod tests {
             vy: 0.0,
             yaw_rate: 0.0,
             height,
+            gait: None,
         }
     }
 

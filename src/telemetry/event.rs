@@ -52,6 +52,13 @@ pub enum Event {
         /// CoM height (m).
         height: f64,
     },
+    /// A gait change was asked for; it takes over at `at`.
+    Gait {
+        /// The new gait.
+        name: String,
+        /// When it takes over (s).
+        at: f64,
+    },
     /// A push on the trunk starts.
     Push {
         /// Force, world frame (N).
@@ -144,6 +151,7 @@ impl fmt::Display for Event {
                 f,
                 "command: vx {vx} m/s, vy {vy} m/s, yaw rate {yaw_rate} rad/s, height {height:.3} m"
             ),
+            Event::Gait { name, at } => write!(f, "gait: {name} from t = {at:.3} s"),
             Event::Push {
                 force,
                 point,

@@ -86,7 +86,7 @@ fn paths_inside_a_scenario_file_resolve_against_its_folder() {
         .unwrap_err()
         .to_string();
     assert!(
-        err.starts_with("cannot read scenario no_such_scenario: no such file, and no shipped scenario of that name (shipped: bound, pace"),
+        err.starts_with("cannot read scenario no_such_scenario: no such file, and no shipped scenario of that name (shipped: bound, gaits, pace"),
         "{err}"
     );
 }

@@ -9,6 +9,7 @@ mod critic_models;
 mod determinism;
 mod foot_jacobian;
 mod fuzz;
+mod gait_changes;
 mod latency_compensation;
 mod leg_dynamics;
 mod long_horizon;

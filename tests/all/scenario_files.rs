@@ -42,6 +42,7 @@ fn every_shipped_scenario_loads_and_runs_one_second() {
         names,
         [
             "bound",
+            "gaits",
             "pace",
             "push",
             "rough",
