@@ -15,6 +15,8 @@ from collections import defaultdict
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from ablation_report import fmt, spread, write_report  # noqa: E402
 
+CONTROLLERS = ["mpc", "rql", "mpc30"]
+
 # (axis prefix in the variant name, table title, metric tracked over the last 5 s)
 AXES = [("vx", "forward speed (m/s)", "tracking_vx_mps"),
         ("vy", "lateral speed (m/s)", "tracking_vy_mps"),
@@ -51,7 +53,8 @@ def main(out):
     for r in csv.DictReader(open(os.path.join(out, "results.csv"))):
         runs[parse(r["variant"])].append(r)
     seeds = len(next(iter(runs.values())))
-    lines = [f"# Locomotion envelope (MuJoCo, N = 10, {seeds} seeds of the randomised trot)", "",
+    lines = [f"# Locomotion envelope (MuJoCo, N = 10; MPC30: MPC at N = 30; {seeds} seeds of the"
+             " randomised trot)", "",
              "Cells: completed fraction; for speeds, (the velocity over the last 5 s, mean ± 95 % CI"
              " over completed runs; k/n within 10 % on every commanded axis).", ""]
     for axis, label, metric in AXES:
@@ -59,7 +62,7 @@ def main(out):
         lines += [f"## {label}", "",
                   "| controller | " + " | ".join(f"{v:g}" for v in values) + " |",
                   "|---|" + "---|" * len(values)]
-        for ctrl in ["mpc", "rql"]:
+        for ctrl in CONTROLLERS:
             cells = []
             for v in values:
                 rs = runs[(ctrl, axis, v)]
@@ -75,7 +78,7 @@ def main(out):
     lines += ["## Largest push survived (0.2 s, during the 0.5 m/s trot)", "",
               "| controller | lateral, every seed | lateral, ≥ 90 % of seeds "
               "| forward, every seed | forward, ≥ 90 % of seeds |", "|---|---|---|---|---|"]
-    for ctrl in ["mpc", "rql"]:
+    for ctrl in CONTROLLERS:
         cells = []
         for axis in ["pushy", "pushx"]:
             for fraction in [1.0, 0.9]:

@@ -6,7 +6,8 @@
 
 HEADER = '''# The locomotion envelope on the MuJoCo plant (written by scripts/envelope_study.py):
 # completed fraction, and command tracking over the last 5 s, over 10 seeds of the
-# randomised start and observation noise, for MPC and RQL (N = 10), against the commanded
+# randomised start and observation noise, for MPC and RQL (N = 10) and MPC at N = 30
+# (`mpc30`), against the commanded
 # speed (trot in place for 1 s, then the command, 15 s): forward/backward, lateral, yaw
 # rate in place, and yaw rate at 0.5, 1.0 and 2.0 m/s; against a 0.2 s push on the trunk at
 # t = 5 s during the 0.5 m/s trot (lateral and forward, in N); and against terrain during
@@ -56,13 +57,17 @@ CELLS = (
         f'{STAIRS_SWING}') for h in [0.04, 0.08, 0.12]]
 )
 
+# (name in the variant, controller.kind, extra settings)
+CONTROLLERS = [("mpc", "mpc", ""), ("rql", "rql", ""),
+               ("mpc30", "mpc", '"controller.horizon" = 30, ')]
+
 
 def main():
     out = [HEADER]
-    for ctrl in ["mpc", "rql"]:
+    for ctrl, kind, extra in CONTROLLERS:
         for axis, value, sets in CELLS:
             out.append(f'\n[[variants]]\nname = "{ctrl}_{axis}{value:g}"\n'
-                       f'set = {{ "controller.kind" = "{ctrl}", {sets} }}\n')
+                       f'set = {{ "controller.kind" = "{kind}", {extra}{sets} }}\n')
     print("".join(out), end="")
 
 
