@@ -5,7 +5,7 @@ CARGO ?= cargo
 MUJOCO_LIB := .mujoco/lib/libmujoco.so.3.17.0
 DEMO_OUT ?= runs
 
-.PHONY: all mujoco build demo test bench lint clean ablation critic critic-lr envelope fuzz horizon-long contact latency
+.PHONY: all mujoco build demo test bench lint clean ablation critic critic-lr envelope fuzz horizon-long contact latency envelope-contact
 
 all: build
 
@@ -49,6 +49,12 @@ critic: build
 envelope: build
 	$(CARGO) run --release --quiet -- study studies/envelope.toml --out $(DEMO_OUT)/studies/envelope
 	python3 scripts/envelope_report.py $(DEMO_OUT)/studies/envelope
+
+# The envelope with measured contact, the swing feed-forward and the swing lead
+# (scripts/envelope_study.py --contact; 1500 cases, ≈ 4 min): runs/studies/envelope_contact/report.md.
+envelope-contact: build
+	$(CARGO) run --release --quiet -- study studies/envelope_contact.toml --out $(DEMO_OUT)/studies/envelope_contact
+	python3 scripts/envelope_report.py $(DEMO_OUT)/studies/envelope_contact
 
 # The full and mlp critics' Adam step size (6 variants × 3 horizons × 3 step sizes × 10
 # seeds, under a minute): runs/studies/critic_lr/report.md.

@@ -2,7 +2,12 @@
 """Writes studies/envelope.toml: one variant per controller and cell of the envelope.
 
     scripts/envelope_study.py > studies/envelope.toml
+    scripts/envelope_study.py --contact > studies/envelope_contact.toml
+
+`--contact` writes the same envelope with measured contact, the swing feed-forward and the
+swing lead (`gait.contact = "measured"`, `leg_dynamics.swing = true`, `swing.lead = 0.027`).
 """
+import sys
 
 HEADER = '''# The locomotion envelope on the MuJoCo plant (written by scripts/envelope_study.py):
 # completed fraction, and command tracking over the last 5 s, over 10 seeds of the
@@ -62,8 +67,20 @@ CONTROLLERS = [("mpc", "mpc", ""), ("rql", "rql", ""),
                ("mpc30", "mpc", '"controller.horizon" = 30, ')]
 
 
+CONTACT = '''"gait.contact" = "measured"
+"leg_dynamics.swing" = true
+"swing.lead" = 0.027
+'''
+
+
 def main():
-    out = [HEADER]
+    header = HEADER
+    if "--contact" in sys.argv[1:]:
+        header = (HEADER.replace('name = "envelope"', 'name = "envelope_contact"')
+                  .replace("# The locomotion envelope on the MuJoCo plant",
+                           "# The locomotion envelope with measured contact, the swing feed-forward and the\n"
+                           "# swing lead, on the MuJoCo plant") + CONTACT)
+    out = [header]
     for ctrl, kind, extra in CONTROLLERS:
         for axis, value, sets in CELLS:
             out.append(f'\n[[variants]]\nname = "{ctrl}_{axis}{value:g}"\n'
