@@ -28,3 +28,41 @@ fn with_measured_contact_the_plan_puts_no_force_on_feet_in_the_air() {
         clock.stance_without_contact_fraction > 0.0 && clock.stance_without_contact_fraction < 1.0
     );
 }
+
+#[test]
+fn with_the_swing_feedforward_and_lead_the_feet_land_on_time() {
+    let on_time = [
+        "gait.contact=\"measured\"",
+        "leg_dynamics.swing=true",
+        "swing.lead=0.027",
+    ];
+    let (_, s, _) = run_scenario("trot", &on_time);
+    assert_completed(
+        &s,
+        "trot, measured contact with swing feed-forward and lead",
+    );
+    assert!(
+        s.stance_without_contact_fraction <= 0.05,
+        "stance without contact {}",
+        s.stance_without_contact_fraction
+    );
+    // Without the feed-forward and the lead the feet land a fifth of a stance late.
+    let (_, late, _) = run_scenario("trot", &["gait.contact=\"measured\""]);
+    assert!(
+        late.stance_without_contact_fraction > 0.15,
+        "{}",
+        late.stance_without_contact_fraction
+    );
+    // 12 cm steps with the stairs scenario's swing are crossed.
+    let mut steps = on_time.to_vec();
+    steps.extend([
+        "terrain.kind=\"steps\"",
+        "terrain.steps_height=0.12",
+        "swing.kp=1000.0",
+        "swing.kd=20.0",
+        "swing.height=0.1",
+    ]);
+    let (_, s, _) = run_scenario("trot", &steps);
+    assert_completed(&s, "12 cm steps");
+    assert!(s.final_position[0] > 5.5, "x = {}", s.final_position[0]);
+}
