@@ -10,6 +10,7 @@
 #![warn(missing_docs)]
 
 pub mod control;
+pub mod estimator;
 pub mod locomotion;
 pub mod model;
 pub mod plant;

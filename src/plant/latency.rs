@@ -6,7 +6,7 @@ use std::collections::VecDeque;
 use nalgebra::Vector3;
 
 use super::visual::{BodyPose, Visual};
-use super::{LegCommand, Plant, PlantError, RobotState};
+use super::{LegCommand, Plant, PlantError, RobotModel, RobotState, Sensors};
 use crate::model::params::SrbParams;
 
 /// Delays every command by `ticks` physics steps; until the first one arrives the plant
@@ -39,6 +39,14 @@ impl<P: Plant> Plant for Delayed<P> {
 
     fn srb_params(&self) -> &SrbParams {
         self.inner.srb_params()
+    }
+
+    fn sensors(&self) -> Result<Sensors, PlantError> {
+        self.inner.sensors()
+    }
+
+    fn nominal_model(&self) -> Result<Option<Box<dyn RobotModel>>, PlantError> {
+        self.inner.nominal_model()
     }
 
     fn step(&mut self, command: &LegCommand) -> Result<(), PlantError> {

@@ -27,6 +27,14 @@ pub struct Mismatch {
     pub floor_friction: Option<f64>,
     /// Scale of the motor torque limits, > 0.
     pub torque_limit_scale: f64,
+    /// Scale of every leg joint's viscous damping, ≥ 0.
+    pub joint_damping_scale: f64,
+    /// Scale of every leg joint's dry friction (friction loss), ≥ 0.
+    pub joint_friction_scale: f64,
+    /// Joint speed at which a motor's torque falls to zero (rad/s, > 0): the torque along
+    /// the motion falls linearly from the limit at rest (the DC motor's torque–speed line;
+    /// the A1's joints reach ≈ 21 rad/s). Unset: no speed limit.
+    pub motor_speed_limit: Option<f64>,
     /// Physics steps between a leg command and its application (actuation latency).
     pub latency_ticks: usize,
     /// Controller-side SRB mass override (kg); unset: the nominal model's.
@@ -45,6 +53,9 @@ impl Default for Mismatch {
             foot_friction: None,
             floor_friction: None,
             torque_limit_scale: 1.0,
+            joint_damping_scale: 1.0,
+            joint_friction_scale: 1.0,
+            motor_speed_limit: None,
             latency_ticks: 0,
             srb_mass: None,
             srb_inertia_scale: 1.0,
@@ -62,6 +73,9 @@ impl Mismatch {
             && self.foot_friction.is_none()
             && self.floor_friction.is_none()
             && self.torque_limit_scale == d.torque_limit_scale
+            && self.joint_damping_scale == d.joint_damping_scale
+            && self.joint_friction_scale == d.joint_friction_scale
+            && self.motor_speed_limit.is_none()
     }
 
     /// Checks ranges: `(field, allowed range, value)` of the first bad one.
@@ -88,6 +102,14 @@ impl Mismatch {
                 return Err((field, "> 0", v.to_string()));
             }
         }
+        for (field, v) in [
+            ("joint_damping_scale", self.joint_damping_scale),
+            ("joint_friction_scale", self.joint_friction_scale),
+        ] {
+            if !(v.is_finite() && (0.0..=100.0).contains(&v)) {
+                return Err((field, "[0, 100]", v.to_string()));
+            }
+        }
         if self.latency_ticks > 1000 {
             return Err(("latency_ticks", "0..=1000", self.latency_ticks.to_string()));
         }
@@ -95,6 +117,7 @@ impl Mismatch {
             ("foot_friction", self.foot_friction),
             ("floor_friction", self.floor_friction),
             ("srb_mass", self.srb_mass),
+            ("motor_speed_limit", self.motor_speed_limit),
         ] {
             if let Some(v) = v {
                 if !positive(v) {
@@ -182,6 +205,11 @@ mod tests {
             ..Mismatch::default()
         };
         assert_eq!(m.check().unwrap_err().0, "link_mass_scale");
+        let m = Mismatch {
+            joint_friction_scale: -1.0,
+            ..Mismatch::default()
+        };
+        assert_eq!(m.check().unwrap_err().0, "joint_friction_scale");
         assert!(Mismatch::default().is_nominal_plant());
     }
 }

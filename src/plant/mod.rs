@@ -13,10 +13,14 @@ pub mod latency;
 pub mod mismatch;
 pub mod mujoco;
 pub mod rigid_body;
+pub mod robot_model;
+pub mod sensors;
 pub mod terrain;
 pub mod visual;
 
 pub use error::PlantError;
+pub use robot_model::{BaseState, RobotModel};
+pub use sensors::Sensors;
 
 /// Leg names in quadlab's order (Unitree convention).
 pub const LEG_NAMES: [&str; 4] = ["FR", "FL", "RR", "RL"];
@@ -57,6 +61,10 @@ pub struct RobotState {
     pub com_velocity: Vector3<f64>,
     /// Trunk frame origin, world frame (m).
     pub trunk_position: Vector3<f64>,
+    /// Velocity of the trunk frame origin, world frame (m/s).
+    pub trunk_velocity: Vector3<f64>,
+    /// Trunk orientation as a unit quaternion `[w, x, y, z]`, body to world.
+    pub trunk_quaternion: [f64; 4],
     /// Trunk orientation as ZYX Euler angles `[roll φ, pitch θ, yaw ψ]` (rad).
     pub euler: Vector3<f64>,
     /// Trunk orientation, body to world.
@@ -115,8 +123,22 @@ pub trait Plant {
     fn state(&self) -> &RobotState;
     /// Physics timestep (s).
     fn timestep(&self) -> f64;
-    /// The SRB parameters of the simulated robot (mass, composite inertia).
+    /// The SRB parameters of the nominal model (mass, composite inertia): what a controller
+    /// that does not know of any mismatch plans with.
     fn srb_params(&self) -> &SrbParams;
+    /// The robot's sensors now (IMU, encoders, foot force), noise-free; an error names what
+    /// is missing (the rigid-body plant has none).
+    fn sensors(&self) -> Result<Sensors, PlantError> {
+        Err(PlantError::InvalidInput {
+            what: "plant",
+            detail: "this plant has no sensors".into(),
+        })
+    }
+    /// The controller's own model of this robot, evaluated at estimated states (`None`:
+    /// the plant's state is already the nominal model's, as on the rigid-body plant).
+    fn nominal_model(&self) -> Result<Option<Box<dyn RobotModel>>, PlantError> {
+        Ok(None)
+    }
     /// Advances one physics step under `command`.
     fn step(&mut self, command: &LegCommand) -> Result<(), PlantError>;
     /// Sets an external force on the trunk (world frame, N) at `point` (trunk frame, m);
@@ -137,6 +159,12 @@ impl<P: Plant + ?Sized> Plant for Box<P> {
     }
     fn srb_params(&self) -> &SrbParams {
         (**self).srb_params()
+    }
+    fn sensors(&self) -> Result<Sensors, PlantError> {
+        (**self).sensors()
+    }
+    fn nominal_model(&self) -> Result<Option<Box<dyn RobotModel>>, PlantError> {
+        (**self).nominal_model()
     }
     fn step(&mut self, command: &LegCommand) -> Result<(), PlantError> {
         (**self).step(command)

@@ -150,13 +150,17 @@ impl RigidBodyPlant {
             contact: self.contact[i],
             force: leg_force(&self.applied, i),
         });
+        let rotation = rotation_zyx(&euler);
+        let q = nalgebra::UnitQuaternion::from_matrix(&rotation);
         RobotState {
             time: self.time,
             com_position: srb::block(&self.x, srb::P),
             com_velocity: srb::block(&self.x, srb::V),
             trunk_position: srb::block(&self.x, srb::P),
+            trunk_velocity: srb::block(&self.x, srb::V),
+            trunk_quaternion: [q.w, q.i, q.j, q.k],
             euler,
-            rotation: rotation_zyx(&euler),
+            rotation,
             omega_body: srb::block(&self.x, srb::OMEGA),
             feet,
             ..RobotState::default()

@@ -79,6 +79,9 @@ pub struct Scenario {
     /// Outputs.
     #[serde(default)]
     pub output: OutputConfig,
+    /// Where the controller's state comes from: the truth or a Kalman filter on sensors.
+    #[serde(default)]
+    pub estimator: crate::estimator::EstimatorSettings,
     /// Model mismatch (plant changes, actuation latency, controller-side SRB overrides).
     #[serde(default)]
     pub mismatch: Mismatch,

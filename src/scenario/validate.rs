@@ -44,6 +44,18 @@ impl Scenario {
         if let Err((field, range, value)) = self.mismatch.check() {
             return Err(self.range(&format!("mismatch.{field}"), value, range));
         }
+        if let Err((field, range, value)) = self.estimator.check() {
+            return Err(self.range(&format!("estimator.{field}"), value, range));
+        }
+        if self.plant.kind == PlantKind::RigidBody
+            && self.estimator.kind == crate::estimator::EstimatorKind::Kf
+        {
+            return Err(ScenarioError::Invalid {
+                path: self.source.clone(),
+                field: "estimator.kind".into(),
+                message: "the kf estimator reads the MuJoCo plant's sensors; the rigid-body plant has none (use plant.kind = \"mujoco\" or estimator.kind = \"ground_truth\")".into(),
+            });
+        }
         if let Err((field, range, value)) = self.randomize.check() {
             return Err(self.range(&format!("randomize.{field}"), value, range));
         }

@@ -8,6 +8,7 @@ use crate::control::delay::DelayCompensator;
 use crate::control::mpc::{Mpc, MpcError};
 use crate::control::rql::Rql;
 use crate::control::ForcePlanner;
+use crate::estimator::Perception;
 use crate::locomotion::planner::LegPlanner;
 use crate::locomotion::reference::{Command, Reference};
 use crate::model::srb::SrbModel;
@@ -81,6 +82,7 @@ pub(super) struct Parts {
     pub(super) scenario: Scenario,
     pub(super) draws: Draws,
     pub(super) plant: Delayed<Box<dyn Plant>>,
+    pub(super) perception: Perception,
     pub(super) planner: Box<dyn ForcePlanner>,
     pub(super) delay: DelayCompensator,
     pub(super) legs: LegPlanner,
@@ -125,7 +127,13 @@ impl Parts {
                 Box::new(Rql::new(params, settings, critic)?)
             }
         };
-        let state0 = plant.state().clone();
+        let mut perception = Perception::new(
+            &scenario.estimator,
+            &plant,
+            scenario.plant.contact_threshold,
+        )?;
+        // The leg stack and the reference start from the nominal model at the start pose.
+        let state0 = perception.start(plant.state());
         let legs = LegPlanner::new(
             scenario.gait.resolve()?,
             scenario.gait.start,
@@ -149,6 +157,7 @@ impl Parts {
             scenario: scenario.clone(),
             draws,
             plant,
+            perception,
             planner,
             delay,
             legs,

@@ -133,6 +133,16 @@ pub struct Summary {
     /// Normal impulse commanded on stance feet whose sensor reported no contact (N·s).
     #[serde(default)]
     pub force_without_contact_ns: f64,
+    /// RMS error of the trunk velocity the controller saw, against the truth (m/s; zero
+    /// with `estimator.kind = "ground_truth"` and no observation noise).
+    #[serde(default)]
+    pub estimator_velocity_rms_mps: f64,
+    /// Horizontal error of the trunk position the controller saw at the run's end (m).
+    #[serde(default)]
+    pub estimator_position_drift_m: f64,
+    /// RMS error of the trunk height the controller saw (m).
+    #[serde(default)]
+    pub estimator_height_rms_m: f64,
     /// The RQL critic at the end of the run (absent for MPC).
     pub critic: Option<CriticSummary>,
     /// The model mismatch the run used.
@@ -349,6 +359,9 @@ impl Metrics {
             stance_without_contact_fraction: self.stance_without_contact as f64
                 / self.scheduled_stance.max(1) as f64,
             force_without_contact_ns: self.force_without_contact,
+            estimator_velocity_rms_mps: 0.0,
+            estimator_position_drift_m: 0.0,
+            estimator_height_rms_m: 0.0,
             critic: None,
             mismatch: Default::default(),
             randomization: None,

@@ -19,6 +19,7 @@ enum Stream {
     Pushes = 2,
     Commands = 3,
     Observation = 4,
+    Sensors = 5,
 }
 
 /// A seeded source of uniform and normal numbers.
@@ -30,6 +31,11 @@ impl Draw {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(stream as u64);
         Self(rng)
+    }
+
+    /// The sensors' noise source of a run with `seed`.
+    pub fn sensors(seed: u64) -> Self {
+        Self::new(seed, Stream::Sensors)
     }
 
     /// Uniform in [0, 1), 53 random bits.
@@ -177,12 +183,15 @@ impl Observer {
     }
 }
 
-/// `truth` with `noise` added to the SRB part of the state (CoM position and velocity,
-/// Euler angles, body angular velocity); the feet and joints stay exact.
+/// `truth` with `noise` added to the SRB part of the state (CoM position and velocity —
+/// the trunk's with them —, Euler angles, body angular velocity); the feet and joints stay
+/// exact.
 pub fn observed(truth: &RobotState, noise: &State) -> RobotState {
     let mut s = truth.clone();
     for k in 0..3 {
         s.com_position[k] += noise[k];
+        s.trunk_position[k] += noise[k];
+        s.trunk_velocity[k] += noise[6 + k];
         s.euler[k] += noise[3 + k];
         s.com_velocity[k] += noise[6 + k];
         s.omega_body[k] += noise[9 + k];

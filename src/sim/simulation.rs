@@ -32,7 +32,7 @@ use thiserror::Error;
 use super::build::Parts;
 use super::disturbance::Disturbances;
 use super::metrics::{Metrics, Status, Summary};
-use super::random::{observed, Draws, Observer};
+use super::random::{observed, Draw, Draws, Observer};
 use super::run::abandon;
 use super::stop::StopToken;
 use super::termination::FallCheck;
@@ -40,6 +40,7 @@ use super::timeline::CommandTimeline;
 use crate::control::delay::DelayCompensator;
 use crate::control::mpc::{MpcError, MpcInput, MpcOutput, Outcome};
 use crate::control::ForcePlanner;
+use crate::estimator::Perception;
 use crate::locomotion::gait::{Gait, GaitError};
 use crate::locomotion::planner::LegPlanner;
 use crate::locomotion::reference::Reference;
@@ -120,6 +121,10 @@ pub struct PlannerTick {
 pub struct Simulation<'a> {
     scenario: Scenario,
     plant: Delayed<Box<dyn Plant>>,
+    /// The controller's view of the robot: estimator and nominal model.
+    perception: Perception,
+    /// The sensors' noise.
+    sensor_noise: Draw,
     planner: Box<dyn ForcePlanner>,
     delay: DelayCompensator,
     legs: LegPlanner,
@@ -172,6 +177,7 @@ impl<'a> Simulation<'a> {
             scenario,
             draws,
             plant,
+            perception,
             planner,
             delay,
             legs,
@@ -217,11 +223,13 @@ impl<'a> Simulation<'a> {
             commands: CommandTimeline::new(draws.jittered(&scenario.commands), rest),
             disturbances: Disturbances::new(pushes),
             observer: Observer::new(scenario.seed, &scenario.randomize.observation),
+            sensor_noise: Draw::sensors(scenario.seed),
             draws,
             fall: FallCheck::new(&scenario.termination),
             steps: (scenario.duration / dt).round() as usize,
             scenario,
             plant,
+            perception,
             planner,
             delay,
             legs,
@@ -294,9 +302,16 @@ impl<'a> Simulation<'a> {
         let mut truth = self.plant.state().clone();
         self.yaw = unwrap_near(truth.euler.z, self.yaw);
         truth.euler.z = self.yaw;
-        // What the controller sees: the exact state, or the state with observation noise.
-        let seen = self.observer.noise().map(|n| observed(&truth, &n));
-        let state = seen.as_ref().unwrap_or(&truth);
+        // What the controller sees: its estimate completed by its nominal model, with any
+        // observation noise on top.
+        let noise = &mut self.sensor_noise;
+        let view = self
+            .perception
+            .perceive(&self.plant, &truth, &mut || noise.normal())?;
+        let seen = self.observer.noise().map(|n| observed(view, &n));
+        let view = seen.unwrap_or_else(|| view.clone());
+        self.perception.score(&view, &truth);
+        let state = &view;
 
         self.telemetry_frame(t);
         if self.stop.requested() {
@@ -517,6 +532,10 @@ impl<'a> Simulation<'a> {
         summary.critic = self.planner.critic().map(|c| c.into());
         summary.riccati_fallbacks = self.planner.riccati_fallbacks();
         summary.mismatch = self.scenario.mismatch.clone();
+        let accuracy = self.perception.accuracy().summary();
+        summary.estimator_velocity_rms_mps = accuracy.velocity_rms_mps;
+        summary.estimator_position_drift_m = accuracy.position_drift_m;
+        summary.estimator_height_rms_m = accuracy.height_rms_m;
         if !self.draws.is_nominal() || self.scenario.randomize.observation.is_on() {
             summary.randomization = Some(self.draws.clone());
         }

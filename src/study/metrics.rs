@@ -50,7 +50,7 @@ impl Value {
 type Getter = fn(&Summary) -> Value;
 
 /// Every metric, in column order: name and how to read it.
-const METRICS: [(&str, Getter); 26] = [
+const METRICS: [(&str, Getter); 29] = [
     ("status", |s| Value::Status(s.status)),
     ("sim_time_s", |s| Value::Real(s.sim_time_s)),
     ("distance_m", |s| Value::Real(s.distance_m)),
@@ -88,6 +88,15 @@ const METRICS: [(&str, Getter); 26] = [
     }),
     ("force_without_contact_ns", |s| {
         Value::Real(s.force_without_contact_ns)
+    }),
+    ("estimator_velocity_rms_mps", |s| {
+        Value::Real(s.estimator_velocity_rms_mps)
+    }),
+    ("estimator_position_drift_m", |s| {
+        Value::Real(s.estimator_position_drift_m)
+    }),
+    ("estimator_height_rms_m", |s| {
+        Value::Real(s.estimator_height_rms_m)
     }),
     ("tracking_vx_mps", |s| tracked(s, 0)),
     ("tracking_vy_mps", |s| tracked(s, 1)),

@@ -1,5 +1,6 @@
 //! Model mismatch applied to the loaded MuJoCo model: payload, link mass and inertia
-//! scaling, foot and floor friction, torque-limit scaling.
+//! scaling, joint damping and friction scaling, foot and floor friction, torque-limit
+//! scaling and the motors' speed limit.
 
 use std::path::Path;
 
@@ -38,6 +39,7 @@ impl MujocoPlant {
             .filter(|&b| b != trunk)
             .collect();
         let feet: Vec<usize> = plant.legs.iter().map(|l| l.foot_geom).collect();
+        let dofs: Vec<usize> = plant.legs.iter().flat_map(|l| l.dof).collect();
         // SAFETY: only values change (masses, inertias, CoM positions and frames, friction);
         // no size, count, index or address, as `model_mut` requires.
         let model = unsafe { plant.data.model_mut() };
@@ -47,6 +49,10 @@ impl MujocoPlant {
                 model.body_inertia_mut()[b][k] *=
                     mismatch.link_inertia_scale * mismatch.link_mass_scale;
             }
+        }
+        for &dof in &dofs {
+            model.dof_damping_mut()[dof] *= mismatch.joint_damping_scale;
+            model.dof_frictionloss_mut()[dof] *= mismatch.joint_friction_scale;
         }
         if mismatch.payload_mass > 0.0 {
             let q = model.body_iquat()[trunk];
@@ -106,6 +112,7 @@ impl MujocoPlant {
                 }
             }
         }
+        plant.motor_speed_limit = mismatch.motor_speed_limit;
         for limit in plant.torque_limits.iter_mut() {
             limit[0] *= mismatch.torque_limit_scale;
             limit[1] *= mismatch.torque_limit_scale;

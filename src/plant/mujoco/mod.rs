@@ -21,6 +21,8 @@ use nalgebra::{Matrix3, Vector3};
 mod edit;
 mod geometry;
 mod inspect;
+mod nominal;
+mod sensors;
 pub mod shipped;
 mod state;
 mod terrain;
@@ -30,11 +32,13 @@ pub use state::CONTACT_THRESHOLD;
 use warnings::WARNING_NAMES;
 
 pub use inspect::ModelInfo;
+pub use nominal::NominalModel;
 
 use super::terrain::Terrain;
 use super::visual::{BodyPose, Visual};
 use super::{
-    JointTorques, LegCommand, Plant, PlantError, RobotState, JOINT_SUFFIXES, LEG_NAMES, NJOINTS,
+    JointTorques, LegCommand, Plant, PlantError, RobotModel, RobotState, Sensors, JOINT_SUFFIXES,
+    LEG_NAMES, NJOINTS,
 };
 use crate::model::params::{BodyInertial, SrbParams};
 
@@ -76,6 +80,10 @@ pub struct MujocoPlant {
     contact_threshold: f64,
     /// The ground reaction force on each foot over the last step (world, N).
     foot_forces: [Vector3<f64>; 4],
+    /// The sensors the estimator reads, or which one the model lacks.
+    sensor_binding: Result<sensors::SensorBinding, String>,
+    /// Joint speed at which a motor's torque has fallen to zero (rad/s; none: no limit).
+    motor_speed_limit: Option<f64>,
 }
 
 fn missing(path: &Path, kind: &'static str, name: &str) -> PlantError {
@@ -166,6 +174,7 @@ impl MujocoPlant {
             .ok_or_else(|| missing(&path, "keyframe", STAND_KEY))?;
 
         let mut torque_limits = [[0.0; 2]; NJOINTS];
+        let mut joint_ids = [0; NJOINTS];
         let mut legs = Vec::with_capacity(4);
         for (leg, leg_name) in LEG_NAMES.iter().enumerate() {
             let mut qpos = [0; 3];
@@ -182,6 +191,7 @@ impl MujocoPlant {
                         message: format!("joint `{name}` is not a hinge"),
                     });
                 }
+                joint_ids[3 * leg + k] = joint;
                 qpos[k] = model.jnt_qposadr()[joint] as usize;
                 dof[k] = model.jnt_dofadr()[joint] as usize;
                 let act = (0..model.ffi().nu as usize)
@@ -260,6 +270,7 @@ impl MujocoPlant {
             });
         }
         let legs: [LegBinding; 4] = legs.try_into().expect("four legs were bound");
+        let sensor_binding = sensors::bind(&model, trunk, &legs, &joint_ids);
         let data = MjData::new(Box::new(model));
         let mut plant = Self {
             path,
@@ -281,6 +292,8 @@ impl MujocoPlant {
             jacp: Vec::new(),
             contact_threshold: CONTACT_THRESHOLD,
             foot_forces: [Vector3::zeros(); 4],
+            sensor_binding,
+            motor_speed_limit: None,
         };
         plant.reset()?;
         plant.srb = plant.composite_params();
@@ -343,11 +356,12 @@ impl MujocoPlant {
                 detail: format!("torque {i} is {}", torques[i]),
             });
         }
+        let qd = self.state.joint_velocities;
         let ctrl = self.data.ctrl_mut();
         for (leg, binding) in self.legs.iter().enumerate() {
             for k in 0..3 {
                 let j = 3 * leg + k;
-                let [lo, hi] = self.torque_limits[j];
+                let [lo, hi] = speed_limited(self.torque_limits[j], qd[j], self.motor_speed_limit);
                 ctrl[binding.actuator[k]] = torques[j].clamp(lo, hi);
             }
         }
@@ -470,6 +484,23 @@ impl MujocoPlant {
     }
 }
 
+/// The torque range `[lo, hi]` of a motor turning at `speed` under the DC motor's
+/// torque–speed line: the torque that drives the joint along its motion falls linearly from
+/// the full limit at rest to zero at `limit`; braking torque keeps the full limit.
+pub fn speed_limited([lo, hi]: [f64; 2], speed: f64, limit: Option<f64>) -> [f64; 2] {
+    let Some(limit) = limit else {
+        return [lo, hi];
+    };
+    let left = (1.0 - speed.abs() / limit).max(0.0);
+    if speed > 0.0 {
+        [lo, hi * left]
+    } else if speed < 0.0 {
+        [lo * left, hi]
+    } else {
+        [lo, hi]
+    }
+}
+
 fn mat3(m: &[f64; 9]) -> Matrix3<f64> {
     Matrix3::from_row_slice(m)
 }
@@ -499,6 +530,14 @@ impl Plant for MujocoPlant {
 
     fn srb_params(&self) -> &SrbParams {
         &self.srb
+    }
+
+    fn sensors(&self) -> Result<Sensors, PlantError> {
+        self.read_sensors()
+    }
+
+    fn nominal_model(&self) -> Result<Option<Box<dyn RobotModel>>, PlantError> {
+        Ok(Some(Box::new(NominalModel::load(&self.path)?)))
     }
 
     fn step(&mut self, command: &LegCommand) -> Result<(), PlantError> {

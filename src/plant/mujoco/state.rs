@@ -18,8 +18,23 @@ impl MujocoPlant {
         self.refresh_state();
     }
 
-    /// Re-reads the plain state from `mjData` (positions and velocities must be current).
+    /// Re-reads the plain state from `mjData` (positions and velocities must be current),
+    /// with the feet's last forces and the contact sensor on them.
     pub(super) fn refresh_state(&mut self) {
+        self.read_kinematics();
+        for (leg, foot) in self.state.feet.iter_mut().enumerate() {
+            foot.force = self.foot_forces[leg];
+        }
+        // The foot's contact sensor: what a real robot has, a threshold on the foot force.
+        for foot in self.state.feet.iter_mut() {
+            foot.contact = foot.force.z > self.contact_threshold;
+        }
+    }
+
+    /// Reads everything but the feet's forces and contacts from `mjData`: kinematics
+    /// (`mj_kinematics`, `mj_comPos`), velocities (`mj_comVel`) and the bias forces
+    /// (`mj_rne`) must be current, as after `mj_step1` or `mj_forward`.
+    pub(super) fn read_kinematics(&mut self) {
         self.data.subtree_vel();
         let trunk = self.trunk;
         let jacp = &mut self.jacp;
@@ -30,18 +45,22 @@ impl MujocoPlant {
         let bias = d.qfrc_bias();
         let damping = d.model().dof_damping();
         let frictionloss = d.model().dof_frictionloss();
+        let (free, dof) = (self.free_qpos, self.trunk_dof);
         let mut state = RobotState {
             time: d.time(),
             com_position: Vector3::from(d.subtree_com()[trunk]),
             com_velocity: Vector3::from(d.subtree_linvel()[trunk]),
             trunk_position: Vector3::from(d.xpos()[trunk]),
+            trunk_velocity: Vector3::new(qvel[dof], qvel[dof + 1], qvel[dof + 2]),
+            trunk_quaternion: [
+                qpos[free + 3],
+                qpos[free + 4],
+                qpos[free + 5],
+                qpos[free + 6],
+            ],
             euler: euler_zyx(&rotation),
             rotation,
-            omega_body: Vector3::new(
-                qvel[self.trunk_dof + 3],
-                qvel[self.trunk_dof + 4],
-                qvel[self.trunk_dof + 5],
-            ),
+            omega_body: Vector3::new(qvel[dof + 3], qvel[dof + 4], qvel[dof + 5]),
             ..RobotState::default()
         };
         for (leg, b) in self.legs.iter().enumerate() {
@@ -87,13 +106,6 @@ impl MujocoPlant {
                 contact: false,
                 force: Vector3::zeros(),
             };
-        }
-        for (leg, foot) in state.feet.iter_mut().enumerate() {
-            foot.force = self.foot_forces[leg];
-        }
-        // The foot's contact sensor: what a real robot has, a threshold on the foot force.
-        for foot in state.feet.iter_mut() {
-            foot.contact = foot.force.z > self.contact_threshold;
         }
         self.state = state;
     }

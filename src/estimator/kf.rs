@@ -1,0 +1,348 @@
+//! A linear Kalman filter of the kind legged robots run (MIT Cheetah's, Bledt et al. 2018):
+//! state `x = [p, v, f₁…f₄]` — trunk origin position and velocity and the four foot
+//! positions, world frame, 18 numbers — with the IMU's acceleration as the input and leg
+//! kinematics as the measurements. Orientation is the IMU's.
+//!
+//! ```text
+//! predict   p ← p + v δ + ½ a δ²,  v ← v + a δ,  fᵢ ← fᵢ       a = R a_imu + g
+//! measure   fᵢ − p = R rᵢ(q)                                   (foot relative to trunk)
+//!           v      = −(ω × R rᵢ + R Jᵢ q̇)                       (a planted foot is still)
+//! ```
+//!
+//! A foot's trust `tᵢ ∈ [0, 1]` ramps up over `trust_ramp_s` after its force sensor fires
+//! and scales with its force up to `trust_force` (so it ramps down as the leg unloads
+//! before lift-off); an untrusted foot's measurements and its position's process noise are
+//! `1 + (1 − tᵢ) · untrusted_scale` times larger, so a swing foot moves freely and says
+//! nothing about the trunk's velocity. Nothing measures the absolute position: it is dead
+//! reckoning from the start pose, anchored by the stance feet (no ground-height
+//! assumption, so it holds on steps and slopes).
+
+use nalgebra::{Cholesky, SMatrix, SVector, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// State size.
+pub const NS: usize = 18;
+type Mat = SMatrix<f64, NS, NS>;
+type Vec18 = SVector<f64, NS>;
+const P: usize = 0;
+const V: usize = 3;
+const F: usize = 6;
+
+/// `[estimator.kf]`: the filter's noise model (standard deviations).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct KfSettings {
+    /// Process noise on the trunk position (m/√s).
+    pub process_position: f64,
+    /// Process noise on the trunk velocity: unmodelled acceleration (m/s²/√s).
+    pub process_velocity: f64,
+    /// Process noise on a trusted foot's position: slip (m/√s).
+    pub process_foot: f64,
+    /// Leg kinematics, foot relative to trunk (m).
+    pub measurement_position: f64,
+    /// Leg kinematics, trunk velocity from a planted foot (m/s).
+    pub measurement_velocity: f64,
+    /// How much less an untrusted foot is believed (the factor at zero trust, minus 1).
+    pub untrusted_scale: f64,
+    /// Time after touchdown over which a foot's trust ramps to 1 (s).
+    pub trust_ramp_s: f64,
+    /// Foot force at and above which a foot is fully trusted (N).
+    pub trust_force: f64,
+}
+
+impl Default for KfSettings {
+    fn default() -> Self {
+        Self {
+            process_position: 0.02,
+            process_velocity: 2.0,
+            process_foot: 0.02,
+            measurement_position: 0.003,
+            measurement_velocity: 0.05,
+            untrusted_scale: 1e3,
+            trust_ramp_s: 0.03,
+            trust_force: 40.0,
+        }
+    }
+}
+
+impl KfSettings {
+    /// Checks ranges: `(field, allowed range, value)` of the first bad one.
+    pub fn check(&self) -> Result<(), (&'static str, &'static str, String)> {
+        for (field, v) in [
+            ("process_position", self.process_position),
+            ("process_velocity", self.process_velocity),
+            ("process_foot", self.process_foot),
+            ("measurement_position", self.measurement_position),
+            ("measurement_velocity", self.measurement_velocity),
+            ("trust_force", self.trust_force),
+        ] {
+            if !(v.is_finite() && v > 0.0 && v <= 1e3) {
+                return Err((field, "(0, 1000]", v.to_string()));
+            }
+        }
+        for (field, v, range, max) in [
+            ("untrusted_scale", self.untrusted_scale, "[0, 1e9]", 1e9),
+            ("trust_ramp_s", self.trust_ramp_s, "[0, 10] s", 10.0),
+        ] {
+            if !(v.is_finite() && (0.0..=max).contains(&v)) {
+                return Err((field, range, v.to_string()));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One foot's kinematic measurement: its position relative to the trunk origin and the
+/// trunk velocity it implies if planted (both world frame), and its trust.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FootMeasurement {
+    /// `R rᵢ(q)` (m).
+    pub relative: Vector3<f64>,
+    /// `−(ω × R rᵢ + R Jᵢ q̇)` (m/s).
+    pub velocity: Vector3<f64>,
+    /// `tᵢ ∈ [0, 1]`.
+    pub trust: f64,
+}
+
+/// The filter.
+#[derive(Clone, Debug)]
+pub struct Kf {
+    settings: KfSettings,
+    x: Vec18,
+    p: Mat,
+    /// Touchdown time of each foot in contact (none: in the air).
+    touchdown: [Option<f64>; 4],
+}
+
+impl Kf {
+    /// Starts at trunk position `p0` (known: the odometry's origin), velocity unknown
+    /// (zero, ±0.5 m/s), the feet at `p0` plus their `relative` positions.
+    pub fn new(settings: KfSettings, p0: Vector3<f64>, relative: &[Vector3<f64>; 4]) -> Self {
+        let mut x = Vec18::zeros();
+        x.fixed_rows_mut::<3>(P).copy_from(&p0);
+        let mut p = Mat::zeros();
+        for k in 0..3 {
+            p[(V + k, V + k)] = 0.25;
+        }
+        for (i, r) in relative.iter().enumerate() {
+            x.fixed_rows_mut::<3>(F + 3 * i).copy_from(&(p0 + r));
+            for k in 0..3 {
+                p[(F + 3 * i + k, F + 3 * i + k)] = 1e-6;
+            }
+        }
+        Self {
+            settings,
+            x,
+            p,
+            touchdown: [None; 4],
+        }
+    }
+
+    /// Trunk position (m).
+    pub fn position(&self) -> Vector3<f64> {
+        self.x.fixed_rows::<3>(P).into()
+    }
+
+    /// Trunk velocity (m/s).
+    pub fn velocity(&self) -> Vector3<f64> {
+        self.x.fixed_rows::<3>(V).into()
+    }
+
+    /// Foot `i`'s position (m).
+    pub fn foot(&self, i: usize) -> Vector3<f64> {
+        self.x.fixed_rows::<3>(F + 3 * i).into()
+    }
+
+    /// Foot trust at time `t` from the force sensors: ramps over `trust_ramp_s` from the
+    /// touchdown (`contact` rising), scaled by `force / trust_force`.
+    pub fn trust(&mut self, t: f64, contact: &[bool; 4], force: &[f64; 4]) -> [f64; 4] {
+        let s = &self.settings;
+        std::array::from_fn(|i| {
+            if !contact[i] {
+                self.touchdown[i] = None;
+                return 0.0;
+            }
+            let t0 = *self.touchdown[i].get_or_insert(t);
+            let ramp = if s.trust_ramp_s > 0.0 {
+                ((t - t0) / s.trust_ramp_s).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            ramp * (force[i] / s.trust_force).clamp(0.0, 1.0)
+        })
+    }
+
+    /// The time update over `dt` under world acceleration `a` (gravity included), with
+    /// the feet's trusts for their process noise.
+    pub fn predict(&mut self, a: &Vector3<f64>, dt: f64, trust: &[f64; 4]) {
+        let v = self.velocity();
+        let p = self.position() + v * dt + a * (0.5 * dt * dt);
+        self.x.fixed_rows_mut::<3>(P).copy_from(&p);
+        self.x.fixed_rows_mut::<3>(V).copy_from(&(v + a * dt));
+        // P ← A P Aᵀ with A = I + dt E, E moving v into p: done by rows then columns.
+        for c in 0..NS {
+            for k in 0..3 {
+                let add = dt * self.p[(V + k, c)];
+                self.p[(P + k, c)] += add;
+            }
+        }
+        for r in 0..NS {
+            for k in 0..3 {
+                let add = dt * self.p[(r, V + k)];
+                self.p[(r, P + k)] += add;
+            }
+        }
+        let s = &self.settings;
+        for k in 0..3 {
+            self.p[(P + k, P + k)] += s.process_position.powi(2) * dt;
+            self.p[(V + k, V + k)] += s.process_velocity.powi(2) * dt;
+        }
+        for (i, t) in trust.iter().enumerate() {
+            let q = s.process_foot.powi(2) * dt * (1.0 + (1.0 - t) * s.untrusted_scale);
+            for k in 0..3 {
+                self.p[(F + 3 * i + k, F + 3 * i + k)] += q;
+            }
+        }
+    }
+
+    /// The measurement update with every foot's kinematics, one foot at a time.
+    pub fn update(&mut self, feet: &[FootMeasurement; 4]) {
+        let s = self.settings.clone();
+        for (i, m) in feet.iter().enumerate() {
+            let scale = 1.0 + (1.0 - m.trust) * s.untrusted_scale;
+            let fi = F + 3 * i;
+            // H: rows 0–2 pick fᵢ − p, rows 3–5 pick v. P Hᵀ (18 × 6) column by column.
+            let mut pht = SMatrix::<f64, NS, 6>::zeros();
+            for k in 0..3 {
+                for r in 0..NS {
+                    pht[(r, k)] = self.p[(r, fi + k)] - self.p[(r, P + k)];
+                    pht[(r, 3 + k)] = self.p[(r, V + k)];
+                }
+            }
+            let mut sm = SMatrix::<f64, 6, 6>::zeros();
+            for c in 0..6 {
+                for k in 0..3 {
+                    sm[(k, c)] = pht[(fi + k, c)] - pht[(P + k, c)];
+                    sm[(3 + k, c)] = pht[(V + k, c)];
+                }
+            }
+            for k in 0..3 {
+                sm[(k, k)] += s.measurement_position.powi(2) * scale;
+                sm[(3 + k, 3 + k)] += s.measurement_velocity.powi(2) * scale;
+            }
+            let sm = (sm + sm.transpose()) * 0.5;
+            let Some(chol) = Cholesky::new(sm) else {
+                continue;
+            };
+            let predicted_rel = self.foot(i) - self.position();
+            let mut innovation = SVector::<f64, 6>::zeros();
+            innovation
+                .fixed_rows_mut::<3>(0)
+                .copy_from(&(m.relative - predicted_rel));
+            innovation
+                .fixed_rows_mut::<3>(3)
+                .copy_from(&(m.velocity - self.velocity()));
+            // K = P Hᵀ S⁻¹ (S symmetric): Kᵀ = S⁻¹ H P.
+            let kt = chol.solve(&pht.transpose());
+            self.x += kt.transpose() * innovation;
+            self.p -= kt.transpose() * pht.transpose();
+            self.p = (self.p + self.p.transpose()) * 0.5;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn still(relative: &[Vector3<f64>; 4], trust: f64) -> [FootMeasurement; 4] {
+        std::array::from_fn(|i| FootMeasurement {
+            relative: relative[i],
+            velocity: Vector3::zeros(),
+            trust,
+        })
+    }
+
+    #[test]
+    fn a_robot_at_rest_stays_put_and_learns_it_is_still() {
+        let rel = [
+            Vector3::new(0.18, -0.13, -0.3),
+            Vector3::new(0.18, 0.13, -0.3),
+            Vector3::new(-0.18, -0.13, -0.3),
+            Vector3::new(-0.18, 0.13, -0.3),
+        ];
+        let p0 = Vector3::new(1.0, 2.0, 0.3);
+        let mut kf = Kf::new(KfSettings::default(), p0, &rel);
+        // A wrong initial velocity guess is corrected by the planted feet.
+        kf.x[V] = 0.4;
+        for _ in 0..500 {
+            kf.predict(&Vector3::zeros(), 0.002, &[1.0; 4]);
+            kf.update(&still(&rel, 1.0));
+        }
+        assert!(kf.velocity().norm() < 1e-3, "{}", kf.velocity());
+        assert!((kf.position() - p0).norm() < 0.01, "{}", kf.position());
+    }
+
+    #[test]
+    fn walking_at_constant_speed_is_tracked_from_the_feet() {
+        // The trunk moves at 0.5 m/s; the feet stay planted, so their relative position
+        // falls behind at that speed and each says v = 0.5 m/s.
+        let v = Vector3::new(0.5, 0.0, 0.0);
+        let feet0 = [
+            Vector3::new(0.18, -0.13, 0.0),
+            Vector3::new(0.18, 0.13, 0.0),
+            Vector3::new(-0.18, -0.13, 0.0),
+            Vector3::new(-0.18, 0.13, 0.0),
+        ];
+        let p0 = Vector3::new(0.0, 0.0, 0.3);
+        let rel0 = feet0.map(|f| f - p0);
+        let mut kf = Kf::new(KfSettings::default(), p0, &rel0);
+        let dt = 0.002;
+        for k in 1..=250 {
+            let p = p0 + v * (k as f64 * dt);
+            kf.predict(&Vector3::zeros(), dt, &[1.0; 4]);
+            let m = std::array::from_fn(|i| FootMeasurement {
+                relative: feet0[i] - p,
+                velocity: v,
+                trust: 1.0,
+            });
+            kf.update(&m);
+        }
+        let p = p0 + v * 0.5;
+        assert!((kf.velocity() - v).norm() < 0.01, "{}", kf.velocity());
+        assert!((kf.position() - p).norm() < 0.01, "{}", kf.position());
+        // An untrusted foot is not believed: a swing foot saying v = 5 m/s changes little.
+        let before = kf.velocity();
+        let mut m = still(&rel0, 1.0);
+        for (i, f) in m.iter_mut().enumerate() {
+            f.relative = feet0[i] - p;
+            f.velocity = v;
+        }
+        m[0].velocity = Vector3::new(5.0, 0.0, 0.0);
+        m[0].trust = 0.0;
+        kf.predict(&Vector3::zeros(), dt, &[0.0, 1.0, 1.0, 1.0]);
+        kf.update(&m);
+        assert!((kf.velocity() - before).norm() < 0.01, "{}", kf.velocity());
+    }
+
+    #[test]
+    fn trust_ramps_from_touchdown_and_with_force() {
+        let mut kf = Kf::new(
+            KfSettings::default(),
+            Vector3::zeros(),
+            &[Vector3::zeros(); 4],
+        );
+        let on = [true, true, false, false];
+        let f = [100.0, 20.0, 0.0, 0.0];
+        assert_eq!(kf.trust(1.0, &on, &f), [0.0, 0.0, 0.0, 0.0]);
+        let t = kf.trust(1.015, &on, &f);
+        assert!(
+            (t[0] - 0.5).abs() < 1e-9 && (t[1] - 0.25).abs() < 1e-9,
+            "{t:?}"
+        );
+        assert_eq!(kf.trust(1.1, &on, &f)[0], 1.0);
+        // Lifting off resets the ramp.
+        kf.trust(1.2, &[false; 4], &[0.0; 4]);
+        assert_eq!(kf.trust(1.3, &on, &f)[0], 0.0);
+    }
+}

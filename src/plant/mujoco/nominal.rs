@@ -1,0 +1,62 @@
+//! The controller's nominal model: a second copy of the robot's MJCF, loaded without any
+//! mismatch, evaluated at the base and joint states the controller believes. It runs the
+//! same MuJoCo functions the plant's step does for its state (`mj_kinematics`,
+//! `mj_comPos`, `mj_comVel`, `mj_rne`), so on the nominal plant and the true state it gives
+//! bit-identical numbers.
+
+use std::path::Path;
+
+use super::MujocoPlant;
+use crate::plant::{BaseState, PlantError, RobotModel, RobotState};
+
+/// The nominal robot, evaluated on demand.
+pub struct NominalModel {
+    model: MujocoPlant,
+}
+
+impl NominalModel {
+    /// Loads the model at `path` (no terrain, no mismatch).
+    pub fn load(path: &Path) -> Result<Self, PlantError> {
+        Ok(Self {
+            model: MujocoPlant::load(path)?,
+        })
+    }
+}
+
+impl RobotModel for NominalModel {
+    fn evaluate(&mut self, base: &BaseState) -> &RobotState {
+        let m = &mut self.model;
+        let (free, dof) = (m.free_qpos, m.trunk_dof);
+        let qpos = m.data.qpos_mut();
+        qpos[free..free + 3].copy_from_slice(base.position.as_slice());
+        qpos[free + 3..free + 7].copy_from_slice(&base.quaternion);
+        for (leg, b) in m.legs.iter().enumerate() {
+            for k in 0..3 {
+                qpos[b.qpos[k]] = base.joint_positions[3 * leg + k];
+            }
+        }
+        let qvel = m.data.qvel_mut();
+        qvel[dof..dof + 3].copy_from_slice(base.velocity.as_slice());
+        qvel[dof + 3..dof + 6].copy_from_slice(base.omega_body.as_slice());
+        for (leg, b) in m.legs.iter().enumerate() {
+            for k in 0..3 {
+                qvel[b.dof[k]] = base.joint_velocities[3 * leg + k];
+            }
+        }
+        // SAFETY: model and data belong together and are valid; these are the stages of
+        // mj_step1 that the state reads, and `qfrc_bias` is the data's own nv-long array
+        // (as mj_fwdVelocity passes it).
+        unsafe {
+            let model = m.data.model().ffi() as *const _;
+            let data = m.data.ffi_mut();
+            data.time = base.time;
+            mujoco_rs::mujoco_c::mj_kinematics(model, data);
+            mujoco_rs::mujoco_c::mj_comPos(model, data);
+            mujoco_rs::mujoco_c::mj_comVel(model, data);
+            let bias = data.qfrc_bias;
+            mujoco_rs::mujoco_c::mj_rne(model, data, 0, bias);
+        }
+        m.read_kinematics();
+        &m.state
+    }
+}
