@@ -7,15 +7,20 @@
 //! predict   p ← p + v δ + ½ a δ²,  v ← v + a δ,  fᵢ ← fᵢ       a = R a_imu + g
 //! measure   fᵢ − p = R rᵢ(q)                                   (foot relative to trunk)
 //!           v      = −(ω × R rᵢ + R Jᵢ q̇)                       (a planted foot is still)
+//!           fᵢ,z   = h(fᵢ,x, fᵢ,y) + ρ                         (it stands on the ground)
 //! ```
 //!
-//! A foot's trust `tᵢ ∈ [0, 1]` ramps up over `trust_ramp_s` after its force sensor fires
-//! and scales with its force up to `trust_force` (so it ramps down as the leg unloads
-//! before lift-off); an untrusted foot's measurements and its position's process noise are
+//! A foot's trust `tᵢ ∈ [0, 1]` ramps from 0 to 1 over the first `trust_window` of its
+//! scheduled stance and back to 0 over the last (the controller knows its own gait), is 0
+//! while its force sensor reads no contact, and ramps over `contact_ramp_s` from the
+//! sensed touchdown (a late foot still sinks and slides for ~15 ms after its impact); an untrusted foot's measurements and its position's process noise are
 //! `1 + (1 − tᵢ) · untrusted_scale` times larger, so a swing foot moves freely and says
-//! nothing about the trunk's velocity. Nothing measures the absolute position: it is dead
-//! reckoning from the start pose, anchored by the stance feet (no ground-height
-//! assumption, so it holds on steps and slopes).
+//! nothing about the trunk's velocity; a foot of zero trust is not measured at all. The
+//! horizontal position is dead reckoning from the start pose; the height is anchored by
+//! the planted feet standing on the ground the controller's terrain map gives (`h`, flat:
+//! 0; `ρ` the foot radius) — without it, a foot that sinks into a compliant ground at
+//! touchdown and climbs out over its stance walks the height estimate down by that depth
+//! every step.
 
 use nalgebra::{Cholesky, SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
@@ -42,25 +47,40 @@ pub struct KfSettings {
     pub measurement_position: f64,
     /// Leg kinematics, trunk velocity from a planted foot (m/s).
     pub measurement_velocity: f64,
+    /// Leg kinematics, vertical foot position relative to the trunk (m): the foot sinks
+    /// into a compliant ground at touchdown and climbs out over its stance.
+    pub measurement_position_z: f64,
+    /// Leg kinematics, vertical trunk velocity from a planted foot (m/s).
+    pub measurement_velocity_z: f64,
+    /// A planted foot's height above the terrain map's ground (m).
+    pub measurement_ground: f64,
     /// How much less an untrusted foot is believed (the factor at zero trust, minus 1).
     pub untrusted_scale: f64,
-    /// Time after touchdown over which a foot's trust ramps to 1 (s).
-    pub trust_ramp_s: f64,
-    /// Foot force at and above which a foot is fully trusted (N).
-    pub trust_force: f64,
+    /// Time over which a foot's trust ramps from its sensed touchdown (s).
+    pub contact_ramp_s: f64,
+    /// Squared Mahalanobis distance of a foot's velocity innovation beyond which it is
+    /// down-weighted (0: no gating).
+    pub outlier_gate: f64,
+    /// Fraction of a stance over which a foot's trust ramps up at its start and down at
+    /// its end.
+    pub trust_window: f64,
 }
 
 impl Default for KfSettings {
     fn default() -> Self {
         Self {
             process_position: 0.02,
-            process_velocity: 2.0,
+            process_velocity: 0.5,
             process_foot: 0.02,
             measurement_position: 0.003,
             measurement_velocity: 0.05,
+            measurement_position_z: 0.01,
+            measurement_velocity_z: 10.0,
+            measurement_ground: 0.005,
             untrusted_scale: 1e3,
-            trust_ramp_s: 0.03,
-            trust_force: 40.0,
+            trust_window: 0.2,
+            outlier_gate: 11.3,
+            contact_ramp_s: 0.04,
         }
     }
 }
@@ -74,7 +94,9 @@ impl KfSettings {
             ("process_foot", self.process_foot),
             ("measurement_position", self.measurement_position),
             ("measurement_velocity", self.measurement_velocity),
-            ("trust_force", self.trust_force),
+            ("measurement_position_z", self.measurement_position_z),
+            ("measurement_velocity_z", self.measurement_velocity_z),
+            ("measurement_ground", self.measurement_ground),
         ] {
             if !(v.is_finite() && v > 0.0 && v <= 1e3) {
                 return Err((field, "(0, 1000]", v.to_string()));
@@ -82,7 +104,9 @@ impl KfSettings {
         }
         for (field, v, range, max) in [
             ("untrusted_scale", self.untrusted_scale, "[0, 1e9]", 1e9),
-            ("trust_ramp_s", self.trust_ramp_s, "[0, 10] s", 10.0),
+            ("outlier_gate", self.outlier_gate, "[0, 1e6]", 1e6),
+            ("contact_ramp_s", self.contact_ramp_s, "[0, 10] s", 10.0),
+            ("trust_window", self.trust_window, "[0, 0.5]", 0.5),
         ] {
             if !(v.is_finite() && (0.0..=max).contains(&v)) {
                 return Err((field, range, v.to_string()));
@@ -98,8 +122,10 @@ impl KfSettings {
 pub struct FootMeasurement {
     /// `R rᵢ(q)` (m).
     pub relative: Vector3<f64>,
-    /// `−(ω × R rᵢ + R Jᵢ q̇)` (m/s).
+    /// `−(ω × R rᵢ + R Jᵢ q̇)` at the foot's lowest point (m/s).
     pub velocity: Vector3<f64>,
+    /// `h(fᵢ,x, fᵢ,y) + ρ`: where the foot's centre is when it stands on the ground (m).
+    pub ground: f64,
     /// `tᵢ ∈ [0, 1]`.
     pub trust: f64,
 }
@@ -110,8 +136,8 @@ pub struct Kf {
     settings: KfSettings,
     x: Vec18,
     p: Mat,
-    /// Touchdown time of each foot in contact (none: in the air).
-    touchdown: [Option<f64>; 4],
+    /// When each foot's sensor last began reading contact (none: no contact).
+    contact_since: [Option<f64>; 4],
 }
 
 impl Kf {
@@ -134,7 +160,7 @@ impl Kf {
             settings,
             x,
             p,
-            touchdown: [None; 4],
+            contact_since: [None; 4],
         }
     }
 
@@ -153,22 +179,27 @@ impl Kf {
         self.x.fixed_rows::<3>(F + 3 * i).into()
     }
 
-    /// Foot trust at time `t` from the force sensors: ramps over `trust_ramp_s` from the
-    /// touchdown (`contact` rising), scaled by `force / trust_force`.
-    pub fn trust(&mut self, t: f64, contact: &[bool; 4], force: &[f64; 4]) -> [f64; 4] {
-        let s = &self.settings;
-        std::array::from_fn(|i| {
-            if !contact[i] {
-                self.touchdown[i] = None;
-                return 0.0;
-            }
-            let t0 = *self.touchdown[i].get_or_insert(t);
-            let ramp = if s.trust_ramp_s > 0.0 {
-                ((t - t0) / s.trust_ramp_s).clamp(0.0, 1.0)
+    /// Foot trust at time `t` from each leg's progress through its scheduled stance
+    /// (`None`: in swing) and its contact sensor.
+    pub fn trust(&mut self, t: f64, stance: &[Option<f64>; 4], contact: &[bool; 4]) -> [f64; 4] {
+        let (w, ramp) = (self.settings.trust_window, self.settings.contact_ramp_s);
+        let ramped = |x: f64, over: f64| {
+            if over > 0.0 {
+                (x / over).clamp(0.0, 1.0)
             } else {
                 1.0
-            };
-            ramp * (force[i] / s.trust_force).clamp(0.0, 1.0)
+            }
+        };
+        std::array::from_fn(|i| {
+            if !contact[i] {
+                self.contact_since[i] = None;
+                return 0.0;
+            }
+            let since = *self.contact_since[i].get_or_insert(t);
+            match stance[i] {
+                Some(phase) => ramped(phase.min(1.0 - phase), w).min(ramped(t - since, ramp)),
+                None => 0.0,
+            }
         })
     }
 
@@ -209,39 +240,76 @@ impl Kf {
     pub fn update(&mut self, feet: &[FootMeasurement; 4]) {
         let s = self.settings.clone();
         for (i, m) in feet.iter().enumerate() {
+            if m.trust <= 0.0 {
+                // A foot in the air says nothing about the trunk.
+                continue;
+            }
             let scale = 1.0 + (1.0 - m.trust) * s.untrusted_scale;
             let fi = F + 3 * i;
-            // H: rows 0–2 pick fᵢ − p, rows 3–5 pick v. P Hᵀ (18 × 6) column by column.
-            let mut pht = SMatrix::<f64, NS, 6>::zeros();
-            for k in 0..3 {
-                for r in 0..NS {
+            // H: rows 0–2 pick fᵢ − p, rows 3–5 pick v, row 6 picks fᵢ,z. P Hᵀ (18 × 7).
+            let mut pht = SMatrix::<f64, NS, 7>::zeros();
+            for r in 0..NS {
+                for k in 0..3 {
                     pht[(r, k)] = self.p[(r, fi + k)] - self.p[(r, P + k)];
                     pht[(r, 3 + k)] = self.p[(r, V + k)];
                 }
+                pht[(r, 6)] = self.p[(r, fi + 2)];
             }
-            let mut sm = SMatrix::<f64, 6, 6>::zeros();
-            for c in 0..6 {
+            let mut hph = SMatrix::<f64, 7, 7>::zeros();
+            for c in 0..7 {
                 for k in 0..3 {
-                    sm[(k, c)] = pht[(fi + k, c)] - pht[(P + k, c)];
-                    sm[(3 + k, c)] = pht[(V + k, c)];
+                    hph[(k, c)] = pht[(fi + k, c)] - pht[(P + k, c)];
+                    hph[(3 + k, c)] = pht[(V + k, c)];
                 }
+                hph[(6, c)] = pht[(fi + 2, c)];
             }
-            for k in 0..3 {
-                sm[(k, k)] += s.measurement_position.powi(2) * scale;
-                sm[(3 + k, 3 + k)] += s.measurement_velocity.powi(2) * scale;
-            }
-            let sm = (sm + sm.transpose()) * 0.5;
-            let Some(chol) = Cholesky::new(sm) else {
-                continue;
-            };
+            let hph = (hph + hph.transpose()) * 0.5;
             let predicted_rel = self.foot(i) - self.position();
-            let mut innovation = SVector::<f64, 6>::zeros();
+            let mut innovation = SVector::<f64, 7>::zeros();
             innovation
                 .fixed_rows_mut::<3>(0)
                 .copy_from(&(m.relative - predicted_rel));
             innovation
                 .fixed_rows_mut::<3>(3)
                 .copy_from(&(m.velocity - self.velocity()));
+            innovation[6] = m.ground - self.foot(i).z;
+            let s_of = |velocity_scale: f64| {
+                let mut sm = hph;
+                let position = [
+                    s.measurement_position,
+                    s.measurement_position,
+                    s.measurement_position_z,
+                ];
+                let velocity = [
+                    s.measurement_velocity,
+                    s.measurement_velocity,
+                    s.measurement_velocity_z,
+                ];
+                for k in 0..3 {
+                    sm[(k, k)] += position[k].powi(2) * scale;
+                    sm[(3 + k, 3 + k)] += velocity[k].powi(2) * scale * velocity_scale;
+                }
+                sm[(6, 6)] += s.measurement_ground.powi(2) * scale;
+                sm
+            };
+            let mut sm = s_of(1.0);
+            // A foot that moves while it should be planted (an impact, a bounce, an early
+            // lift-off, a slip) disagrees with the IMU's prediction: beyond the gate its
+            // velocity is not believed (the trunk's velocity variance grows meanwhile, so a
+            // drifting estimate reopens the gate).
+            if s.outlier_gate > 0.0 {
+                let nu = innovation.fixed_rows::<3>(3).into_owned();
+                let svv = sm.fixed_view::<3, 3>(3, 3).into_owned();
+                if let Some(c) = Cholesky::new(svv) {
+                    let d2 = nu.dot(&c.solve(&nu));
+                    if d2 > s.outlier_gate {
+                        sm = s_of(1e12);
+                    }
+                }
+            }
+            let Some(chol) = Cholesky::new(sm) else {
+                continue;
+            };
             // K = P Hᵀ S⁻¹ (S symmetric): Kᵀ = S⁻¹ H P.
             let kt = chol.solve(&pht.transpose());
             self.x += kt.transpose() * innovation;
@@ -259,6 +327,7 @@ mod tests {
         std::array::from_fn(|i| FootMeasurement {
             relative: relative[i],
             velocity: Vector3::zeros(),
+            ground: 0.0,
             trust,
         })
     }
@@ -304,6 +373,7 @@ mod tests {
             let m = std::array::from_fn(|i| FootMeasurement {
                 relative: feet0[i] - p,
                 velocity: v,
+                ground: 0.0,
                 trust: 1.0,
             });
             kf.update(&m);
@@ -326,23 +396,25 @@ mod tests {
     }
 
     #[test]
-    fn trust_ramps_from_touchdown_and_with_force() {
+    fn trust_ramps_over_the_stance_and_needs_contact() {
         let mut kf = Kf::new(
             KfSettings::default(),
             Vector3::zeros(),
             &[Vector3::zeros(); 4],
         );
-        let on = [true, true, false, false];
-        let f = [100.0, 20.0, 0.0, 0.0];
-        assert_eq!(kf.trust(1.0, &on, &f), [0.0, 0.0, 0.0, 0.0]);
-        let t = kf.trust(1.015, &on, &f);
+        let stance = [Some(0.05), Some(0.5), Some(0.95), None];
+        // Touchdown sensed at t = 1: nothing is trusted yet; 15 ms later half (the ramp).
+        assert_eq!(kf.trust(1.0, &stance, &[true; 4]), [0.0; 4]);
+        let t = kf.trust(1.015, &stance, &[true; 4]);
         assert!(
-            (t[0] - 0.5).abs() < 1e-9 && (t[1] - 0.25).abs() < 1e-9,
+            (t[0] - 0.25).abs() < 1e-12 && (t[2] - 0.25).abs() < 1e-9,
             "{t:?}"
         );
-        assert_eq!(kf.trust(1.1, &on, &f)[0], 1.0);
-        // Lifting off resets the ramp.
-        kf.trust(1.2, &[false; 4], &[0.0; 4]);
-        assert_eq!(kf.trust(1.3, &on, &f)[0], 0.0);
+        assert!((t[1] - 0.5).abs() < 1e-9 && t[3] == 0.0, "{t:?}");
+        assert_eq!(kf.trust(1.1, &stance, &[true; 4])[1], 1.0);
+        // A scheduled stance foot whose sensor reads no contact is not trusted, and its
+        // ramp restarts when it does.
+        assert_eq!(kf.trust(1.2, &stance, &[false; 4])[1], 0.0);
+        assert_eq!(kf.trust(1.21, &stance, &[true; 4])[1], 0.0);
     }
 }

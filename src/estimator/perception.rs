@@ -6,6 +6,7 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use super::kf::{FootMeasurement, Kf};
 use super::{complete, of_truth, Accuracy, EstimatorKind, EstimatorSettings};
 use crate::model::rotation::unwrap_near;
+use crate::plant::terrain::Terrain;
 use crate::plant::{BaseState, Plant, PlantError, RobotModel, RobotState};
 
 /// The controller's perception of the robot.
@@ -14,6 +15,8 @@ pub struct Perception {
     /// The nominal model (none: the plant's state is the nominal model's already).
     model: Option<Box<dyn RobotModel>>,
     kf: Option<Kf>,
+    /// The controller's map of the ground.
+    terrain: Terrain,
     contact_threshold: f64,
     gravity: f64,
     dt: f64,
@@ -23,11 +26,13 @@ pub struct Perception {
 }
 
 impl Perception {
-    /// Perception of `plant` under `settings`; a foot is in contact while its force
-    /// exceeds `contact_threshold` (N). `kf` needs the plant's sensors and its model.
+    /// Perception of `plant` under `settings`, on the controller's map of the ground
+    /// `terrain`; a foot is in contact while its force exceeds `contact_threshold` (N).
+    /// `kf` needs the plant's sensors and its model.
     pub fn new(
         settings: &EstimatorSettings,
         plant: &dyn Plant,
+        terrain: Terrain,
         contact_threshold: f64,
     ) -> Result<Self, PlantError> {
         let model = plant.nominal_model()?;
@@ -44,6 +49,7 @@ impl Perception {
             settings: settings.clone(),
             model,
             kf: None,
+            terrain,
             contact_threshold,
             gravity: plant.srb_params().gravity,
             dt: plant.timestep(),
@@ -67,11 +73,13 @@ impl Perception {
     }
 
     /// The controller's view of the robot now. `truth` is the plant's state (read for
-    /// `ground_truth`, and scored against); `normal` draws the sensors' noise.
+    /// `ground_truth`, and scored against); `stance` each leg's progress through its
+    /// scheduled stance (`None` in swing); `normal` draws the sensors' noise.
     pub fn perceive(
         &mut self,
         plant: &dyn Plant,
         truth: &RobotState,
+        stance: &[Option<f64>; 4],
         normal: &mut dyn FnMut() -> f64,
     ) -> Result<&RobotState, PlantError> {
         match (&mut self.model, self.settings.kind) {
@@ -79,7 +87,7 @@ impl Perception {
             (Some(model), EstimatorKind::GroundTruth) => {
                 of_truth(model.as_mut(), truth, &mut self.view)
             }
-            (Some(_), EstimatorKind::Kf) => self.filter(plant, truth, normal)?,
+            (Some(_), EstimatorKind::Kf) => self.filter(plant, truth, stance, normal)?,
         }
         self.yaw = unwrap_near(self.view.euler.z, self.yaw);
         self.view.euler.z = self.yaw;
@@ -104,6 +112,7 @@ impl Perception {
         &mut self,
         plant: &dyn Plant,
         truth: &RobotState,
+        stance: &[Option<f64>; 4],
         normal: &mut dyn FnMut() -> f64,
     ) -> Result<(), PlantError> {
         let mut s = plant.sensors()?;
@@ -122,13 +131,14 @@ impl Perception {
         };
         let mut trust = [0.0; 4];
         if let Some(kf) = &mut self.kf {
-            trust = kf.trust(s.time, &contact, &s.foot_forces);
+            trust = kf.trust(s.time, stance, &contact);
             let a = q * s.accelerometer - Vector3::new(0.0, 0.0, self.gravity);
             kf.predict(&a, self.dt, &trust);
             base.position = kf.position();
             base.velocity = kf.velocity();
         }
         let model = self.model.as_mut().expect("kf runs on a model");
+        let radii = model.foot_radii();
         let force = s.foot_forces.map(|f| Vector3::new(0.0, 0.0, f));
         complete(model.as_mut(), &base, &contact, &force, &mut self.view);
         let view = &mut self.view;
@@ -142,10 +152,15 @@ impl Perception {
             self.kf = Some(Kf::new(self.settings.kf.clone(), base.position, &relative));
             return Ok(());
         };
-        let feet = std::array::from_fn(|i| FootMeasurement {
-            relative: relative[i],
-            velocity: base.velocity - view.feet[i].velocity,
-            trust: trust[i],
+        let terrain = &self.terrain;
+        let feet = std::array::from_fn(|i| {
+            let f = kf.foot(i);
+            FootMeasurement {
+                relative: relative[i],
+                velocity: base.velocity - view.feet[i].ground_velocity,
+                ground: terrain.height(f.x, f.y) + radii[i],
+                trust: trust[i],
+            }
         });
         kf.update(&feet);
         let dp = kf.position() - base.position;

@@ -139,6 +139,16 @@ impl Gait {
         Some(((self.phase(leg, t) - self.duty) / (1.0 - self.duty)).clamp(0.0, 1.0))
     }
 
+    /// Progress through the current stance, in [0, 1), or `None` in swing; standing (before
+    /// the gait starts, or a duty of 1) counts as mid-stance, 0.5.
+    pub fn stance_progress(&self, leg: usize, t: f64) -> Option<f64> {
+        if t < 0.0 || self.duty >= 1.0 {
+            return Some(0.5);
+        }
+        self.in_stance(leg, t)
+            .then(|| self.phase(leg, t) / self.duty)
+    }
+
     /// Time from `t` to leg `leg`'s next touchdown (0 in stance).
     pub fn time_to_touchdown(&self, leg: usize, t: f64) -> f64 {
         if self.in_stance(leg, t) {

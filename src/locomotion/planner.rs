@@ -163,6 +163,11 @@ impl LegPlanner {
         std::array::from_fn(|leg| self.gait.swing_progress(leg, t - self.gait_start))
     }
 
+    /// Progress of each leg through its scheduled stance at time `t` (`None` in swing).
+    pub fn stance_progress(&self, t: f64) -> [Option<f64>; NLEGS] {
+        std::array::from_fn(|leg| self.gait.stance_progress(leg, t - self.gait_start))
+    }
+
     /// Swing settings.
     pub fn swing_settings(&self) -> &SwingSettings {
         &self.swing

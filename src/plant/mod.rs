@@ -39,6 +39,9 @@ pub struct FootState {
     pub position: Vector3<f64>,
     /// Foot velocity in the world frame (m/s).
     pub velocity: Vector3<f64>,
+    /// Velocity of the foot's lowest point, world frame (m/s): zero for a planted foot
+    /// that rolls without slipping, while [`FootState::velocity`], the centre's, is not.
+    pub ground_velocity: Vector3<f64>,
     /// `∂position/∂q_leg`: the 3×3 Jacobian with respect to this leg's (hip, thigh, calf)
     /// joints, world frame.
     pub jacobian: Matrix3<f64>,

@@ -146,6 +146,7 @@ impl RigidBodyPlant {
         let feet = std::array::from_fn(|i| FootState {
             position: self.feet[i],
             velocity: (self.feet[i] - self.previous_feet[i]) / self.dt,
+            ground_velocity: (self.feet[i] - self.previous_feet[i]) / self.dt,
             jacobian: Matrix3::identity(),
             contact: self.contact[i],
             force: leg_force(&self.applied, i),

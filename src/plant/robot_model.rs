@@ -46,4 +46,6 @@ pub trait RobotModel {
     /// The state of the model at `base`: everything but the feet's contact and force (left
     /// false and zero). The same `base` gives bit-identical results.
     fn evaluate(&mut self, base: &BaseState) -> &RobotState;
+    /// Each foot's radius: how far its centre stands above the ground (m).
+    fn foot_radii(&self) -> [f64; 4];
 }

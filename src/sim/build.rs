@@ -130,6 +130,7 @@ impl Parts {
         let mut perception = Perception::new(
             &scenario.estimator,
             &plant,
+            terrain.clone(),
             scenario.plant.contact_threshold,
         )?;
         // The leg stack and the reference start from the nominal model at the start pose.

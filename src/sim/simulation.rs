@@ -305,9 +305,10 @@ impl<'a> Simulation<'a> {
         // What the controller sees: its estimate completed by its nominal model, with any
         // observation noise on top.
         let noise = &mut self.sensor_noise;
+        let stance = self.legs.stance_progress(t);
         let view = self
             .perception
-            .perceive(&self.plant, &truth, &mut || noise.normal())?;
+            .perceive(&self.plant, &truth, &stance, &mut || noise.normal())?;
         let seen = self.observer.noise().map(|n| observed(view, &n));
         let view = seen.unwrap_or_else(|| view.clone());
         self.perception.score(&view, &truth);

@@ -59,4 +59,12 @@ impl RobotModel for NominalModel {
         m.read_kinematics();
         &m.state
     }
+
+    fn foot_radii(&self) -> [f64; 4] {
+        let model = self.model.data.model();
+        self.model
+            .legs
+            .each_ref()
+            .map(|b| model.geom_size()[b.foot_geom][0])
+    }
 }

@@ -99,8 +99,13 @@ impl MujocoPlant {
                     jacobian[(r, k)] = jacp[r * nv + b.dof[k]];
                 }
             }
+            // The lowest point of the foot sphere, on the foot's body: v + ω × (−ρ e_z).
+            let cvel = d.cvel()[d.model().geom_bodyid()[b.foot_geom] as usize];
+            let omega = Vector3::new(cvel[0], cvel[1], cvel[2]);
+            let radius = d.model().geom_size()[b.foot_geom][0];
             state.feet[leg] = FootState {
                 position: Vector3::from(d.site_xpos()[b.site]),
+                ground_velocity: velocity + omega.cross(&Vector3::new(0.0, 0.0, -radius)),
                 velocity,
                 jacobian,
                 contact: false,
