@@ -403,9 +403,9 @@ mod tests {
             &[Vector3::zeros(); 4],
         );
         let stance = [Some(0.05), Some(0.5), Some(0.95), None];
-        // Touchdown sensed at t = 1: nothing is trusted yet; 15 ms later half (the ramp).
+        // Touchdown sensed at t = 1: nothing is trusted yet; 20 ms later half (the 40 ms ramp).
         assert_eq!(kf.trust(1.0, &stance, &[true; 4]), [0.0; 4]);
-        let t = kf.trust(1.015, &stance, &[true; 4]);
+        let t = kf.trust(1.02, &stance, &[true; 4]);
         assert!(
             (t[0] - 0.25).abs() < 1e-12 && (t[2] - 0.25).abs() < 1e-9,
             "{t:?}"

@@ -50,32 +50,34 @@ impl Default for SensorNoise {
 impl SensorNoise {
     /// Checks ranges: `(field, allowed range, value)` of the first bad one.
     pub fn check(&self) -> Result<(), (&'static str, &'static str, String)> {
-        for (field, v, max) in [
-            ("gyro", self.gyro, 10.0),
-            ("accelerometer", self.accelerometer, 100.0),
-            ("orientation", self.orientation, 1.0),
-            ("encoder", self.encoder, 1.0),
-            ("encoder_velocity", self.encoder_velocity, 100.0),
-            ("foot_force", self.foot_force, 1000.0),
+        for (field, v, max, range) in [
+            ("gyro", self.gyro, 10.0, "[0, 10] rad/s"),
+            ("accelerometer", self.accelerometer, 100.0, "[0, 100] m/s²"),
+            ("orientation", self.orientation, 1.0, "[0, 1] rad"),
+            ("encoder", self.encoder, 1.0, "[0, 1] rad"),
+            (
+                "encoder_velocity",
+                self.encoder_velocity,
+                100.0,
+                "[0, 100] rad/s",
+            ),
+            ("foot_force", self.foot_force, 1000.0, "[0, 1000] N"),
         ] {
             if !(v.is_finite() && (0.0..=max).contains(&v)) {
-                return Err((
-                    field,
-                    "a standard deviation in [0, its maximum]",
-                    v.to_string(),
-                ));
+                return Err((field, range, v.to_string()));
             }
         }
-        for (field, b, max) in [
-            ("gyro_bias", self.gyro_bias, 10.0),
-            ("accelerometer_bias", self.accelerometer_bias, 100.0),
+        for (field, b, max, range) in [
+            ("gyro_bias", self.gyro_bias, 10.0, "each within ±10 rad/s"),
+            (
+                "accelerometer_bias",
+                self.accelerometer_bias,
+                100.0,
+                "each within ±100 m/s²",
+            ),
         ] {
             if !b.iter().all(|v| v.is_finite() && v.abs() <= max) {
-                return Err((
-                    field,
-                    "each finite and within ±10 rad/s (gyro) or ±100 m/s²",
-                    format!("{b:?}"),
-                ));
+                return Err((field, range, format!("{b:?}")));
             }
         }
         Ok(())

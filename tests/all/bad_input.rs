@@ -46,6 +46,14 @@ fn out_of_range_and_non_finite_values_name_their_key() {
         ("gait.period=1e-9", "`gait.period` = 0.000000001 is out of range (allowed: [0.05, 10] s)"),
         ("controller.sqp_iterations=0", "`controller.sqp_iterations` = 0 is out of range (allowed: 1..=100)"),
         ("termination.min_height=inf", "`termination.min_height` = inf is out of range (allowed: [0, 1] m)"),
+        ("mismatch.joint_damping_scale=-1", "`mismatch.joint_damping_scale` = -1 is out of range (allowed: [0, 100])"),
+        ("mismatch.joint_friction_scale=nan", "`mismatch.joint_friction_scale` = NaN is out of range (allowed: [0, 100])"),
+        ("mismatch.motor_speed_limit=0", "`mismatch.motor_speed_limit` = 0 is out of range (allowed: > 0)"),
+        ("estimator.kind=\"ekf\"", "unknown variant `ekf`, expected `ground_truth` or `kf`"),
+        ("estimator.noise.gyro=-0.1", "`estimator.noise.gyro` = -0.1 is out of range (allowed: [0, 10] rad/s)"),
+        ("estimator.noise.accelerometer_bias=[0.0, 0.0, inf]", "`estimator.noise.accelerometer_bias` = [0.0, 0.0, inf] is out of range (allowed: each within ±100 m/s²)"),
+        ("estimator.kf.measurement_velocity=0", "`estimator.kf.measurement_velocity` = 0 is out of range (allowed: (0, 1000])"),
+        ("estimator.kf.trust_window=0.7", "`estimator.kf.trust_window` = 0.7 is out of range (allowed: [0, 0.5])"),
     ];
     for (o, expected) in cases {
         let got = refused(&[o]);

@@ -7,6 +7,7 @@ mod common;
 mod critic_learning;
 mod critic_models;
 mod determinism;
+mod estimator;
 mod foot_jacobian;
 mod fuzz;
 mod gait_changes;

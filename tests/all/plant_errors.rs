@@ -65,7 +65,9 @@ fn a_missing_foot_site_and_keyframe_are_named() {
     let robot = std::fs::read_to_string(format!("{MJCF}/a1.xml")).unwrap();
     std::fs::write(
         dir.join("nosite.xml"),
-        robot.replace("<site name=\"RL_foot\"", "<site name=\"RL_toe\""),
+        robot
+            .replace("<site name=\"RL_foot\"", "<site name=\"RL_toe\"")
+            .replace("site=\"RL_foot\"/>", "site=\"RL_toe\"/>"),
     )
     .unwrap();
     let err = MujocoPlant::load(dir.join("nosite.xml")).err().unwrap();

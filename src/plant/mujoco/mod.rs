@@ -556,3 +556,24 @@ impl Plant for MujocoPlant {
         self.poses()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::speed_limited;
+
+    #[test]
+    fn torque_along_the_motion_falls_linearly_to_zero_at_the_speed_limit() {
+        let range = [-33.5, 33.5];
+        assert_eq!(speed_limited(range, 30.0, None), range);
+        assert_eq!(speed_limited(range, 0.0, Some(21.0)), range);
+        let [lo, hi] = speed_limited(range, 10.5, Some(21.0));
+        assert_eq!(
+            (lo, hi),
+            (-33.5, 33.5 * 0.5),
+            "braking keeps the full limit"
+        );
+        let [lo, hi] = speed_limited(range, -15.75, Some(21.0));
+        assert!((lo + 33.5 * 0.25).abs() < 1e-12 && hi == 33.5, "{lo} {hi}");
+        assert_eq!(speed_limited(range, 25.0, Some(21.0)), [-33.5, 0.0]);
+    }
+}
