@@ -21,14 +21,19 @@ from collections import defaultdict
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from ablation_report import fmt, spread, write_report  # noqa: E402  (one Student t table for both)
 
-CONDITIONS = ["nominal", "payload4", "latency20ms", "latency20ms_comp", "floor_mu04", "rough3cm"]
+CONDITIONS = ["nominal", "payload4", "latency20ms", "latency20ms_comp", "floor_mu04", "rough3cm",
+              "exact", "kf"]
+# What each condition is compared with in the cost table: the nominal robot with the same
+# observation model (`kf` replaces the white observation noise, so its baseline is `exact`).
+BASELINE = {"kf": "exact"}
 CONTROLLERS = ["mpc", "fixed10", "rql10", "full10", "mlp10", "fixed1", "rql1", "full1", "mlp1"]
 # (first, second) pairs of the paired-difference tables.
 LEARNING = [(f"{m}{s}", f"fixed{s}") for s in ("10", "1") for m in ("rql", "full", "mlp")]
 MODELS = [(a + s, b + s) for s in ("10", "1") for a, b in (("full", "rql"), ("mlp", "rql"), ("mlp", "full"))]
 LABEL = {"nominal": "nominal", "payload4": "4 kg payload", "latency20ms": "20 ms latency",
          "latency20ms_comp": "20 ms latency, compensated",
-         "floor_mu04": "floor μ 0.4", "rough3cm": "rough ground ±3 cm"}
+         "floor_mu04": "floor μ 0.4", "rough3cm": "rough ground ±3 cm",
+         "exact": "true state, no observation noise", "kf": "Kalman filter on noisy sensors"}
 
 
 def main(out):
@@ -66,13 +71,15 @@ def main(out):
             lines.append(f"| {a} − {b} | " + " | ".join(
                 fmt(*paired(f"{c}_{a}", f"{c}_{b}", n)[:2]) for n in horizons) + " |")
         lines.append("")
-    lines += ["## What each mismatch costs (mismatched − nominal, paired by seed)", "",
-              "| condition | controller | " + " | ".join(f"N = {n}" for n in horizons) + " |",
-              "|---|---|" + "---|" * len(horizons)]
+    lines += ["## What each mismatch costs (mismatched − baseline, paired by seed; the baseline is "
+              "the nominal robot, and for the Kalman filter the true state without observation noise)", "",
+              "| condition | baseline | controller | " + " | ".join(f"N = {n}" for n in horizons) + " |",
+              "|---|---|---|" + "---|" * len(horizons)]
     for c in CONDITIONS[1:]:
-        for k in ["fixed10", "rql10", "full10", "mlp10"]:
-            lines.append(f"| {LABEL[c]} | {k} | " + " | ".join(
-                fmt(*paired(f"{c}_{k}", f"nominal_{k}", n)[:2]) for n in horizons) + " |")
+        base = BASELINE.get(c, "nominal")
+        for k in ["mpc", "fixed10", "rql10", "full10", "mlp10"]:
+            lines.append(f"| {LABEL[c]} | {base} | {k} | " + " | ".join(
+                fmt(*paired(f"{c}_{k}", f"{base}_{k}", n)[:2]) for n in horizons) + " |")
     write_report(out, lines)
 
 

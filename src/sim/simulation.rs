@@ -196,6 +196,7 @@ impl<'a> Simulation<'a> {
             controller: scenario.controller.kind,
             horizon,
             delta,
+            estimator: scenario.estimator.kind,
             visual: &visual,
         });
         let frame_period = sink.frame_period();
@@ -337,7 +338,7 @@ impl<'a> Simulation<'a> {
             self.metrics.contacts(&self.legs.stance(t), &sensed);
         }
         if planned && self.ticks_wanted {
-            self.telemetry_tick(t, &truth, &command.stance, &command.torques);
+            self.telemetry_tick(t, &truth, state, &command.stance, &command.torques);
         }
         match self.plant.step(&command) {
             Ok(()) => {
@@ -481,6 +482,7 @@ impl<'a> Simulation<'a> {
         &mut self,
         t: f64,
         state: &RobotState,
+        estimate: &RobotState,
         stance: &[bool; 4],
         torques: &crate::plant::JointTorques,
     ) {
@@ -498,6 +500,7 @@ impl<'a> Simulation<'a> {
         self.sink.tick(&TickRecord {
             time: t,
             state,
+            estimate,
             x_des: &tick.x_des_now,
             x_des_horizon: &tick.x_des,
             plan: &tick.plan,

@@ -31,6 +31,8 @@ pub struct RunInfo<'a> {
     pub horizon: usize,
     /// Prediction step δ (s).
     pub delta: f64,
+    /// Where the controller's state comes from.
+    pub estimator: crate::estimator::EstimatorKind,
     /// The plant's geometry.
     pub visual: &'a Visual,
 }
@@ -68,6 +70,8 @@ pub struct TickRecord<'a> {
     pub time: f64,
     /// The robot's state (yaw unwrapped).
     pub state: &'a RobotState,
+    /// What the controller believed of it.
+    pub estimate: &'a RobotState,
     /// The desired state now.
     pub x_des: &'a State,
     /// The desired states over the horizon.

@@ -44,6 +44,15 @@ fn a_recording_decodes_with_the_run_in_it() {
     let rec = read_recording(&path).unwrap();
     assert_eq!(rec.recordings, 1);
     assert_eq!(rec.blueprints, 1, "the default blueprint is in the file");
+    assert_eq!(
+        rec.blueprint_active_after,
+        Some(0),
+        "the blueprint is made active before any data, so a viewer opens in its layout"
+    );
+    assert!(
+        !rec.scalars.keys().any(|k| k.starts_with("plots/estimator")),
+        "no estimator plots on the truth"
+    );
     let entities: std::collections::BTreeSet<&str> =
         rec.chunks.iter().map(|(e, _)| e.as_str()).collect();
     for e in [
@@ -242,4 +251,27 @@ fn a_killed_run_leaves_a_readable_recording_up_to_its_last_flush() {
     assert_eq!(pitch[0].0, 0.0);
     assert!(pitch.windows(2).all(|w| w[1].0 > w[0].0));
     assert!(rec.events[0].1.starts_with("start: scenario `trot`"));
+}
+
+#[test]
+fn a_kf_run_records_its_estimate_beside_the_truth() {
+    let path = temp("kf.rrd");
+    let summary = record("trot", &["duration=3.0", "estimator.kind=\"kf\""], &path);
+    assert_eq!(summary.status, Status::Completed);
+    let rec = read_recording(&path).unwrap();
+    for axis in ["x", "y", "z"] {
+        let v = &rec.scalars[&format!("plots/estimator/velocity_error/{axis}")];
+        assert_eq!(v.len(), summary.mpc_ticks, "one sample per tick");
+        let rms = (v.iter().map(|(_, e)| e * e).sum::<f64>() / v.len() as f64).sqrt();
+        assert!(rms > 1e-4 && rms < 0.1, "{axis}: RMS {rms}");
+        assert!(rec
+            .scalars
+            .contains_key(&format!("plots/estimator/position_error/{axis}")));
+    }
+    let entities: std::collections::BTreeSet<&str> =
+        rec.chunks.iter().map(|(e, _)| e.as_str()).collect();
+    assert!(
+        entities.contains("world/trajectory/true")
+            && entities.contains("world/trajectory/estimate")
+    );
 }

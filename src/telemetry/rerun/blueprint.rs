@@ -14,7 +14,7 @@ use super::{Ids, APP_ID};
 /// The default blueprint: the 3D view (its eye tracking the trunk) above the event log,
 /// beside a grid of plots, one per unit: position, orientation, linear and angular velocity
 /// errors, planned normal forces, joint torques, cost, solver (and the critic for RQL).
-fn blueprint_messages(critic: bool) -> Vec<(String, Box<dyn AsComponents>)> {
+fn blueprint_messages(panels: Panels) -> Vec<(String, Box<dyn AsComponents>)> {
     use rerun::blueprint::components as bpc;
     use rerun::external::re_sdk_types::blueprint::archetypes as bp;
     let uuid = |name: &str| {
@@ -88,8 +88,20 @@ fn blueprint_messages(critic: bool) -> Vec<(String, Box<dyn AsComponents>)> {
         ("running cost", "/plots/cost", vec!["$origin/**".into()]),
         ("solver", "/plots/solver", vec!["$origin/**".into()]),
     ];
-    if critic {
+    if panels.critic {
         plot_groups.push(("critic", "/plots/critic", vec!["$origin/**".into()]));
+    }
+    if panels.estimator {
+        plot_groups.push((
+            "estimate error: velocity (m/s)",
+            "/plots/estimator/velocity_error",
+            vec!["$origin/**".into()],
+        ));
+        plot_groups.push((
+            "estimate error: position (m)",
+            "/plots/estimator/position_error",
+            vec!["$origin/**".into()],
+        ));
     }
     let plots: Vec<String> = plot_groups
         .iter()
@@ -156,9 +168,19 @@ fn blueprint_messages(critic: bool) -> Vec<(String, Box<dyn AsComponents>)> {
     out
 }
 
-/// The blueprint store's messages: store info, blueprint chunks, activation.
+/// The optional plot panels.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Panels {
+    /// The RQL critic's weights and residual.
+    pub(super) critic: bool,
+    /// The state estimate's errors.
+    pub(super) estimator: bool,
+}
+
+/// The blueprint store's messages: store info, blueprint chunks, and the command that makes
+/// it the active (and default) blueprint the moment a viewer reads it.
 pub(super) fn blueprint_log_msgs(
-    critic: bool,
+    panels: Panels,
 ) -> Result<(Vec<LogMsg>, BlueprintActivationCommand), String> {
     let blueprint = StoreId::new(
         StoreKind::Blueprint,
@@ -175,7 +197,7 @@ pub(super) fn blueprint_log_msgs(
         Timeline::new_sequence("blueprint"),
         TimeInt::new_temporal(0),
     );
-    for (path, arch) in blueprint_messages(critic) {
+    for (path, arch) in blueprint_messages(panels) {
         let chunk = Chunk::builder_with_id(ids.chunk(), path.as_str())
             .with_archetype(ids.row(), time.clone(), arch.as_ref())
             .build()
@@ -185,7 +207,7 @@ pub(super) fn blueprint_log_msgs(
             chunk.to_arrow_msg().map_err(|e| e.to_string())?,
         ));
     }
-    Ok((msgs, BlueprintActivationCommand::make_default(blueprint)))
+    Ok((msgs, BlueprintActivationCommand::make_active(blueprint)))
 }
 
 fn uuid_string(u: &datatypes::Uuid) -> String {

@@ -34,6 +34,9 @@ pub(super) struct Overlays {
     pub(super) contact_colors: Vec<components::Color>,
     pub(super) predicted: Vec<Vec<[f32; 3]>>,
     pub(super) desired: Vec<Vec<[f32; 3]>>,
+    /// Trunk trajectories, true and estimated (runs with an estimator only).
+    pub(super) trail_true: Vec<Vec<[f32; 3]>>,
+    pub(super) trail_estimate: Vec<Vec<[f32; 3]>>,
 }
 
 impl RerunSink {
@@ -70,7 +73,21 @@ impl RerunSink {
             let predicted = archetypes::LineStrips3D::new(o.predicted).columns_of_unit_batches();
             self.send_columns("world/plan/predicted", o.times.clone(), predicted);
             let desired = archetypes::LineStrips3D::new(o.desired).columns_of_unit_batches();
-            self.send_columns("world/plan/desired", o.times, desired);
+            self.send_columns("world/plan/desired", o.times.clone(), desired);
+            for (path, trail, rgb) in [
+                ("world/trajectory/true", o.trail_true, [230, 230, 230]),
+                ("world/trajectory/estimate", o.trail_estimate, [255, 140, 0]),
+            ] {
+                if trail.len() == n {
+                    let strips = archetypes::LineStrips3D::new(trail)
+                        .with_colors(std::iter::repeat_n(
+                            components::Color::from_rgb(rgb[0], rgb[1], rgb[2]),
+                            n,
+                        ))
+                        .columns_of_unit_batches();
+                    self.send_columns(path, o.times.clone(), strips);
+                }
+            }
         }
         for b in 0..self.poses.len() {
             let poses = std::mem::take(&mut self.poses[b]);

@@ -8,8 +8,9 @@
 //! the blueprint from the blueprint archetypes with ids derived from fixed names
 //! ([`blueprint`]) and encodes with a footer whose schema is sorted ([`encode`]): the same run
 //! gives the same file, byte for byte (wall-clock solve times are left out unless asked for).
-//! The file is one RRD stream: the recording, its default blueprint and the activation
-//! command; the footer indexes the recording.
+//! The file is one RRD stream: the blueprint and the command that makes it active come first
+//! (so the viewer opens a file, or a stream, in the designed layout at once), then the
+//! recording; the footer indexes the recording.
 //!
 //! Everything logged per tick or per frame (scalars, body transforms, force arrows, footholds,
 //! swing paths, plans, contacts) is buffered and written as columnar chunks every
@@ -18,6 +19,7 @@
 mod blueprint;
 mod columns;
 mod encode;
+mod estimate;
 mod read;
 mod statics;
 
@@ -124,6 +126,10 @@ pub struct RerunSink {
     ticks: usize,
     error: Option<TelemetryError>,
     critic_plots: bool,
+    /// Whether the run estimates its state (and the recording shows the estimate).
+    estimator_plots: bool,
+    /// The last [`estimate::TRAIL`] trunk positions, true and estimated.
+    trails: [std::collections::VecDeque<[f32; 3]>; 2],
     solve_times: bool,
 }
 
@@ -222,6 +228,8 @@ impl RerunSink {
             ticks: 0,
             error: None,
             critic_plots: false,
+            estimator_plots: false,
+            trails: Default::default(),
             solve_times: options.solve_times,
         };
         if matches!(sink.out, Some(Output::File { .. })) {
@@ -296,20 +304,32 @@ impl RerunSink {
         s.values.push(value);
     }
 
-    fn finish_file(&mut self, critic: bool) -> Result<(), TelemetryError> {
-        let Some(Output::File { mut writer, path }) = self.out.take() else {
+    /// Sends the blueprint (first, so it is in force the moment a viewer opens the run).
+    fn send_blueprint(&mut self, panels: blueprint::Panels) {
+        let (mut msgs, activation) = match blueprint::blueprint_log_msgs(panels) {
+            Ok(m) => m,
+            Err(e) => return self.fail(e),
+        };
+        match &mut self.out {
+            Some(Output::Stream(rec)) => rec.send_blueprint(msgs, activation),
+            Some(Output::File { .. }) => {
+                msgs.push(LogMsg::BlueprintActivationCommand(activation));
+                for msg in msgs {
+                    self.write_msg(msg);
+                }
+            }
+            None => {}
+        }
+    }
+
+    fn finish_file(&mut self) -> Result<(), TelemetryError> {
+        let Some(Output::File { writer, path }) = self.out.take() else {
             return Ok(());
         };
         let write_err = |e: &dyn std::fmt::Display| TelemetryError::Recording {
             path: path.clone(),
             message: e.to_string(),
         };
-        let (mut blueprint, activation) =
-            blueprint::blueprint_log_msgs(critic).map_err(|e| write_err(&e))?;
-        blueprint.push(LogMsg::BlueprintActivationCommand(activation));
-        for msg in &blueprint {
-            writer.append(msg).map_err(|e| write_err(&e))?;
-        }
         let out = writer.finish().map_err(|e| write_err(&e))?;
         out.into_inner()
             .map_err(|e| write_err(&e.error().to_string()))?;
@@ -319,6 +339,12 @@ impl RerunSink {
 
 impl Sink for RerunSink {
     fn start(&mut self, info: &RunInfo) {
+        self.critic_plots = info.controller == ControllerKind::Rql;
+        self.estimator_plots = info.estimator != crate::estimator::EstimatorKind::GroundTruth;
+        self.send_blueprint(blueprint::Panels {
+            critic: self.critic_plots,
+            estimator: self.estimator_plots,
+        });
         // The name the viewer lists the recording under.
         let name = format!(
             "{} — {:?} N = {}",
@@ -330,7 +356,6 @@ impl Sink for RerunSink {
             &archetypes::RecordingInfo::update_fields().with_name(name),
         );
         self.log_geometry(info);
-        self.critic_plots = info.controller == ControllerKind::Rql;
     }
 
     fn frame_period(&self) -> Option<f64> {
@@ -398,6 +423,10 @@ impl Sink for RerunSink {
             self.scalar("plots/critic/buffer_fill".into(), t, c.buffer_fill as f64);
         }
 
+        if self.estimator_plots {
+            self.estimator_tick(r);
+        }
+
         // 3D overlays, buffered.
         let forces = r.plan.forces.first().copied().unwrap_or_default();
         let o = &mut self.overlays;
@@ -450,16 +479,12 @@ impl Sink for RerunSink {
 
     fn finish(&mut self) -> Result<(), TelemetryError> {
         self.flush_columns();
-        let critic = self.critic_plots;
         if let Some(e) = self.error.take() {
-            let _ = self.finish_file(critic);
+            let _ = self.finish_file();
             return Err(e);
         }
         match self.out.take() {
             Some(Output::Stream(rec)) => {
-                let (msgs, activation) =
-                    blueprint::blueprint_log_msgs(critic).map_err(TelemetryError::Stream)?;
-                rec.send_blueprint(msgs, activation);
                 rec.flush_with_timeout(FLUSH_TIMEOUT).map_err(|e| {
                     TelemetryError::Stream(format!(
                         "the viewer did not take the recording within {} s: {e}",
@@ -470,7 +495,7 @@ impl Sink for RerunSink {
             }
             Some(out) => {
                 self.out = Some(out);
-                self.finish_file(critic)
+                self.finish_file()
             }
             None => Ok(()),
         }

@@ -22,6 +22,9 @@ pub struct Recording {
     pub scalars: BTreeMap<String, Vec<(f64, f64)>>,
     /// Text events `(time, text)` in order.
     pub events: Vec<(f64, String)>,
+    /// How many data chunks preceded the command making a blueprint active (none: no
+    /// blueprint is made active).
+    pub blueprint_active_after: Option<usize>,
 }
 
 /// Decodes `path` whole (both streams, footers included).
@@ -37,6 +40,7 @@ pub fn read_recording(path: &Path) -> Result<Recording, TelemetryError> {
         blueprints: 0,
         scalars: BTreeMap::new(),
         events: Vec::new(),
+        blueprint_active_after: None,
     };
     for msg in DecoderApp::decode_lazy(bytes.as_slice()) {
         let msg = msg.map_err(|e| read_err(e.to_string()))?;
@@ -73,7 +77,11 @@ pub fn read_recording(path: &Path) -> Result<Recording, TelemetryError> {
                     rec.events.extend(times.iter().copied().zip(texts));
                 }
             }
-            LogMsg::BlueprintActivationCommand(_) => {}
+            LogMsg::BlueprintActivationCommand(command) => {
+                if command.make_active && rec.blueprint_active_after.is_none() {
+                    rec.blueprint_active_after = Some(rec.chunks.len());
+                }
+            }
         }
     }
     Ok(rec)
