@@ -39,14 +39,17 @@ def fmt(m, h, digits=3):
     return f"{m:.{digits}g} ± {h:.2g}"
 
 
-def write_report(out, lines):
-    """Writes `lines` to OUT/report.md and prints them."""
+def write_report(out, lines, doc=None):
+    """Writes `lines` to OUT/report.md (and to `doc`, a results page, if given) and prints them."""
     text = "\n".join(lines) + "\n"
     open(os.path.join(out, "report.md"), "w").write(text)
+    if doc:
+        os.makedirs(os.path.dirname(doc) or ".", exist_ok=True)
+        open(doc, "w").write(text)
     print(text)
 
 
-def main(out):
+def main(out, doc=None):
     rows = list(csv.DictReader(open(f"{out}/results.csv")))
     by = {}
     for r in rows:
@@ -120,8 +123,9 @@ def main(out):
             best = min(fixed, key=lambda v: cell(plant, v, n, "mean_running_cost")[0]) if fixed else "—"
             lines.append(f"| {n} | {fmt(*t[:2])} | {fmt(*l10[:2])} | {fmt(*l1[:2])} | {best} |")
         lines.append("")
-    write_report(out, lines)
+    write_report(out, lines, doc)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "runs/studies/ablation")
+    main(sys.argv[1] if len(sys.argv) > 1 else "runs/studies/ablation",
+         sys.argv[2] if len(sys.argv) > 2 else None)

@@ -19,7 +19,7 @@ from ablation_report import fmt, spread, write_report  # noqa: E402
 LR = "controller.critic.learning_rate"
 
 
-def main(out):
+def main(out, doc=None):
     cost = defaultdict(dict)  # (variant, N, lr) -> seed -> cost
     done = defaultdict(dict)
     for r in csv.DictReader(open(os.path.join(out, "results.csv"))):
@@ -42,8 +42,9 @@ def main(out):
                     frac = sum(d.values()) / max(1, len(d))
                     cells.append(fmt(m, h) + (f" [{frac:.1f}]" if frac < 1 else ""))
                 lines.append(f"| {cond} | {model} | {lr:g} | " + " | ".join(cells) + " |")
-    write_report(out, lines)
+    write_report(out, lines, doc)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "runs/studies/critic_lr")
+    main(sys.argv[1] if len(sys.argv) > 1 else "runs/studies/critic_lr",
+         sys.argv[2] if len(sys.argv) > 2 else None)

@@ -36,7 +36,7 @@ LABEL = {"nominal": "nominal", "payload4": "4 kg payload", "latency20ms": "20 ms
          "exact": "true state, no observation noise", "kf": "Kalman filter on noisy sensors"}
 
 
-def main(out):
+def main(out, doc=None):
     cost = defaultdict(dict)  # (variant, N) -> seed -> mean running cost
     done = defaultdict(dict)
     for r in csv.DictReader(open(os.path.join(out, "results.csv"))):
@@ -80,8 +80,9 @@ def main(out):
         for k in ["mpc", "fixed10", "rql10", "full10", "mlp10"]:
             lines.append(f"| {LABEL[c]} | {base} | {k} | " + " | ".join(
                 fmt(*paired(f"{c}_{k}", f"{base}_{k}", n)[:2]) for n in horizons) + " |")
-    write_report(out, lines)
+    write_report(out, lines, doc)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "runs/studies/critic")
+    main(sys.argv[1] if len(sys.argv) > 1 else "runs/studies/critic",
+         sys.argv[2] if len(sys.argv) > 2 else None)

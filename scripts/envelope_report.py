@@ -48,7 +48,7 @@ def largest_survived(runs, ctrl, axis, fraction):
     return max(ok) if ok else None
 
 
-def main(out):
+def main(out, doc=None):
     runs = defaultdict(list)
     for r in csv.DictReader(open(os.path.join(out, "results.csv"))):
         runs[parse(r["variant"])].append(r)
@@ -85,8 +85,9 @@ def main(out):
                 f = largest_survived(runs, ctrl, axis, fraction)
                 cells.append("none" if f is None else f"{f:g} N ({f * 0.2:g} N·s)")
         lines.append(f"| {ctrl.upper()} | " + " | ".join(cells) + " |")
-    write_report(out, lines)
+    write_report(out, lines, doc)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "runs/studies/envelope")
+    main(sys.argv[1] if len(sys.argv) > 1 else "runs/studies/envelope",
+         sys.argv[2] if len(sys.argv) > 2 else None)

@@ -3,9 +3,9 @@
 
 Reads OUT/aggregate.csv (mean and 95 % CI half-width per cell, as the study computed them)
 and OUT/results.csv (one row per case, for paired differences over the same seeds), and
-writes OUT/report.md (and prints it).
+writes OUT/report.md (and DOC, the results page, if given) and prints it.
 
-    scripts/mismatch_report.py runs/studies/mismatch
+    scripts/mismatch_report.py runs/studies/mismatch [docs/results/mismatch.md]
 """
 import csv
 import math
@@ -48,7 +48,7 @@ def paired(xs):
     return m, (T975[n - 2] if n - 1 <= 30 else 1.96) * s / math.sqrt(n)
 
 
-def main(out):
+def main(out, doc=None):
     agg = list(csv.DictReader(open(os.path.join(out, "aggregate.csv"))))
     rows = list(csv.DictReader(open(os.path.join(out, "results.csv"))))
     variants = list(dict.fromkeys(r["variant"] for r in agg))
@@ -92,8 +92,12 @@ def main(out):
                          f"{m:+.3g} ± {h:.2g} |")
     text = "\n".join(lines) + "\n"
     open(os.path.join(out, "report.md"), "w").write(text)
+    if doc:
+        os.makedirs(os.path.dirname(doc) or ".", exist_ok=True)
+        open(doc, "w").write(text)
     print(text)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "runs/studies/mismatch")
+    main(sys.argv[1] if len(sys.argv) > 1 else "runs/studies/mismatch",
+         sys.argv[2] if len(sys.argv) > 2 else None)
