@@ -14,40 +14,7 @@ import os
 import sys
 from collections import defaultdict
 
-# Two-sided 97.5 % Student t quantiles, df = 1..30 (the same table as src/study/stats.rs).
-T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
-        2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
-        2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
-
-
-def spread(xs):
-    xs = [x for x in xs if math.isfinite(x)]
-    n = len(xs)
-    if n == 0:
-        return float("nan"), float("nan"), 0
-    m = sum(xs) / n
-    if n == 1:
-        return m, 0.0, 1
-    s = math.sqrt(sum((x - m) ** 2 for x in xs) / (n - 1))
-    t = T975[n - 2] if n - 1 <= 30 else 1.96
-    return m, t * s / math.sqrt(n), n
-
-
-def fmt(m, h, digits=3):
-    if not math.isfinite(m):
-        return "—"
-    return f"{m:.{digits}g} ± {h:.2g}"
-
-
-def write_report(out, lines, doc=None):
-    """Writes `lines` to OUT/report.md (and to `doc`, a results page, if given) and prints them."""
-    text = "\n".join(lines) + "\n"
-    open(os.path.join(out, "report.md"), "w").write(text)
-    if doc:
-        os.makedirs(os.path.dirname(doc) or ".", exist_ok=True)
-        open(doc, "w").write(text)
-    print(text)
-
+from studylib import fmt, spread, write_report
 
 def main(out, doc=None):
     rows = list(csv.DictReader(open(f"{out}/results.csv")))

@@ -13,8 +13,7 @@ import os
 import sys
 from collections import defaultdict
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from ablation_report import fmt, spread, write_report  # noqa: E402
+from studylib import fmt, spread, write_report
 
 LR = "controller.critic.learning_rate"
 

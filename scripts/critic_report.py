@@ -18,8 +18,7 @@ import os
 import sys
 from collections import defaultdict
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from ablation_report import fmt, spread, write_report  # noqa: E402  (one Student t table for both)
+from studylib import fmt, spread, write_report
 
 CONDITIONS = ["nominal", "payload4", "latency20ms", "latency20ms_comp", "floor_mu04", "rough3cm",
               "exact", "kf"]

@@ -13,10 +13,7 @@ import os
 import sys
 from collections import defaultdict
 
-# Two-sided 97.5 % Student t quantiles, df = 1..30 (src/study/stats.rs has the same table).
-T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
-        2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
-        2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
+from studylib import spread, write_report
 
 METRICS = [
     ("mean_running_cost", "mean cost / tick", 1.0, 3),
@@ -36,16 +33,6 @@ def cell(row, metric, scale, digits):
     if not math.isfinite(m):
         return "—"
     return f"{m:.{digits}g} ± {h:.2g}" if math.isfinite(h) else f"{m:.{digits}g}"
-
-
-def paired(xs):
-    xs = [x for x in xs if math.isfinite(x)]
-    n = len(xs)
-    if n < 2:
-        return float("nan"), float("nan")
-    m = sum(xs) / n
-    s = math.sqrt(sum((x - m) ** 2 for x in xs) / (n - 1))
-    return m, (T975[n - 2] if n - 1 <= 30 else 1.96) * s / math.sqrt(n)
 
 
 def main(out, doc=None):
@@ -85,17 +72,12 @@ def main(out, doc=None):
                 continue
             ref = by[(base, kind, payload)]
             common = [s for s in seeds if s in ref]
-            m, h = paired([seeds[s] - ref[s] for s in common])
+            m, h, _ = spread([seeds[s] - ref[s] for s in common])
             b = sum(ref[s] for s in common) / max(len(common), 1)
             ratio = (b + m) / b if b else float("nan")
             lines.append(f"| {v} | {base} | {kind.upper()} | {payload:g} | {ratio:.2f}× | "
                          f"{m:+.3g} ± {h:.2g} |")
-    text = "\n".join(lines) + "\n"
-    open(os.path.join(out, "report.md"), "w").write(text)
-    if doc:
-        os.makedirs(os.path.dirname(doc) or ".", exist_ok=True)
-        open(doc, "w").write(text)
-    print(text)
+    write_report(out, lines, doc)
 
 
 if __name__ == "__main__":
