@@ -47,7 +47,7 @@ enum Command {
         /// Write DIR/summary.json.
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
-        /// Run on another MJCF model (Unitree naming, motor actuators).
+        /// Run on another MJCF model (Unitree naming; motor, position or velocity actuators).
         #[arg(long)]
         mjcf: Option<PathBuf>,
         /// Override a scenario value, e.g. `--set controller.horizon=4` (repeatable).
@@ -282,14 +282,15 @@ fn inspect(path: &PathBuf) -> Result<()> {
         println!("  {name:<16} [{lo:>8.4}, {hi:>8.4}] rad");
     }
     println!("actuators  {}", info.actuators.len());
-    for (name, joint, [lo, hi]) in &info.actuators {
-        println!("  {name:<12} -> {joint:<16} [{lo:>6.1}, {hi:>6.1}] N m");
+    for (name, joint, kind, [lo, hi]) in &info.actuators {
+        println!("  {name:<12} -> {joint:<16} {kind:<15} torque [{lo:>6.1}, {hi:>6.1}] N m");
     }
-    println!("feet (stand pose, world)");
+    println!("keyframe   {}", info.keyframe);
+    println!("feet (start pose, world)");
     for (name, p) in &info.feet {
         println!("  {name:<8} ({:>7.4}, {:>7.4}, {:>7.4}) m", p.x, p.y, p.z);
     }
-    println!("trunk height at stand: {:.4} m", info.stand_height);
+    println!("trunk height at start: {:.4} m", info.stand_height);
     Ok(())
 }
 

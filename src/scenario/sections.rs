@@ -37,6 +37,10 @@ pub struct PlantConfig {
     /// what a swinging foot brushing the ground gives, below half of the ~60 N a trotting
     /// stance foot carries.
     pub contact_threshold: f64,
+    /// The keyframe the robot starts from (unset: `stand`, else the model's only or first
+    /// keyframe; the run's start event names it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub keyframe: Option<String>,
 }
 
 impl Default for PlantConfig {
@@ -46,6 +50,7 @@ impl Default for PlantConfig {
             mjcf: crate::plant::mujoco::shipped::default_scene(),
             rigid_body_friction: 0.8,
             contact_threshold: 15.0,
+            keyframe: None,
         }
     }
 }

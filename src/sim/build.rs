@@ -29,16 +29,22 @@ pub fn terrain_of(scenario: &Scenario) -> Terrain {
 /// Motor ranges `[min, max]` per joint, leg-major (N·m).
 type TorqueLimits = [[f64; 2]; crate::plant::NJOINTS];
 
-/// The plant a scenario names, with `options.mjcf` as its model if given, and the motor
-/// ranges of that model (what the leg stack clamps to).
+/// The plant a scenario names, with `options.mjcf` as its model if given, the motor ranges
+/// of that model (what the leg stack clamps to) and the keyframe it started from.
 fn build_plant(
     scenario: &Scenario,
     options: &SimOptions,
     draws: &Draws,
     terrain: &Terrain,
-) -> Result<(Box<dyn Plant>, TorqueLimits), RunError> {
+) -> Result<(Box<dyn Plant>, TorqueLimits, String), RunError> {
     let path = options.mjcf.as_ref().unwrap_or(&scenario.plant.mjcf);
-    let mut mujoco = MujocoPlant::load_with(path, &scenario.mismatch, terrain)?;
+    let mut mujoco = MujocoPlant::load_with(
+        path,
+        &scenario.mismatch,
+        terrain,
+        scenario.plant.keyframe.as_deref(),
+    )?;
+    let keyframe = mujoco.keyframe().to_string();
     mujoco.set_contact_threshold(scenario.plant.contact_threshold);
     if draws.initial != Default::default() {
         let (p, yaw, v, w) = draws.initial_vectors();
@@ -61,7 +67,7 @@ fn build_plant(
             )?)
         }
     };
-    Ok((plant, limits))
+    Ok((plant, limits, keyframe))
 }
 
 /// Physics steps per planner tick: δ must be a whole multiple of the timestep.
@@ -82,6 +88,8 @@ pub(super) struct Parts {
     pub(super) scenario: Scenario,
     pub(super) draws: Draws,
     pub(super) plant: Delayed<Box<dyn Plant>>,
+    /// The keyframe the robot starts from.
+    pub(super) keyframe: String,
     pub(super) perception: Perception,
     pub(super) planner: Box<dyn ForcePlanner>,
     pub(super) delay: DelayCompensator,
@@ -97,7 +105,7 @@ impl Parts {
         let draws = Draws::new(scenario.seed, &scenario.randomize, &scenario.commands);
         // Sampled once: the scene, the leg stack and the reference share one ground.
         let terrain = terrain_of(scenario);
-        let (plant, torque_limits) = build_plant(scenario, options, &draws, &terrain)?;
+        let (plant, torque_limits, keyframe) = build_plant(scenario, options, &draws, &terrain)?;
         let plant = Delayed::new(plant, scenario.mismatch.latency_ticks);
         let dt = plant.timestep();
         let settings = scenario.controller.mpc.clone();
@@ -158,6 +166,7 @@ impl Parts {
             scenario: scenario.clone(),
             draws,
             plant,
+            keyframe,
             perception,
             planner,
             delay,

@@ -177,6 +177,7 @@ impl<'a> Simulation<'a> {
             scenario,
             draws,
             plant,
+            keyframe,
             perception,
             planner,
             delay,
@@ -210,6 +211,7 @@ impl<'a> Simulation<'a> {
                 horizon,
                 delta,
                 gait: legs.gait().name.clone(),
+                keyframe,
             },
         );
         let yaw = plant.state().euler.z;

@@ -40,6 +40,8 @@ pub enum Event {
         delta: f64,
         /// Gait name.
         gait: String,
+        /// The keyframe the robot started from.
+        keyframe: String,
     },
     /// A new entry of the command timeline takes over.
     Command {
@@ -138,9 +140,10 @@ impl fmt::Display for Event {
                 horizon,
                 delta,
                 gait,
+                keyframe,
             } => write!(
                 f,
-                "start: scenario `{scenario}`, {controller:?} on {plant:?}, N = {horizon}, δ = {delta} s, gait {gait}"
+                "start: scenario `{scenario}`, {controller:?} on {plant:?}, N = {horizon}, δ = {delta} s, gait {gait}, from keyframe `{keyframe}`"
             ),
             Event::Command {
                 vx,

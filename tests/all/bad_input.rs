@@ -175,7 +175,7 @@ fn a_friction_mismatch_that_cannot_act_is_refused() {
             foot_friction,
             ..Mismatch::default()
         };
-        MujocoPlant::load_with(&scene, &m, &Default::default()).map(|_| ())
+        MujocoPlant::load_with(&scene, &m, &Default::default(), None).map(|_| ())
     };
     let e = load(Some(0.4), None).unwrap_err().to_string();
     assert_eq!(

@@ -71,7 +71,7 @@ fn the_nominal_model_reproduces_the_nominal_plant_bit_for_bit() {
         plant.step_torques(&[1.0; 12]).unwrap();
     }
     let truth = plant.state().clone();
-    let mut model = NominalModel::load(std::path::Path::new(&path)).unwrap();
+    let mut model = NominalModel::load(std::path::Path::new(&path), None).unwrap();
     let seen = model.evaluate(&BaseState::of(&truth)).clone();
     assert_eq!(seen.com_position, truth.com_position);
     assert_eq!(seen.com_velocity, truth.com_velocity);
@@ -89,7 +89,7 @@ fn the_nominal_model_reproduces_the_nominal_plant_bit_for_bit() {
         link_mass_scale: 1.5,
         ..Default::default()
     };
-    let heavy = MujocoPlant::load_with(&path, &mismatch, &Default::default()).unwrap();
+    let heavy = MujocoPlant::load_with(&path, &mismatch, &Default::default(), None).unwrap();
     let seen = model.evaluate(&BaseState::of(heavy.state())).clone();
     assert_ne!(seen.joint_bias, heavy.state().joint_bias);
 }

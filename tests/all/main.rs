@@ -22,6 +22,7 @@ mod mpc_planner;
 mod mpc_rigid_body_standing;
 mod outputs;
 mod plant_errors;
+mod position_actuated;
 mod push_recovery;
 mod qp_solvers;
 mod randomness;

@@ -18,7 +18,7 @@ fn a_payload_changes_the_simulated_robot_not_the_controllers_model() {
         payload_offset: [0.05, 0.0, 0.06],
         ..Mismatch::default()
     };
-    let loaded = MujocoPlant::load_with(SCENE, &m, &Default::default()).unwrap();
+    let loaded = MujocoPlant::load_with(SCENE, &m, &Default::default(), None).unwrap();
     assert_eq!(
         loaded.srb_params(),
         nominal.srb_params(),

@@ -129,7 +129,7 @@ fn joint_ranges_and_actuator_limits_are_as_specified() {
         assert_eq!(*range, expected, "{name}");
     }
     assert_eq!(info.actuators.len(), 12);
-    for (name, joint, limits) in &info.actuators {
+    for (name, joint, _, limits) in &info.actuators {
         assert_eq!(*limits, [-33.5, 33.5], "{name} on {joint}");
     }
     assert_eq!(info.timestep, 0.002);

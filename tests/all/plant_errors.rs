@@ -75,20 +75,33 @@ fn a_missing_foot_site_and_keyframe_are_named() {
         err.to_string().ends_with("no site named `RL_foot`"),
         "{err}"
     );
+    // Without a `stand` key the model's only keyframe is the start; without any, it is
+    // refused.
+    std::fs::write(
+        dir.join("crouch.xml"),
+        robot.replace("<key name=\"stand\"", "<key name=\"crouch\""),
+    )
+    .unwrap();
+    let plant = MujocoPlant::load(dir.join("crouch.xml")).unwrap();
+    assert_eq!(plant.keyframe(), "crouch");
+    let start = robot.find("  <keyframe>").unwrap();
+    let end = robot.find("</keyframe>").unwrap() + "</keyframe>".len();
     std::fs::write(
         dir.join("nokey.xml"),
-        robot.replace("<key name=\"stand\"", "<key name=\"crouch\""),
+        format!("{}{}", &robot[..start], &robot[end..]),
     )
     .unwrap();
     let err = MujocoPlant::load(dir.join("nokey.xml")).err().unwrap();
     assert!(
-        err.to_string().ends_with("no keyframe named `stand`"),
+        err.to_string().ends_with(
+            "the model has no keyframe to start from; add one (e.g. <key name=\"stand\" qpos=\"…\"/>)"
+        ),
         "{err}"
     );
 }
 
 #[test]
-fn a_position_servo_is_rejected() {
+fn a_position_servo_without_a_force_range_is_rejected() {
     let dir = temp_dir("servo");
     let robot = std::fs::read_to_string(format!("{MJCF}/a1.xml")).unwrap();
     let servo = robot.replace(
@@ -100,7 +113,7 @@ fn a_position_servo_is_rejected() {
     let err = MujocoPlant::load(dir.join("a1.xml")).err().unwrap();
     assert!(
         err.to_string()
-            .contains("the actuator of joint `FL_thigh_joint` is not a torque motor"),
+            .ends_with("the servo of joint `FL_thigh_joint` has no forcerange: it is the torque limit a torque-controlled leg needs"),
         "{err}"
     );
 }

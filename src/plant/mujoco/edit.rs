@@ -14,15 +14,17 @@ use crate::plant::terrain::Terrain;
 use crate::plant::PlantError;
 
 impl MujocoPlant {
-    /// Loads `path` with `mismatch` applied to the simulated robot. [`Plant::srb_params`]
+    /// Loads `path` (starting from `keyframe`, see [`MujocoPlant::load_keyed`]) with
+    /// `mismatch` applied to the simulated robot. [`Plant::srb_params`]
     /// stays the nominal model's (what a controller that does not know of the mismatch plans
     /// with); [`MujocoPlant::actual_srb_params`] gives the changed robot's.
     pub fn load_with(
         path: impl AsRef<Path>,
         mismatch: &Mismatch,
         terrain: &Terrain,
+        keyframe: Option<&str>,
     ) -> Result<Self, PlantError> {
-        let mut plant = Self::load_on(path, terrain)?;
+        let mut plant = Self::load_keyed(path, terrain, keyframe)?;
         if mismatch.is_nominal_plant() {
             return Ok(plant);
         }

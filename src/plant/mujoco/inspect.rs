@@ -7,7 +7,7 @@ use mujoco_rs::mujoco_c::mjtJoint;
 use mujoco_rs::prelude::*;
 use nalgebra::Vector3;
 
-use super::MujocoPlant;
+use super::{ActuatorKind, MujocoPlant};
 use crate::model::params::SrbParams;
 use crate::plant::{PlantError, JOINT_SUFFIXES, LEG_NAMES};
 
@@ -18,17 +18,20 @@ pub struct ModelInfo {
     pub path: PathBuf,
     /// Bodies of the robot: name and mass (kg).
     pub bodies: Vec<(String, f64)>,
-    /// SRB parameters at the `stand` pose.
+    /// SRB parameters at the start pose.
     pub srb: SrbParams,
     /// Joints: name and range (rad).
     pub joints: Vec<(String, [f64; 2])>,
-    /// Actuators: name, joint, torque limits (N·m).
-    pub actuators: Vec<(String, String, [f64; 2])>,
-    /// Feet: site name and position at the `stand` pose (world, m).
+    /// Actuators: name, joint, what the model file made it, and the torque limits the
+    /// plant applies (N·m).
+    pub actuators: Vec<(String, String, ActuatorKind, [f64; 2])>,
+    /// The keyframe the robot starts from.
+    pub keyframe: String,
+    /// Feet: site name and position at the start pose (world, m).
     pub feet: Vec<(String, Vector3<f64>)>,
     /// Physics timestep (s).
     pub timestep: f64,
-    /// Trunk height at the `stand` pose (m).
+    /// Trunk height at the start pose (m).
     pub stand_height: f64,
 }
 
@@ -91,6 +94,7 @@ impl MujocoPlant {
                 (
                     name_of(MjtObjBase::mjOBJ_ACTUATOR, a),
                     format!("{}_{}", LEG_NAMES[leg], JOINT_SUFFIXES[k]),
+                    self.actuator_kinds[3 * leg + k],
                     self.torque_limits[3 * leg + k],
                 )
             })
@@ -113,6 +117,7 @@ impl MujocoPlant {
             joints,
             actuators,
             feet,
+            keyframe: self.key_name.clone(),
             timestep: self.timestep(),
             stand_height: self.state.trunk_position.z,
         })

@@ -14,13 +14,15 @@
 
 use std::path::{Path, PathBuf};
 
-use mujoco_rs::mujoco_c::{mjtBias, mjtJoint, mjtTrn};
+use mujoco_rs::mujoco_c::{mjtJoint, mjtTrn};
 use mujoco_rs::prelude::*;
 use nalgebra::{Matrix3, Vector3};
 
+mod actuators;
 mod edit;
 mod geometry;
 mod inspect;
+mod keyframe;
 mod nominal;
 mod sensors;
 pub mod shipped;
@@ -31,6 +33,7 @@ mod warnings;
 pub use state::CONTACT_THRESHOLD;
 use warnings::WARNING_NAMES;
 
+pub use actuators::ActuatorKind;
 pub use inspect::ModelInfo;
 pub use nominal::NominalModel;
 
@@ -46,7 +49,7 @@ use crate::model::params::{BodyInertial, SrbParams};
 pub const MUJOCO_VERSION: &str = "3.17.0";
 /// Name of the trunk body.
 pub const TRUNK: &str = "trunk";
-/// Name of the nominal standing keyframe.
+/// Name of the keyframe a model starts from unless the scenario names one.
 pub const STAND_KEY: &str = "stand";
 
 /// Indices of one leg's objects.
@@ -70,7 +73,11 @@ pub struct MujocoPlant {
     legs: [LegBinding; 4],
     torque_limits: [[f64; 2]; NJOINTS],
     model_torque_limits: [[f64; 2]; NJOINTS],
-    stand_key: usize,
+    /// The start keyframe: index and name.
+    key: usize,
+    key_name: String,
+    /// What drove each joint in the model file.
+    actuator_kinds: [ActuatorKind; NJOINTS],
     warning_baseline: Vec<i32>,
     state: RobotState,
     srb: SrbParams,
@@ -95,59 +102,59 @@ fn missing(path: &Path, kind: &'static str, name: &str) -> PlantError {
 }
 
 impl MujocoPlant {
-    /// Loads `path`, binds every object by name and resets to the `stand` keyframe.
+    /// Loads `path`, binds every object by name and resets to its start keyframe (`stand`,
+    /// else the model's only or first one).
     ///
     /// A path `<shipped>/NAME` names a model compiled into the binary ([`shipped::FILES`]).
     pub fn load(path: impl AsRef<Path>) -> Result<Self, PlantError> {
+        Self::load_keyed(path, &Terrain::default(), None)
+    }
+
+    /// Loads the scene at `path` with `terrain` added to it (see `terrain.rs`).
+    pub fn load_on(path: impl AsRef<Path>, terrain: &Terrain) -> Result<Self, PlantError> {
+        Self::load_keyed(path, terrain, None)
+    }
+
+    /// Loads the scene at `path` with `terrain` added to it, starting from the keyframe
+    /// named `keyframe` (none: `stand`, else the model's only or first one).
+    pub fn load_keyed(
+        path: impl AsRef<Path>,
+        terrain: &Terrain,
+        keyframe: Option<&str>,
+    ) -> Result<Self, PlantError> {
         let path = path.as_ref().to_path_buf();
         let builtin = path
             .to_str()
             .and_then(|p| p.strip_prefix(shipped::PREFIX))
             .map(str::to_string);
-        let model = match builtin {
-            Some(name) => {
-                if !shipped::FILES.iter().any(|(f, _)| *f == name) {
-                    return Err(PlantError::FileNotFound { path });
-                }
-                shipped::load(&name).map_err(|e| PlantError::Load {
-                    path: path.clone(),
-                    message: one_line(&e),
-                })?
+        if let Some(name) = &builtin {
+            if !shipped::FILES.iter().any(|(f, _)| f == name) {
+                return Err(PlantError::FileNotFound { path });
             }
-            None => {
-                if !path.is_file() {
-                    return Err(PlantError::FileNotFound { path });
-                }
-                MjModel::from_xml(&path).map_err(|e| PlantError::Load {
-                    path: path.clone(),
-                    message: one_line(&e.to_string()),
-                })?
-            }
-        };
-        Self::bind(path, model)
-    }
-
-    /// Loads the scene at `path` with `terrain` added to it (see `terrain.rs`).
-    pub fn load_on(path: impl AsRef<Path>, terrain: &Terrain) -> Result<Self, PlantError> {
-        let path = path.as_ref().to_path_buf();
-        if terrain.is_flat() {
-            return Self::load(path);
-        }
-        let builtin = path
-            .to_str()
-            .is_some_and(|p| p.starts_with(shipped::PREFIX));
-        if !builtin && !path.is_file() {
+        } else if !path.is_file() {
             return Err(PlantError::FileNotFound { path });
         }
-        let model = terrain::load(&path, terrain).map_err(|message| PlantError::Load {
-            path: path.clone(),
-            message: one_line(&message),
-        })?;
-        Self::bind(path, model)
+        let model = if !terrain.is_flat() {
+            terrain::load(&path, terrain).map_err(|message| PlantError::Load {
+                path: path.clone(),
+                message: one_line(&message),
+            })?
+        } else if let Some(name) = builtin {
+            shipped::load(&name).map_err(|e| PlantError::Load {
+                path: path.clone(),
+                message: one_line(&e),
+            })?
+        } else {
+            MjModel::from_xml(&path).map_err(|e| PlantError::Load {
+                path: path.clone(),
+                message: one_line(&e.to_string()),
+            })?
+        };
+        Self::bind(path, model, keyframe)
     }
 
     /// Binds a compiled model: finds the trunk, legs, feet and actuators.
-    fn bind(path: PathBuf, model: MjModel) -> Result<Self, PlantError> {
+    fn bind(path: PathBuf, mut model: MjModel, keyframe: Option<&str>) -> Result<Self, PlantError> {
         let timestep = model.ffi().opt.timestep;
         if !(timestep.is_finite() && timestep > 0.0 && timestep <= 0.1) {
             return Err(PlantError::BadObject {
@@ -155,8 +162,10 @@ impl MujocoPlant {
                 message: format!("option timestep = {timestep} s must be in (0, 0.1]"),
             });
         }
+        // `trunk` (Unitree's A1/Go1 naming), else `base` (Go2's).
         let trunk = model
             .name_to_id(MjtObjBase::mjOBJ_BODY, TRUNK)
+            .or_else(|| model.name_to_id(MjtObjBase::mjOBJ_BODY, "base"))
             .ok_or_else(|| missing(&path, "body", TRUNK))?;
         let trunk_joint = (0..model.ffi().njnt as usize)
             .find(|&j| {
@@ -169,11 +178,10 @@ impl MujocoPlant {
             })?;
         let trunk_dof = model.jnt_dofadr()[trunk_joint] as usize;
         let free_qpos = model.jnt_qposadr()[trunk_joint] as usize;
-        let stand_key = model
-            .name_to_id(MjtObjBase::mjOBJ_KEY, STAND_KEY)
-            .ok_or_else(|| missing(&path, "keyframe", STAND_KEY))?;
+        let (key, key_name) = keyframe::choose(&model, keyframe, &path)?;
 
         let mut torque_limits = [[0.0; 2]; NJOINTS];
+        let mut actuator_kinds = [ActuatorKind::Motor; NJOINTS];
         let mut joint_ids = [0; NJOINTS];
         let mut legs = Vec::with_capacity(4);
         for (leg, leg_name) in LEG_NAMES.iter().enumerate() {
@@ -203,49 +211,16 @@ impl MujocoPlant {
                         path: path.clone(),
                         message: format!("no actuator drives joint `{name}`"),
                     })?;
-                if model.actuator_biastype()[act] != mjtBias::mjBIAS_NONE {
-                    return Err(PlantError::BadObject {
-                        path: path.clone(),
-                        message: format!(
-                            "the actuator of joint `{name}` is not a torque motor (it has a bias term, e.g. a position servo)"
-                        ),
-                    });
-                }
-                let gear = model.actuator_gear()[act][0];
-                let range = if model.actuator_ctrllimited()[act] {
-                    model.actuator_ctrlrange()[act]
-                } else if model.actuator_forcelimited()[act] {
-                    model.actuator_forcerange()[act]
-                } else {
-                    return Err(PlantError::BadObject {
-                        path: path.clone(),
-                        message: format!(
-                            "the actuator of joint `{name}` has no torque limit (set ctrllimited=\"true\" and ctrlrange, or forcerange)"
-                        ),
-                    });
-                };
-                let (a, b) = (range[0] * gear, range[1] * gear);
-                let (lo, hi) = (a.min(b), a.max(b));
-                if !(gear.is_finite()
-                    && gear != 0.0
-                    && lo.is_finite()
-                    && hi.is_finite()
-                    && lo < 0.0
-                    && hi > 0.0)
-                {
-                    return Err(PlantError::BadObject {
-                        path: path.clone(),
-                        message: format!(
-                            "the actuator of joint `{name}` has torque range [{lo}, {hi}] N m (gear {gear}); it must be finite and contain 0 strictly inside"
-                        ),
-                    });
-                }
+                let (kind, [lo, hi]) = actuators::torque_source(&mut model, act, &name, &path)?;
+                actuator_kinds[3 * leg + k] = kind;
                 torque_limits[3 * leg + k] = [lo, hi];
                 actuator[k] = act;
             }
+            // `{leg}_foot`, else a site named by the leg alone (as some published models have).
             let site_name = format!("{leg_name}_foot");
             let site = model
                 .name_to_id(MjtObjBase::mjOBJ_SITE, &site_name)
+                .or_else(|| model.name_to_id(MjtObjBase::mjOBJ_SITE, leg_name))
                 .ok_or_else(|| missing(&path, "site", &site_name))?;
             // The foot geom: the colliding geom of the site's body closest to the site.
             let site_body = model.site_bodyid()[site];
@@ -281,7 +256,9 @@ impl MujocoPlant {
             legs,
             torque_limits,
             model_torque_limits: torque_limits,
-            stand_key,
+            key,
+            key_name,
+            actuator_kinds,
             warning_baseline: vec![0; WARNING_NAMES.len()],
             state: RobotState::default(),
             srb: SrbParams {
@@ -296,6 +273,7 @@ impl MujocoPlant {
             motor_speed_limit: None,
         };
         plant.reset()?;
+        plant.check_start_pose()?;
         plant.srb = plant.composite_params();
         Ok(plant)
     }
@@ -305,13 +283,18 @@ impl MujocoPlant {
         &self.path
     }
 
-    /// Resets to the `stand` keyframe (time 0, no external forces).
+    /// The start keyframe's name.
+    pub fn keyframe(&self) -> &str {
+        &self.key_name
+    }
+
+    /// Resets to the start keyframe (time 0, no external forces).
     pub fn reset(&mut self) -> Result<(), PlantError> {
         self.data
-            .reset_keyframe(self.stand_key)
+            .reset_keyframe(self.key)
             .map_err(|e| PlantError::BadObject {
                 path: self.path.clone(),
-                message: format!("cannot reset to keyframe `{STAND_KEY}`: {e}"),
+                message: format!("cannot reset to keyframe `{}`: {e}", self.key_name),
             })?;
         self.data.forward();
         self.read_foot_forces();
@@ -537,7 +520,10 @@ impl Plant for MujocoPlant {
     }
 
     fn nominal_model(&self) -> Result<Option<Box<dyn RobotModel>>, PlantError> {
-        Ok(Some(Box::new(NominalModel::load(&self.path)?)))
+        Ok(Some(Box::new(NominalModel::load(
+            &self.path,
+            Some(&self.key_name),
+        )?)))
     }
 
     fn step(&mut self, command: &LegCommand) -> Result<(), PlantError> {

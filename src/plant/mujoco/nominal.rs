@@ -15,10 +15,11 @@ pub struct NominalModel {
 }
 
 impl NominalModel {
-    /// Loads the model at `path` (no terrain, no mismatch).
-    pub fn load(path: &Path) -> Result<Self, PlantError> {
+    /// Loads the model at `path` (no terrain, no mismatch), posed at `keyframe` until its
+    /// first evaluation (none: the model's default start keyframe).
+    pub fn load(path: &Path, keyframe: Option<&str>) -> Result<Self, PlantError> {
         Ok(Self {
-            model: MujocoPlant::load(path)?,
+            model: MujocoPlant::load_keyed(path, &Default::default(), keyframe)?,
         })
     }
 }

@@ -1,0 +1,96 @@
+//! The start pose: a keyframe of the model, chosen by name (`[plant] keyframe`), else
+//! `stand`, else the model's only or first one; a pose that puts a foot below the floor or
+//! the trunk out of its legs' reach is refused.
+
+use std::path::Path;
+
+use mujoco_rs::prelude::*;
+use nalgebra::Vector3;
+
+use super::{MujocoPlant, STAND_KEY};
+use crate::plant::{PlantError, LEG_NAMES};
+
+/// How far a foot may start below the floor (m): a keyframe's round-off, not a penetration.
+const BELOW_FLOOR: f64 = 0.005;
+
+/// The keyframe to start from: its index and name.
+pub(super) fn choose(
+    model: &MjModel,
+    name: Option<&str>,
+    path: &Path,
+) -> Result<(usize, String), PlantError> {
+    let names: Vec<String> = (0..model.ffi().nkey as usize)
+        .map(|k| {
+            model
+                .id_to_name(MjtObjBase::mjOBJ_KEY, k)
+                .map(str::to_string)
+                .unwrap_or_else(|| format!("#{k}"))
+        })
+        .collect();
+    let bad = |message: String| PlantError::BadObject {
+        path: path.to_path_buf(),
+        message,
+    };
+    match name {
+        Some(name) => names
+            .iter()
+            .position(|n| n == name)
+            .map(|k| (k, name.to_string()))
+            .ok_or_else(|| {
+                bad(format!(
+                    "no keyframe named `{name}` (the model has: {})",
+                    if names.is_empty() { "none".to_string() } else { names.join(", ") }
+                ))
+            }),
+        None if names.is_empty() => Err(bad(
+            "the model has no keyframe to start from; add one (e.g. <key name=\"stand\" qpos=\"…\"/>)".into(),
+        )),
+        None => {
+            let k = names.iter().position(|n| n == STAND_KEY).unwrap_or(0);
+            Ok((k, names[k].clone()))
+        }
+    }
+}
+
+impl MujocoPlant {
+    /// Checks the start pose (positions current): no foot below the floor (z = 0), and every
+    /// hip within its leg's reach of it.
+    pub(super) fn check_start_pose(&self) -> Result<(), PlantError> {
+        let model = self.data.model();
+        let d = &self.data;
+        let key = &self.key_name;
+        let bad = |message: String| PlantError::BadObject {
+            path: self.path.clone(),
+            message,
+        };
+        let mut reachable = false;
+        let mut lowest_hip = (f64::INFINITY, 0.0, "");
+        for (leg, b) in self.legs.iter().enumerate() {
+            let radius = model.geom_size()[b.foot_geom][0];
+            let foot = Vector3::from(d.site_xpos()[b.site]);
+            let bottom = foot.z - radius;
+            if bottom < -BELOW_FLOOR {
+                return Err(bad(format!(
+                    "keyframe `{key}` puts foot `{}` {:.1} cm below the floor (z = 0); raise the trunk in its qpos",
+                    LEG_NAMES[leg],
+                    -bottom * 100.0
+                )));
+            }
+            let anchor =
+                |k: usize| Vector3::from(d.xanchor()[model.dof_jntid()[b.dof[k]] as usize]);
+            let (hip, knee) = (anchor(1), anchor(2));
+            let reach = (knee - hip).norm() + (foot - knee).norm() + radius;
+            reachable |= hip.z <= reach + BELOW_FLOOR;
+            if hip.z < lowest_hip.0 {
+                lowest_hip = (hip.z, reach, LEG_NAMES[leg]);
+            }
+        }
+        if !reachable {
+            let (z, reach, leg) = lowest_hip;
+            return Err(bad(format!(
+                "keyframe `{key}` puts the trunk out of its legs' reach: the lowest hip (`{leg}`) is {z:.3} m above the floor, its leg reaches {reach:.3} m"
+            )));
+        }
+        Ok(())
+    }
+}
