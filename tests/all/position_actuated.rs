@@ -2,7 +2,7 @@
 //! forcerange=…>`) and its own start keyframe (`home`). Authored here as a variant of
 //! `mjcf/a1.xml`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use quadlab::plant::mujoco::{ActuatorKind, MujocoPlant};
 use quadlab::sim::SimOptions;
@@ -36,10 +36,10 @@ fn servo_a1(name: &str, edit: impl Fn(String) -> String) -> PathBuf {
     dir.join("scene_flat.xml")
 }
 
-fn run(mjcf: &PathBuf, overrides: &[&str]) -> (quadlab::sim::metrics::Summary, MemorySink) {
+fn run(mjcf: &Path, overrides: &[&str]) -> (quadlab::sim::metrics::Summary, MemorySink) {
     let scenario = load_scenario("trot", overrides);
     let options = SimOptions {
-        mjcf: Some(mjcf.clone()),
+        mjcf: Some(mjcf.to_path_buf()),
         ..Default::default()
     };
     let mut sink = MemorySink::default();
