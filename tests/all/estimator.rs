@@ -7,7 +7,7 @@ use quadlab::scenario::shipped;
 use quadlab::sim::SimOptions;
 use quadlab::telemetry::{Sink, TickRecord};
 
-use crate::common::run::{assert_completed, load_scenario, run_scenario};
+use crate::common::run::{assert_completed, load_scenario, run_error_on, run_scenario};
 
 const MJCF: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf");
 
@@ -183,16 +183,9 @@ fn the_kf_needs_the_imu_and_says_which_sensor_is_missing() {
     std::fs::write(dir.join("a1.xml"), bare).unwrap();
     std::fs::copy(format!("{MJCF}/scene_flat.xml"), dir.join("scene_flat.xml")).unwrap();
     let mjcf = dir.join("scene_flat.xml");
-    let options = SimOptions {
-        mjcf: Some(mjcf.clone()),
-        ..Default::default()
-    };
-    let scenario = load_scenario("stand", &["duration=0.1", "estimator.kind=\"kf\""]);
-    let err = quadlab::sim::run(&scenario, &options, &mut ())
-        .err()
-        .unwrap();
+    let err = run_error_on(&mjcf, "stand", &["duration=0.1", "estimator.kind=\"kf\""]);
     assert_eq!(
-        err.to_string(),
+        err,
         format!(
             "MJCF {}: no `framequat` sensor on a site of body `trunk`",
             mjcf.display()
@@ -200,6 +193,10 @@ fn the_kf_needs_the_imu_and_says_which_sensor_is_missing() {
     );
     // Without sensors the robot still runs on the truth.
     let scenario = load_scenario("stand", &["duration=0.1"]);
+    let options = SimOptions {
+        mjcf: Some(mjcf),
+        ..Default::default()
+    };
     quadlab::sim::run(&scenario, &options, &mut ()).unwrap();
 }
 

@@ -8,7 +8,7 @@ use quadlab::plant::mujoco::{ActuatorKind, MujocoPlant};
 use quadlab::sim::SimOptions;
 use quadlab::telemetry::memory::MemorySink;
 
-use crate::common::run::{assert_completed, load_scenario};
+use crate::common::run::{assert_completed, load_scenario, run_error_on};
 
 const MJCF: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf");
 
@@ -125,16 +125,9 @@ fn bad_start_poses_and_servos_without_a_torque_limit_are_refused() {
     );
     // A keyframe the model does not have is named, with the ones it has.
     let scene = servo_a1("named", |s| s);
-    let scenario = load_scenario("stand", &["plant.keyframe=\"stand\""]);
-    let options = SimOptions {
-        mjcf: Some(scene.clone()),
-        ..Default::default()
-    };
-    let err = quadlab::sim::run(&scenario, &options, &mut ())
-        .err()
-        .unwrap();
+    let err = run_error_on(&scene, "stand", &["plant.keyframe=\"stand\""]);
     assert_eq!(
-        err.to_string(),
+        err,
         format!(
             "MJCF {}: no keyframe named `stand` (the model has: home)",
             scene.display()

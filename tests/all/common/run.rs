@@ -34,3 +34,17 @@ pub fn assert_completed(summary: &Summary, what: &str) {
         summary.reason
     );
 }
+
+/// Runs `scenarios/{name}.toml` with `overrides` on the model `mjcf` and returns the error
+/// it must end with.
+pub fn run_error_on(mjcf: &std::path::Path, name: &str, overrides: &[&str]) -> String {
+    let scenario = load_scenario(name, overrides);
+    let options = SimOptions {
+        mjcf: Some(mjcf.to_path_buf()),
+        ..Default::default()
+    };
+    quadlab::sim::run(&scenario, &options, &mut ())
+        .err()
+        .expect("the run is refused")
+        .to_string()
+}
