@@ -44,7 +44,6 @@ pub fn run_error_on(mjcf: &std::path::Path, name: &str, overrides: &[&str]) -> S
         ..Default::default()
     };
     quadlab::sim::run(&scenario, &options, &mut ())
-        .err()
-        .expect("the run is refused")
+        .expect_err("the run is refused")
         .to_string()
 }
