@@ -118,7 +118,6 @@ fn main() {
     // A closed stdout (`quadlab inspect … | head -1`) ends the program quietly, as for any
     // Unix tool, instead of panicking in `println!`.
     // SAFETY: restoring a signal's default disposition before any thread starts.
-    #[allow(unsafe_code)]
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }

@@ -277,11 +277,6 @@ impl QpSolver {
         })
     }
 
-    /// The structure this solver was built for.
-    pub fn structure(&self) -> &QpStructure {
-        &self.structure
-    }
-
     /// Solves with new values: `p_values`/`a_values` per slot, `q` and `b` dense.
     pub fn solve(
         &mut self,

@@ -168,11 +168,6 @@ impl LegPlanner {
         std::array::from_fn(|leg| self.gait.stance_progress(leg, t - self.gait_start))
     }
 
-    /// Swing settings.
-    pub fn swing_settings(&self) -> &SwingSettings {
-        &self.swing
-    }
-
     /// The swing path of `leg` from its lift-off position to its touchdown target,
     /// `samples + 1` points (world); empty when the leg is in stance at `t`.
     pub fn swing_path(&self, leg: usize, t: f64, samples: usize) -> Vec<Vector3<f64>> {

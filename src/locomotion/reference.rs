@@ -78,11 +78,10 @@ pub struct Reference {
     filtered: Command,
     position: Vector3<f64>,
     yaw: f64,
+    /// The feet's nominal positions relative to the CoM in the heading frame (m): where the
+    /// body's height above uneven ground is measured.
+    footprint: [[f64; 2]; 4],
 }
-
-/// Nominal foot positions relative to the CoM in the heading frame (m): where the body's
-/// height above uneven ground is measured.
-const FOOTPRINT: [(f64, f64); 4] = [(0.18, -0.13), (0.18, 0.13), (-0.18, -0.13), (-0.18, 0.13)];
 
 fn step_toward(current: f64, target: f64, max_step: f64) -> f64 {
     current + (target - current).clamp(-max_step, max_step)
@@ -98,13 +97,17 @@ impl Reference {
             filtered: start,
             position: srb::block(x, P),
             yaw: x[THETA + 2],
+            footprint: [[0.0; 2]; 4],
         }
     }
 
     /// The same reference over `terrain`: the CoM height is kept above the mean ground
-    /// height under the four feet's nominal positions, and its vertical velocity follows it.
-    pub fn on_terrain(mut self, terrain: Terrain) -> Self {
+    /// height under the four feet's nominal positions `footprint` (relative to the CoM in
+    /// the heading frame, m: the robot's own, from its model at the start pose), and its
+    /// vertical velocity follows it.
+    pub fn on_terrain(mut self, terrain: Terrain, footprint: [[f64; 2]; 4]) -> Self {
         self.terrain = terrain;
+        self.footprint = footprint;
         self
     }
 
@@ -114,14 +117,14 @@ impl Reference {
             return 0.0;
         }
         let r = rot_z(yaw);
-        FOOTPRINT
+        self.footprint
             .iter()
-            .map(|(x, y)| {
+            .map(|[x, y]| {
                 let q = p + r * Vector3::new(*x, *y, 0.0);
                 self.terrain.height(q.x, q.y)
             })
             .sum::<f64>()
-            / FOOTPRINT.len() as f64
+            / self.footprint.len() as f64
     }
 
     /// The filtered command.

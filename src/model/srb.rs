@@ -219,11 +219,6 @@ impl SrbModel {
             self.inertia_inv * r.transpose() * lever.cross(force),
         )
     }
-
-    /// One classical Runge–Kutta 4 step of `f` with the levers and forces held constant.
-    pub fn step_rk4(&self, dt: f64, x: &State, levers: &Levers, u: &Forces) -> State {
-        rk4(x, dt, |x| self.dynamics(x, levers, u))
-    }
 }
 
 #[cfg(test)]

@@ -98,11 +98,6 @@ impl RobotState {
             self.omega_body,
         )
     }
-
-    /// Levers `rᵢ = footᵢ − p` from the CoM to each foot (world frame).
-    pub fn levers(&self) -> srb::Levers {
-        std::array::from_fn(|i| self.feet[i].position - self.com_position)
-    }
 }
 
 /// What the leg stack sends to a plant every physics step. The MuJoCo plant applies the

@@ -130,11 +130,19 @@ pub fn bench(
         recording_id: "bench".into(),
         solve_times: false,
     };
-    let off = run(&s, &options, &mut ())?;
-    let start = Instant::now();
-    let mut sink = RerunSink::create(&Target::File(path.clone()), &recording)?;
-    run(&s, &options, &mut sink)?;
-    let on_s = start.elapsed().as_secs_f64();
+    // Like with like: both timed around the whole run (the plant's build included, and
+    // for the recording the sink's creation and the file's completion), fastest of three.
+    let mut off_s = f64::INFINITY;
+    let mut on_s = f64::INFINITY;
+    for _ in 0..3 {
+        let start = Instant::now();
+        run(&s, &options, &mut ())?;
+        off_s = off_s.min(start.elapsed().as_secs_f64());
+        let start = Instant::now();
+        let mut sink = RerunSink::create(&Target::File(path.clone()), &recording)?;
+        run(&s, &options, &mut sink)?;
+        on_s = on_s.min(start.elapsed().as_secs_f64());
+    }
     let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
     let _ = std::fs::remove_file(&path);
     Ok(BenchReport {
@@ -143,7 +151,7 @@ pub fn bench(
         loops,
         recording: Some(RecordingCost {
             horizon: 10,
-            off_s: off.wall_time_s,
+            off_s,
             on_s,
             bytes,
         }),

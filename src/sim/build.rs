@@ -160,8 +160,14 @@ impl Parts {
             yaw_rate: 0.0,
             height: state0.com_position.z,
         };
+        // The feet relative to the CoM in the heading frame, at the start pose.
+        let heading = crate::model::rotation::rot_z(state0.euler.z).transpose();
+        let footprint = state0.feet.each_ref().map(|f| {
+            let r = heading * (f.position - state0.com_position);
+            [r.x, r.y]
+        });
         let reference = Reference::new(scenario.reference.clone(), &state0.srb_state(), rest)
-            .on_terrain(terrain);
+            .on_terrain(terrain, footprint);
         Ok(Self {
             scenario: scenario.clone(),
             draws,

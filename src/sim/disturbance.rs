@@ -22,11 +22,6 @@ impl Disturbances {
         }
     }
 
-    /// The pushes.
-    pub fn pushes(&self) -> &[Push] {
-        &self.pushes
-    }
-
     /// The push acting at `t`, if any.
     pub fn at(&self, t: f64) -> Option<usize> {
         self.pushes

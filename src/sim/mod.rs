@@ -4,11 +4,13 @@
 pub mod bench;
 mod build;
 pub mod disturbance;
+mod error;
 pub mod histogram;
 pub mod metrics;
 pub mod parallel;
 pub mod random;
 pub mod record;
+mod report;
 mod run;
 pub mod simulation;
 pub mod stop;

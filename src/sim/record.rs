@@ -26,7 +26,7 @@ impl Versions {
     pub fn current() -> Self {
         Self {
             quadlab: env!("CARGO_PKG_VERSION").into(),
-            mujoco: crate::plant::mujoco::MUJOCO_VERSION.into(),
+            mujoco: crate::plant::mujoco::mujoco_version(),
             rerun: crate::telemetry::rerun::RERUN_VERSION.into(),
         }
     }

@@ -27,10 +27,9 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use thiserror::Error;
-
 use super::build::Parts;
 use super::disturbance::Disturbances;
+pub use super::error::RunError;
 use super::metrics::{Metrics, Status, Summary};
 use super::random::{observed, Draw, Draws, Observer};
 use super::run::abandon;
@@ -38,10 +37,10 @@ use super::stop::StopToken;
 use super::termination::FallCheck;
 use super::timeline::CommandTimeline;
 use crate::control::delay::DelayCompensator;
-use crate::control::mpc::{MpcError, MpcInput, MpcOutput, Outcome};
+use crate::control::mpc::{MpcInput, MpcOutput, Outcome};
 use crate::control::ForcePlanner;
 use crate::estimator::Perception;
-use crate::locomotion::gait::{Gait, GaitError};
+use crate::locomotion::gait::Gait;
 use crate::locomotion::planner::LegPlanner;
 use crate::locomotion::reference::Reference;
 use crate::model::rotation::unwrap_near;
@@ -49,32 +48,7 @@ use crate::model::srb::{Forces, Levers, State};
 use crate::plant::latency::Delayed;
 use crate::plant::{Plant, PlantError, RobotState};
 use crate::scenario::Scenario;
-use crate::telemetry::{
-    Event, FrameRecord, RunInfo, Sink, SwingInfo, TelemetryError, TickRecord, SWING_SAMPLES,
-};
-
-/// Errors that stop a run (a fall or a divergence is a result, not an error).
-#[derive(Debug, Error)]
-pub enum RunError {
-    /// The plant could not be built or stepped.
-    #[error(transparent)]
-    Plant(#[from] PlantError),
-    /// The planner rejected its settings or inputs.
-    #[error(transparent)]
-    Controller(#[from] MpcError),
-    /// The gait is invalid.
-    #[error(transparent)]
-    Gait(#[from] GaitError),
-    /// The timing does not fit together.
-    #[error("{0}")]
-    Timing(String),
-    /// A sink could not write its output.
-    #[error(transparent)]
-    Telemetry(#[from] TelemetryError),
-    /// Stopped on request before a measurement finished (`quadlab bench`).
-    #[error("interrupted")]
-    Interrupted,
-}
+use crate::telemetry::{Event, RunInfo, Sink};
 
 /// How a simulation is built, besides its scenario.
 #[derive(Clone, Debug, Default)]
@@ -119,46 +93,46 @@ pub struct PlannerTick {
 
 /// One scenario running on one plant.
 pub struct Simulation<'a> {
-    scenario: Scenario,
-    plant: Delayed<Box<dyn Plant>>,
+    pub(super) scenario: Scenario,
+    pub(super) plant: Delayed<Box<dyn Plant>>,
     /// The controller's view of the robot: estimator and nominal model.
-    perception: Perception,
+    pub(super) perception: Perception,
     /// The sensors' noise.
-    sensor_noise: Draw,
-    planner: Box<dyn ForcePlanner>,
-    delay: DelayCompensator,
-    legs: LegPlanner,
-    reference: Reference,
-    commands: CommandTimeline,
-    disturbances: Disturbances,
-    observer: Observer,
-    draws: Draws,
-    fall: FallCheck,
-    metrics: Metrics,
+    pub(super) sensor_noise: Draw,
+    pub(super) planner: Box<dyn ForcePlanner>,
+    pub(super) delay: DelayCompensator,
+    pub(super) legs: LegPlanner,
+    pub(super) reference: Reference,
+    pub(super) commands: CommandTimeline,
+    pub(super) disturbances: Disturbances,
+    pub(super) observer: Observer,
+    pub(super) draws: Draws,
+    pub(super) fall: FallCheck,
+    pub(super) metrics: Metrics,
     pub(super) sink: &'a mut dyn Sink,
-    stop: StopToken,
-    dt: f64,
-    delta: f64,
-    horizon: usize,
+    pub(super) stop: StopToken,
+    pub(super) dt: f64,
+    pub(super) delta: f64,
+    pub(super) horizon: usize,
     /// Physics steps per planner tick.
-    every: usize,
-    steps: usize,
-    k: usize,
-    sim_time: f64,
-    yaw: f64,
-    forces: Forces,
+    pub(super) every: usize,
+    pub(super) steps: usize,
+    pub(super) k: usize,
+    pub(super) sim_time: f64,
+    pub(super) yaw: f64,
+    pub(super) forces: Forces,
     /// The latest tick (valid once `has_tick`); its vectors are reused tick after tick.
-    tick: PlannerTick,
-    has_tick: bool,
+    pub(super) tick: PlannerTick,
+    pub(super) has_tick: bool,
     /// The contact schedule and levers of the tick (reused).
-    contacts: Vec<[bool; 4]>,
-    levers: Vec<Levers>,
-    frame_period: Option<f64>,
+    pub(super) contacts: Vec<[bool; 4]>,
+    pub(super) levers: Vec<Levers>,
+    pub(super) frame_period: Option<f64>,
     /// Whether the sink wants tick records.
-    ticks_wanted: bool,
-    next_frame: f64,
-    ended: Option<(Status, Option<String>)>,
-    wall: Instant,
+    pub(super) ticks_wanted: bool,
+    pub(super) next_frame: f64,
+    pub(super) ended: Option<(Status, Option<String>)>,
+    pub(super) wall: Instant,
 }
 
 impl<'a> Simulation<'a> {
@@ -280,11 +254,6 @@ impl<'a> Simulation<'a> {
         &self.metrics
     }
 
-    /// The scenario this runs.
-    pub fn scenario(&self) -> &Scenario {
-        &self.scenario
-    }
-
     fn end(&mut self, status: Status, event: Event) -> Progress {
         self.sink.event(self.sim_time, &event);
         self.ended = Some((status, Some(event.to_string())));
@@ -296,15 +265,20 @@ impl<'a> Simulation<'a> {
         if let Some((status, _)) = &self.ended {
             return Ok(Progress::Ended(*status));
         }
-        if self.k >= self.steps {
-            self.ended = Some((Status::Completed, None));
-            return Ok(Progress::Ended(Status::Completed));
-        }
         let t = self.k as f64 * self.dt;
         self.sim_time = t;
         let mut truth = self.plant.state().clone();
         self.yaw = unwrap_near(truth.euler.z, self.yaw);
         truth.euler.z = self.yaw;
+        if self.k >= self.steps {
+            // The last state is drawn and judged like every other.
+            self.telemetry_frame(t);
+            if let Some(fell) = self.fall.check(t, &truth) {
+                return Ok(self.end(Status::Fell, fell));
+            }
+            self.ended = Some((Status::Completed, None));
+            return Ok(Progress::Ended(Status::Completed));
+        }
         // What the controller sees: its estimate completed by its nominal model, with any
         // observation noise on top.
         let noise = &mut self.sensor_noise;
@@ -373,20 +347,6 @@ impl<'a> Simulation<'a> {
             }
             if self.k.is_multiple_of(self.every) {
                 progress(self.sim_time);
-            }
-        }
-    }
-
-    /// The robot's pose for the sinks, at their frame rate.
-    fn telemetry_frame(&mut self, t: f64) {
-        if let Some(period) = self.frame_period {
-            if t >= self.next_frame - 1e-9 {
-                let bodies = self.plant.body_poses();
-                self.sink.frame(&FrameRecord {
-                    time: t,
-                    bodies: &bodies,
-                });
-                self.next_frame += period;
             }
         }
     }
@@ -477,43 +437,6 @@ impl<'a> Simulation<'a> {
         tick.running_cost = true_cost;
         self.has_tick = true;
         Ok(())
-    }
-
-    /// The tick record for the sinks.
-    fn telemetry_tick(
-        &mut self,
-        t: f64,
-        state: &RobotState,
-        estimate: &RobotState,
-        stance: &[bool; 4],
-        torques: &crate::plant::JointTorques,
-    ) {
-        if !self.has_tick {
-            return;
-        }
-        let tick = &self.tick;
-        let progress = self.legs.swing_progress(t);
-        let swing: [SwingInfo; 4] = std::array::from_fn(|leg| SwingInfo {
-            liftoff: self.legs.liftoff_positions()[leg],
-            touchdown: self.legs.touchdown_targets()[leg],
-            progress: progress[leg],
-            path: self.legs.swing_path(leg, t, SWING_SAMPLES),
-        });
-        self.sink.tick(&TickRecord {
-            time: t,
-            state,
-            estimate,
-            x_des: &tick.x_des_now,
-            x_des_horizon: &tick.x_des,
-            plan: &tick.plan,
-            stance: *stance,
-            footholds: self.legs.touchdown_targets(),
-            running_cost: tick.running_cost,
-            accumulated_cost: self.metrics.accumulated_cost(),
-            torques,
-            swing: &swing,
-            critic: self.planner.critic(),
-        });
     }
 
     /// Ends the run (if it has not ended) and returns its summary; the sink is finished.

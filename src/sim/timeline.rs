@@ -23,11 +23,6 @@ impl CommandTimeline {
         }
     }
 
-    /// The resting command.
-    pub fn rest(&self) -> Command {
-        self.rest
-    }
-
     /// The gait the command in force at the last [`CommandTimeline::at`] asks for, if any.
     pub fn gait(&self) -> Option<&str> {
         self.current.and_then(|i| self.points[i].gait.as_deref())

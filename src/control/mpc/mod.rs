@@ -20,8 +20,12 @@
 //! actor (Algorithm 2), the same QP with the same constraints.
 
 mod assembly;
+mod cache;
+mod io;
+mod rollout;
 mod settings;
 mod stages;
+mod terminal;
 mod warm_start;
 
 use std::collections::HashMap;
@@ -33,265 +37,17 @@ use serde::Serialize;
 use thiserror::Error;
 
 use self::assembly::{project_force, structure, walk_a, walk_p, Layout};
+use self::cache::*;
+pub use self::io::*;
+pub use self::rollout::*;
 pub use self::settings::{FrictionModel, MpcSettings, QpMethod, MAX_HORIZON};
 use self::stages::{fill_stages, ForceOwners};
+pub use self::terminal::*;
 use super::cost::RunningCost;
 use super::qp::{QpError, QpSettings, QpSolver, QpStatus};
 use super::riccati::{RiccatiSettings, RiccatiSolver, RiccatiStatus, Stage};
 use crate::model::params::SrbParams;
 use crate::model::srb::{leg_force, Forces, Levers, Linearization, SrbModel, State, NLEGS, NX};
-
-/// Entries of the Q-function's argument `z = [x̂_N − x_des,N; Σ f_N − m g]`.
-pub const NZ: usize = NX + 3;
-
-/// `z = [x − x_des; Σ f − m g]`, the terminal cost's argument (`weight` = m g).
-pub fn z_vector(x: &State, x_des: &State, u: &Forces, weight: f64) -> [f64; NZ] {
-    let total: Vector3<f64> = (0..NLEGS).map(|i| leg_force(u, i)).sum();
-    let mut z = [0.0; NZ];
-    for k in 0..NX {
-        z[k] = x[k] - x_des[k];
-    }
-    z[NX] = total.x;
-    z[NX + 1] = total.y;
-    z[NX + 2] = total.z - weight;
-    z
-}
-
-/// The cost on the last step.
-// Kept inline (1.9 kB for the quadratic) rather than boxed: a critic sets it every tick and
-// a box would allocate every tick.
-#[allow(clippy::large_enum_variant)]
-#[derive(Clone, Debug, PartialEq)]
-pub enum Terminal {
-    /// The running cost, as on every other step (plain MPC).
-    Running,
-    /// A diagonal quadratic Q-function: 12 state weights then 3 weights on `Σ f − m g`.
-    Q([f64; NZ]),
-    /// A general quadratic `zᵀ M z + gᵀ z` (M symmetric positive semi-definite, couplings
-    /// between states and forces included): e.g. a critic's local quadratic model at the
-    /// predicted terminal state. The actor's QP stays convex.
-    Quadratic {
-        /// `M`.
-        m: SMatrix<f64, NZ, NZ>,
-        /// `g`.
-        g: SVector<f64, NZ>,
-    },
-}
-
-/// A terminal cost that is not a fixed quadratic (a nonlinear critic): the actor asks it
-/// for its local quadratic model at the predicted terminal point at every SQP iteration.
-pub trait TerminalModel {
-    /// The convex local model `zᵀ M z + gᵀ z` (up to a constant; M symmetric positive
-    /// semi-definite) of the terminal cost around `z_bar`, into `m` and `g`.
-    fn local_model(
-        &mut self,
-        z_bar: &SVector<f64, NZ>,
-        m: &mut SMatrix<f64, NZ, NZ>,
-        g: &mut SVector<f64, NZ>,
-    );
-}
-
-impl Terminal {
-    /// 0, 1, 2: which sparsity pattern of the last step's cost it needs.
-    fn pattern(&self) -> u8 {
-        match self {
-            Terminal::Running => 0,
-            Terminal::Q(_) => 1,
-            Terminal::Quadratic { .. } => 2,
-        }
-    }
-}
-
-/// MPC errors: bad settings or inputs (never a solver failure, which is an outcome).
-#[derive(Debug, Error)]
-pub enum MpcError {
-    /// A setting is out of range.
-    #[error("controller setting `{field}` = {value} is out of range (allowed: {range})")]
-    Setting {
-        /// Field name.
-        field: &'static str,
-        /// Allowed range.
-        range: &'static str,
-        /// The value given.
-        value: String,
-    },
-    /// A critic file cannot be read, written or used.
-    #[error("`controller.{field}` file {path}: {reason}")]
-    CriticFile {
-        /// `critic.load` or `critic.save`.
-        field: &'static str,
-        /// The file.
-        path: String,
-        /// What is wrong.
-        reason: String,
-    },
-    /// An input contains NaN or infinity.
-    #[error("MPC input `{what}` is not finite")]
-    NonFinite {
-        /// Which input, e.g. `x0` or `x_des[3]`.
-        what: String,
-    },
-    /// The per-step inputs do not cover the horizon.
-    #[error("MPC input `{what}` has {got} steps, the horizon is {horizon}")]
-    Horizon {
-        /// Which input.
-        what: &'static str,
-        /// Its length.
-        got: usize,
-        /// The horizon.
-        horizon: usize,
-    },
-    /// The terminal quadratic is not symmetric positive semi-definite.
-    #[error("terminal quadratic M is not symmetric positive semi-definite (largest asymmetry {asymmetry:e}, smallest eigenvalue {smallest:e})")]
-    NotConvex {
-        /// `max |M − Mᵀ|`.
-        asymmetry: f64,
-        /// The smallest eigenvalue.
-        smallest: f64,
-    },
-    /// The SRB inertia is singular.
-    #[error("SRB inertia is not invertible")]
-    SingularInertia,
-    /// A QP set-up bug.
-    #[error(transparent)]
-    Qp(#[from] QpError),
-}
-
-/// One tick's inputs over the horizon (index i = 0..N−1 is the paper's step i+1).
-#[derive(Clone, Copy, Debug)]
-pub struct MpcInput<'a> {
-    /// Current state `x_k`.
-    pub x0: &'a State,
-    /// Desired states `x_des(i)`.
-    pub x_des: &'a [State],
-    /// Levers `ϑ(i)`.
-    pub levers: &'a [Levers],
-    /// Contact schedule `C(i)`: true = stance.
-    pub contacts: &'a [[bool; NLEGS]],
-}
-
-/// How the returned plan was obtained.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Outcome {
-    /// The QP was solved.
-    Optimal,
-    /// The QP failed; the previous plan, shifted by one step, is returned.
-    FallbackShifted,
-    /// The QP failed with no previous plan; m g is split among the stance feet.
-    FallbackStatic,
-    /// No foot is in stance anywhere in the horizon: zero forces, ballistic prediction.
-    #[default]
-    NoStance,
-}
-
-/// A tick's result.
-#[derive(Clone, Debug, Default)]
-pub struct MpcOutput {
-    /// Planned forces `u*(i)`, world frame; swing feet are exactly zero.
-    pub forces: Vec<Forces>,
-    /// Predicted states `x̂(i)`.
-    pub states: Vec<State>,
-    /// How the plan was obtained.
-    pub outcome: Outcome,
-    /// Status of the last QP solve.
-    pub status: QpStatus,
-    /// Interior-point iterations summed over SQP iterations.
-    pub qp_iterations: u32,
-    /// SQP iterations run.
-    pub sqp_iterations: usize,
-    /// Largest entry of each SQP step (states and forces).
-    pub step_norms: Vec<f64>,
-    /// Wall time of the whole tick (s).
-    pub solve_time: f64,
-}
-
-/// Forces that split `m g` equally among the stance feet.
-pub fn static_forces(contacts: &[bool; NLEGS], weight: f64) -> Forces {
-    let n = contacts.iter().filter(|c| **c).count();
-    let mut u = Forces::zeros();
-    if n > 0 {
-        for leg in 0..NLEGS {
-            if contacts[leg] {
-                u[3 * leg + 2] = weight / n as f64;
-            }
-        }
-    }
-    u
-}
-
-/// Rolls `Φ` forward from `x0` under `forces`.
-pub fn rollout(
-    model: &SrbModel,
-    delta: f64,
-    x0: &State,
-    levers: &[Levers],
-    forces: &[Forces],
-) -> Vec<State> {
-    let mut states = Vec::with_capacity(forces.len());
-    rollout_into(model, delta, x0, levers, forces, &mut states);
-    states
-}
-
-/// [`rollout`] into a reused vector.
-pub fn rollout_into(
-    model: &SrbModel,
-    delta: f64,
-    x0: &State,
-    levers: &[Levers],
-    forces: &[Forces],
-    states: &mut Vec<State>,
-) {
-    let mut x = *x0;
-    states.clear();
-    states.extend(forces.iter().zip(levers).map(|(u, l)| {
-        x = model.step_euler(delta, &x, l, u);
-        x
-    }));
-}
-
-/// A solver-cache key: the contact schedule, 4 bits per step, and the last step's cost
-/// pattern (a fixed-size value: looking a pattern up allocates nothing).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-struct CacheKey {
-    bits: [u64; KEY_WORDS],
-    horizon: usize,
-    terminal: u8,
-}
-
-const KEY_WORDS: usize = (NLEGS * MAX_HORIZON).div_ceil(64);
-
-impl CacheKey {
-    fn new(contacts: &[[bool; NLEGS]], terminal: u8) -> Self {
-        let mut bits = [0u64; KEY_WORDS];
-        for (i, c) in contacts.iter().enumerate() {
-            for (leg, &stance) in c.iter().enumerate() {
-                if stance {
-                    let b = NLEGS * i + leg;
-                    bits[b / 64] |= 1 << (b % 64);
-                }
-            }
-        }
-        Self {
-            bits,
-            horizon: contacts.len(),
-            terminal,
-        }
-    }
-}
-
-/// What a QP solve reports back to the SQP loop.
-struct Solved {
-    status: QpStatus,
-    iterations: u32,
-}
-
-struct Cached {
-    layout: Rc<Layout>,
-    owners: ForceOwners,
-    /// Clarabel, built at the first tick that needs it for this pattern.
-    solver: Option<QpSolver>,
-}
 
 /// The MPC force planner. Keeps, per contact-schedule pattern, the QP layout and (once
 /// Clarabel is needed) one Clarabel solver.

@@ -2,7 +2,8 @@
 //! a servo — `<position kp=…>` or `<velocity kv=…>`, an affine bias on the joint — is turned
 //! into a torque source in the plant's (and the nominal model's) copy of the model: gain 1,
 //! no bias, no activation dynamics, the control unbounded, its `forcerange` the torque limit.
-//! So the leg stack commands torques on any Unitree-style model, as authors ship it.
+//! So the leg stack commands torques on any Unitree-style model, as authors ship it. A motor
+//! model's torque–speed line ([`speed_limited`]) narrows the range at speed.
 
 use std::path::Path;
 
@@ -110,4 +111,42 @@ pub(super) fn torque_source(
         }
     }
     Ok((kind, [lo, hi]))
+}
+
+/// The torque range `[lo, hi]` of a motor turning at `speed` under the DC motor's
+/// torque–speed line: the torque that drives the joint along its motion falls linearly from
+/// the full limit at rest to zero at `limit`; braking torque keeps the full limit.
+pub fn speed_limited([lo, hi]: [f64; 2], speed: f64, limit: Option<f64>) -> [f64; 2] {
+    let Some(limit) = limit else {
+        return [lo, hi];
+    };
+    let left = (1.0 - speed.abs() / limit).max(0.0);
+    if speed > 0.0 {
+        [lo, hi * left]
+    } else if speed < 0.0 {
+        [lo * left, hi]
+    } else {
+        [lo, hi]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn torque_along_the_motion_falls_linearly_to_zero_at_the_speed_limit() {
+        let range = [-33.5, 33.5];
+        assert_eq!(speed_limited(range, 30.0, None), range);
+        assert_eq!(speed_limited(range, 0.0, Some(21.0)), range);
+        let [lo, hi] = speed_limited(range, 10.5, Some(21.0));
+        assert_eq!(
+            (lo, hi),
+            (-33.5, 33.5 * 0.5),
+            "braking keeps the full limit"
+        );
+        let [lo, hi] = speed_limited(range, -15.75, Some(21.0));
+        assert!((lo + 33.5 * 0.25).abs() < 1e-12 && hi == 33.5, "{lo} {hi}");
+        assert_eq!(speed_limited(range, 25.0, Some(21.0)), [-33.5, 0.0]);
+    }
 }

@@ -30,6 +30,7 @@ mod state;
 mod terrain;
 mod warnings;
 
+use actuators::speed_limited;
 pub use state::CONTACT_THRESHOLD;
 use warnings::WARNING_NAMES;
 
@@ -45,8 +46,14 @@ use super::{
 };
 use crate::model::params::{BodyInertial, SrbParams};
 
-/// The MuJoCo version quadlab is built and fetched for (mujoco-rs 7.0.0, the mujoco 3.17.0 wheel).
-pub const MUJOCO_VERSION: &str = "3.17.0";
+/// The version of the MuJoCo library loaded at run time (`mj_versionString`; quadlab is
+/// built and fetched for 3.17.0: mujoco-rs 7.0.0, the mujoco 3.17.0 wheel).
+pub fn mujoco_version() -> String {
+    // SAFETY: MuJoCo returns a pointer to a static, NUL-terminated string.
+    unsafe { std::ffi::CStr::from_ptr(mujoco_rs::mujoco_c::mj_versionString()) }
+        .to_string_lossy()
+        .into_owned()
+}
 /// Name of the trunk body.
 pub const TRUNK: &str = "trunk";
 /// Name of the keyframe a model starts from unless the scenario names one.
@@ -278,11 +285,6 @@ impl MujocoPlant {
         Ok(plant)
     }
 
-    /// The model file.
-    pub fn path(&self) -> &Path {
-        &self.path
-    }
-
     /// The start keyframe's name.
     pub fn keyframe(&self) -> &str {
         &self.key_name
@@ -467,23 +469,6 @@ impl MujocoPlant {
     }
 }
 
-/// The torque range `[lo, hi]` of a motor turning at `speed` under the DC motor's
-/// torque–speed line: the torque that drives the joint along its motion falls linearly from
-/// the full limit at rest to zero at `limit`; braking torque keeps the full limit.
-pub fn speed_limited([lo, hi]: [f64; 2], speed: f64, limit: Option<f64>) -> [f64; 2] {
-    let Some(limit) = limit else {
-        return [lo, hi];
-    };
-    let left = (1.0 - speed.abs() / limit).max(0.0);
-    if speed > 0.0 {
-        [lo, hi * left]
-    } else if speed < 0.0 {
-        [lo * left, hi]
-    } else {
-        [lo, hi]
-    }
-}
-
 fn mat3(m: &[f64; 9]) -> Matrix3<f64> {
     Matrix3::from_row_slice(m)
 }
@@ -540,26 +525,5 @@ impl Plant for MujocoPlant {
 
     fn body_poses(&self) -> Vec<BodyPose> {
         self.poses()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::speed_limited;
-
-    #[test]
-    fn torque_along_the_motion_falls_linearly_to_zero_at_the_speed_limit() {
-        let range = [-33.5, 33.5];
-        assert_eq!(speed_limited(range, 30.0, None), range);
-        assert_eq!(speed_limited(range, 0.0, Some(21.0)), range);
-        let [lo, hi] = speed_limited(range, 10.5, Some(21.0));
-        assert_eq!(
-            (lo, hi),
-            (-33.5, 33.5 * 0.5),
-            "braking keeps the full limit"
-        );
-        let [lo, hi] = speed_limited(range, -15.75, Some(21.0));
-        assert!((lo + 33.5 * 0.25).abs() < 1e-12 && hi == 33.5, "{lo} {hi}");
-        assert_eq!(speed_limited(range, 25.0, Some(21.0)), [-33.5, 0.0]);
     }
 }

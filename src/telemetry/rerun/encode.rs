@@ -138,7 +138,6 @@ impl<W: Write> StreamWriter<W> {
         // SAFETY (in the encoder's sense: the footer must describe the stream): the shadow
         // encoder computed this footer for exactly the messages the output encoder wrote,
         // encoded identically; only the order of its schema fields changed.
-        #[allow(unsafe_code)]
         unsafe {
             self.out.finish_with_custom_footer(&footer).map_err(text)?;
         }

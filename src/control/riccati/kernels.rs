@@ -1,0 +1,424 @@
+//! The Riccati recursion's per-stage pieces: a stage in its compact form (only its stance
+//! forces and the nonzeros of its matrices), the small dense Cholesky kernels on it, and the
+//! backward, forward and factorisation passes of one stage, specialised on the stage's
+//! number of stance-force entries.
+
+use super::*;
+
+/// A stage in its compact form, built once per solve.
+#[derive(Clone, Debug)]
+pub(super) struct Compact {
+    /// Stance-force entries of the stage (3 per stance foot).
+    pub(super) nu: usize,
+    /// Full force index of each compact entry.
+    pub(super) cols: [usize; NU],
+    /// `B` restricted to the stance columns: `b[row][j]`.
+    pub(super) b: Mat12,
+    /// Rows of `B` that are not zero.
+    pub(super) brows: [usize; NX],
+    pub(super) nbrows: usize,
+    /// Nonzeros `(row, col, value)` of `A − I`.
+    /// (a vector whose capacity is kept between solves: no allocation after the first).
+    pub(super) e: Vec<(usize, usize, f64)>,
+    /// `R` and `r` on the stance entries.
+    pub(super) r: Mat12,
+    pub(super) r_lin: Vec12,
+    /// `diag(Q)` when `Q` is diagonal (the running cost and the diagonal critic).
+    pub(super) q_diag: Option<Vec12>,
+    /// `S` on the stance columns, `s[row][j]`, when it is not zero.
+    pub(super) s: Option<Mat12>,
+}
+
+impl Default for Compact {
+    fn default() -> Self {
+        Self {
+            nu: 0,
+            cols: [0; NU],
+            b: [[0.0; NX]; NX],
+            brows: [0; NX],
+            nbrows: 0,
+            e: Vec::new(),
+            r: [[0.0; NX]; NX],
+            r_lin: [0.0; NX],
+            q_diag: None,
+            s: None,
+        }
+    }
+}
+
+impl Compact {
+    pub(super) fn build(&mut self, st: &Stage) {
+        self.nu = 0;
+        for leg in 0..NLEGS {
+            if st.stance[leg] {
+                for k in 0..3 {
+                    self.cols[self.nu] = 3 * leg + k;
+                    self.nu += 1;
+                }
+            }
+        }
+        let nu = self.nu;
+        self.nbrows = 0;
+        for row in 0..NX {
+            let mut any = false;
+            for j in 0..nu {
+                let v = st.b[(row, self.cols[j])];
+                self.b[row][j] = v;
+                any |= v != 0.0;
+            }
+            if any {
+                self.brows[self.nbrows] = row;
+                self.nbrows += 1;
+            }
+        }
+        self.e.clear();
+        for row in 0..NX {
+            for col in 0..NX {
+                let v = st.a[(row, col)] - if row == col { 1.0 } else { 0.0 };
+                if v != 0.0 {
+                    self.e.push((row, col, v));
+                }
+            }
+        }
+        let any_s = (0..nu).any(|j| (0..NX).any(|r| st.s[(r, self.cols[j])] != 0.0));
+        self.s = any_s.then(|| {
+            let mut s = [[0.0; NX]; NX];
+            for (r, row) in s.iter_mut().enumerate() {
+                for j in 0..nu {
+                    row[j] = st.s[(r, self.cols[j])];
+                }
+            }
+            s
+        });
+        let diagonal = (0..NX).all(|r| (0..NX).all(|c| r == c || st.q[(r, c)] == 0.0));
+        self.q_diag = diagonal.then(|| std::array::from_fn(|k| st.q[(k, k)]));
+        for j in 0..nu {
+            self.r_lin[j] = st.r_lin[self.cols[j]];
+            for k in 0..nu {
+                self.r[j][k] = st.r[(self.cols[j], self.cols[k])];
+            }
+        }
+    }
+
+    /// `y = A x`.
+    pub(super) fn a_times(&self, x: &Vec12) -> Vec12 {
+        let mut y = *x;
+        for &(r, c, v) in &self.e {
+            y[r] += v * x[c];
+        }
+        y
+    }
+
+    /// `y = Aᵀ x`.
+    pub(super) fn at_times(&self, x: &Vec12) -> Vec12 {
+        let mut y = *x;
+        for &(r, c, v) in &self.e {
+            y[c] += v * x[r];
+        }
+        y
+    }
+
+    /// `y = B u` (compact `u`).
+    pub(super) fn b_times(&self, u: &Vec12) -> Vec12 {
+        let mut y = [0.0; NX];
+        for &row in &self.brows[..self.nbrows] {
+            y[row] = (0..self.nu).map(|j| self.b[row][j] * u[j]).sum();
+        }
+        y
+    }
+
+    /// `y = Bᵀ x` (compact `y`).
+    pub(super) fn bt_times(&self, x: &Vec12) -> Vec12 {
+        let mut y = [0.0; NX];
+        for &row in &self.brows[..self.nbrows] {
+            for j in 0..self.nu {
+                y[j] += self.b[row][j] * x[row];
+            }
+        }
+        y
+    }
+}
+
+/// Per-stage interior-point data: slacks and multipliers of the foot rows (compact foot
+/// order: the stage's stance feet in leg order).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Rows {
+    pub(super) s: [f64; MAX_ROWS],
+    pub(super) lambda: [f64; MAX_ROWS],
+}
+
+impl Default for Rows {
+    fn default() -> Self {
+        Self {
+            s: [0.0; MAX_ROWS],
+            lambda: [0.0; MAX_ROWS],
+        }
+    }
+}
+
+/// Per-stage factorisation of the Newton system: the Cholesky factor `L` of `H_uu` (lower,
+/// compact) and `Y = L⁻¹ H_ux` (`nu × 12`). The feedback is `K = −L⁻ᵀ Y`, never formed:
+/// `K Δx = −L⁻ᵀ (Y Δx)`, `Kᵀ h = −Yᵀ (L⁻¹ h)` and `Kᵀ H_ux = −Yᵀ Y`.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Factor {
+    pub(super) l: Mat12,
+    pub(super) y: Mat12,
+}
+
+impl Default for Factor {
+    fn default() -> Self {
+        Self {
+            l: [[0.0; NX]; NX],
+            y: [[0.0; NX]; NX],
+        }
+    }
+}
+
+/// In-place Cholesky `H = L Lᵀ` of the leading `n × n` block; false if not positive definite.
+pub(super) fn cholesky(h: &mut Mat12, n: usize) -> bool {
+    for j in 0..n {
+        let mut d = h[j][j];
+        for k in 0..j {
+            d -= h[j][k] * h[j][k];
+        }
+        if !(d > 0.0 && d.is_finite()) {
+            return false;
+        }
+        let d = d.sqrt();
+        h[j][j] = d;
+        for i in j + 1..n {
+            let mut v = h[i][j];
+            for k in 0..j {
+                v -= h[i][k] * h[j][k];
+            }
+            h[i][j] = v / d;
+        }
+    }
+    true
+}
+
+/// Solves `L x = b` in place on the first `n` entries.
+pub(super) fn lower_solve(l: &Mat12, n: usize, x: &mut Vec12) {
+    for i in 0..n {
+        let mut v = x[i];
+        for k in 0..i {
+            v -= l[i][k] * x[k];
+        }
+        x[i] = v / l[i][i];
+    }
+}
+
+/// Solves `Lᵀ x = b` in place on the first `n` entries.
+pub(super) fn upper_solve(l: &Mat12, n: usize, x: &mut Vec12) {
+    for i in (0..n).rev() {
+        let mut v = x[i];
+        for k in i + 1..n {
+            v -= l[k][i] * x[k];
+        }
+        x[i] = v / l[i][i];
+    }
+}
+
+/// Backward pass of one Newton solve at a stage: `h = ρ + Bᵀ p`, the feed-forward
+/// `Δu_ff = −L⁻ᵀ L⁻¹ h`, and `p ← Aᵀ p + Kᵀ h = Aᵀ p − Yᵀ (L⁻¹ h)` (not at the first stage).
+pub(super) fn back_stage<const NU: usize>(
+    c: &Compact,
+    f: &Factor,
+    rho: &Vec12,
+    p: &mut Vec12,
+    first: bool,
+) -> Vec12 {
+    let btp = c.bt_times(p);
+    let mut half: Vec12 = [0.0; NX];
+    for j in 0..NU {
+        half[j] = rho[j] + btp[j];
+    }
+    lower_solve(&f.l, NU, &mut half);
+    if !first {
+        let mut next = c.at_times(p);
+        for j in 0..NU {
+            for (col, v) in next.iter_mut().enumerate() {
+                *v -= f.y[j][col] * half[j];
+            }
+        }
+        *p = next;
+    }
+    let mut du = half;
+    upper_solve(&f.l, NU, &mut du);
+    for v in du.iter_mut().take(NU) {
+        *v = -*v;
+    }
+    du
+}
+
+/// Forward pass at a stage: `Δu += K Δx = −L⁻ᵀ (Y Δx)` (not at the first stage), then
+/// `Δx ← A Δx + B Δu` (`B Δu` at the first).
+pub(super) fn forward_stage<const NU: usize>(
+    c: &Compact,
+    f: &Factor,
+    du: &mut Vec12,
+    dx: &mut Vec12,
+    first: bool,
+) {
+    if first {
+        *dx = c.b_times(du);
+        return;
+    }
+    let mut fb: Vec12 = [0.0; NX];
+    for j in 0..NU {
+        fb[j] = (0..NX).map(|col| f.y[j][col] * dx[col]).sum::<f64>();
+    }
+    upper_solve(&f.l, NU, &mut fb);
+    for j in 0..NU {
+        du[j] -= fb[j];
+    }
+    let ax = c.a_times(dx);
+    let bu = c.b_times(du);
+    for r in 0..NX {
+        dx[r] = ax[r] + bu[r];
+    }
+}
+
+/// One backward Riccati step for a stage with `NU` stance-force entries: factors
+/// `H_uu = R + Dᵀ W D + Bᵀ P B` into `f.l`, forms `Y = L⁻¹ H_ux` with `H_ux = (PB)ᵀ A`, and
+/// replaces `p` by `Q_{i−1} + Aᵀ P A − Yᵀ Y` (unless this is the first stage).
+pub(super) fn factor_stage<const NU: usize>(
+    p: &mut Mat12,
+    c: &Compact,
+    rows: &Rows,
+    f: &mut Factor,
+    q_prev: Option<&Mat>,
+    mu: f64,
+) -> bool {
+    debug_assert_eq!(c.nu, NU);
+    let mut huu = [[0.0; NU]; NU];
+    for j in 0..NU {
+        for k in 0..NU {
+            huu[j][k] = c.r[j][k];
+        }
+    }
+    for foot in 0..NU / 3 {
+        let w: [f64; ROWS_PER_FOOT] = std::array::from_fn(|j| {
+            let row = ROWS_PER_FOOT * foot + j;
+            rows.lambda[row] / rows.s[row]
+        });
+        let o = 3 * foot;
+        huu[o][o] += w[0] + w[1];
+        huu[o + 1][o + 1] += w[2] + w[3];
+        huu[o + 2][o + 2] += mu * mu * (w[0] + w[1] + w[2] + w[3]) + w[4];
+        let xz = mu * (w[1] - w[0]);
+        let yz = mu * (w[3] - w[2]);
+        huu[o][o + 2] += xz;
+        huu[o + 2][o] += xz;
+        huu[o + 1][o + 2] += yz;
+        huu[o + 2][o + 1] += yz;
+    }
+    let br = &c.brows[..c.nbrows];
+    // PB (12 × NU) over the nonzero rows of B; with a cross term xᵀ S u it becomes PB + S,
+    // since H_uu = R + Bᵀ P B + Bᵀ S + Sᵀ B and H_ux = (PB + S)ᵀ A.
+    let mut pb = [[0.0; NU]; NX];
+    for r in 0..NX {
+        for &t in br {
+            let prt = p[r][t];
+            for j in 0..NU {
+                pb[r][j] += prt * c.b[t][j];
+            }
+        }
+    }
+    if let Some(s) = &c.s {
+        for r in 0..NX {
+            for j in 0..NU {
+                pb[r][j] += s[r][j];
+            }
+        }
+        for &t in br {
+            for j in 0..NU {
+                for k in 0..NU {
+                    huu[j][k] += s[t][j] * c.b[t][k];
+                }
+            }
+        }
+    }
+    for &t in br {
+        for j in 0..NU {
+            let b = c.b[t][j];
+            for k in 0..NU {
+                huu[j][k] += b * pb[t][k];
+            }
+        }
+    }
+    // A failed factorisation is retried once with a small diagonal shift (round-off on a
+    // nearly singular H_uu), as Clarabel regularises its KKT system.
+    for j in 0..NU {
+        for k in 0..NU {
+            f.l[j][k] = huu[j][k];
+        }
+    }
+    if !cholesky(&mut f.l, NU) {
+        let shift = 1e-9 * (1.0 + (0..NU).map(|j| huu[j][j].abs()).fold(0.0, f64::max));
+        for j in 0..NU {
+            for k in 0..NU {
+                f.l[j][k] = huu[j][k] + if j == k { shift } else { 0.0 };
+            }
+        }
+        if !cholesky(&mut f.l, NU) {
+            return false;
+        }
+    }
+    let Some(q) = q_prev else { return true };
+    // H_ux = (PB)ᵀ A = (PB)ᵀ + (PB)ᵀ E;  Y = L⁻¹ H_ux (rows of Y in order).
+    let y = &mut f.y;
+    for j in 0..NU {
+        let mut row: Vec12 = std::array::from_fn(|col| pb[col][j]);
+        for &(t, col, e) in &c.e {
+            row[col] += e * pb[t][j];
+        }
+        for k in 0..j {
+            let l = f.l[j][k];
+            for col in 0..NX {
+                row[col] -= l * y[k][col];
+            }
+        }
+        let inv = 1.0 / f.l[j][j];
+        for col in 0..NX {
+            y[j][col] = row[col] * inv;
+        }
+    }
+    // Aᵀ P A by row operations: AᵀP = P + Eᵀ P, transposed to PA (P symmetric), then
+    // Aᵀ (PA) = PA + Eᵀ PA.
+    let mut atp = *p;
+    for &(t, col, e) in &c.e {
+        for c2 in 0..NX {
+            atp[col][c2] += e * p[t][c2];
+        }
+    }
+    let pa: Mat12 = std::array::from_fn(|r| std::array::from_fn(|c2| atp[c2][r]));
+    let mut next = pa;
+    for &(t, col, e) in &c.e {
+        for c2 in 0..NX {
+            next[col][c2] += e * pa[t][c2];
+        }
+    }
+    // P ← Q_{i−1} + Aᵀ P A − Yᵀ Y (a rank-NU update, row by row).
+    for r in 0..NX {
+        for c2 in 0..NX {
+            next[r][c2] += q[(r, c2)];
+        }
+    }
+    for yj in &y[..NU] {
+        for r in 0..NX {
+            let yr = yj[r];
+            for c2 in 0..NX {
+                next[r][c2] -= yr * yj[c2];
+            }
+        }
+    }
+    for r in 0..NX {
+        for c2 in r..NX {
+            let v = 0.5 * (next[r][c2] + next[c2][r]);
+            p[r][c2] = v;
+            p[c2][r] = v;
+        }
+    }
+    true
+}

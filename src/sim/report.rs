@@ -1,0 +1,59 @@
+//! What a simulation reports to its sink besides events: the robot's pose at the sink's
+//! frame rate, and a record of every planner tick.
+
+use super::simulation::Simulation;
+use crate::plant::{Plant, RobotState};
+use crate::telemetry::{FrameRecord, SwingInfo, TickRecord, SWING_SAMPLES};
+
+impl Simulation<'_> {
+    /// The robot's pose for the sinks, at their frame rate.
+    pub(super) fn telemetry_frame(&mut self, t: f64) {
+        if let Some(period) = self.frame_period {
+            if t >= self.next_frame - 1e-9 {
+                let bodies = self.plant.body_poses();
+                self.sink.frame(&FrameRecord {
+                    time: t,
+                    bodies: &bodies,
+                });
+                self.next_frame += period;
+            }
+        }
+    }
+
+    /// The tick record for the sinks.
+    pub(super) fn telemetry_tick(
+        &mut self,
+        t: f64,
+        state: &RobotState,
+        estimate: &RobotState,
+        stance: &[bool; 4],
+        torques: &crate::plant::JointTorques,
+    ) {
+        if !self.has_tick {
+            return;
+        }
+        let tick = &self.tick;
+        let progress = self.legs.swing_progress(t);
+        let swing: [SwingInfo; 4] = std::array::from_fn(|leg| SwingInfo {
+            liftoff: self.legs.liftoff_positions()[leg],
+            touchdown: self.legs.touchdown_targets()[leg],
+            progress: progress[leg],
+            path: self.legs.swing_path(leg, t, SWING_SAMPLES),
+        });
+        self.sink.tick(&TickRecord {
+            time: t,
+            state,
+            estimate,
+            x_des: &tick.x_des_now,
+            x_des_horizon: &tick.x_des,
+            plan: &tick.plan,
+            stance: *stance,
+            footholds: self.legs.touchdown_targets(),
+            running_cost: tick.running_cost,
+            accumulated_cost: self.metrics.accumulated_cost(),
+            torques,
+            swing: &swing,
+            critic: self.planner.critic(),
+        });
+    }
+}
