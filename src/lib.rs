@@ -14,6 +14,7 @@ pub mod estimator;
 pub mod locomotion;
 pub mod model;
 pub mod plant;
+pub mod range;
 pub mod scenario;
 pub mod sim;
 pub mod study;

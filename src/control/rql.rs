@@ -33,13 +33,7 @@ impl Rql {
         settings: MpcSettings,
         critic: CriticSettings,
     ) -> Result<Self, MpcError> {
-        if let Err((field, range, value)) = critic.check() {
-            return Err(MpcError::Setting {
-                field,
-                range,
-                value,
-            });
-        }
+        critic.check().map_err(MpcError::Setting)?;
         let weight = params.mg();
         let mpc = Mpc::new(params, settings)?;
         let running: [f64; NZ] = {

@@ -22,6 +22,7 @@
 //! touchdown and climbs out over its stance walks the height estimate down by that depth
 //! every step.
 
+use crate::range::RangeError;
 use nalgebra::{Cholesky, SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -87,7 +88,7 @@ impl Default for KfSettings {
 
 impl KfSettings {
     /// Checks ranges: `(field, allowed range, value)` of the first bad one.
-    pub fn check(&self) -> Result<(), (&'static str, &'static str, String)> {
+    pub fn check(&self) -> Result<(), RangeError> {
         for (field, v) in [
             ("process_position", self.process_position),
             ("process_velocity", self.process_velocity),
@@ -99,7 +100,7 @@ impl KfSettings {
             ("measurement_ground", self.measurement_ground),
         ] {
             if !(v.is_finite() && v > 0.0 && v <= 1e3) {
-                return Err((field, "(0, 1000]", v.to_string()));
+                return Err(RangeError::new(field, "(0, 1000]", v.to_string()));
             }
         }
         for (field, v, range, max) in [
@@ -109,7 +110,7 @@ impl KfSettings {
             ("trust_window", self.trust_window, "[0, 0.5]", 0.5),
         ] {
             if !(v.is_finite() && (0.0..=max).contains(&v)) {
-                return Err((field, range, v.to_string()));
+                return Err(RangeError::new(field, range, v.to_string()));
             }
         }
         Ok(())

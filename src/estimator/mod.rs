@@ -18,6 +18,7 @@ pub use noise::SensorNoise;
 pub use perception::Perception;
 
 use crate::plant::{RobotModel, RobotState};
+use crate::range::RangeError;
 
 /// Where the controller's base state comes from.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -43,15 +44,10 @@ pub struct EstimatorSettings {
 }
 
 impl EstimatorSettings {
-    /// Checks ranges: `(field, allowed range, value)` of the first bad one, the field
-    /// relative to `[estimator]`.
-    pub fn check(&self) -> Result<(), (String, &'static str, String)> {
-        self.noise
-            .check()
-            .map_err(|(f, r, v)| (format!("noise.{f}"), r, v))?;
-        self.kf
-            .check()
-            .map_err(|(f, r, v)| (format!("kf.{f}"), r, v))
+    /// Checks ranges: the first bad value, its field relative to `[estimator]`.
+    pub fn check(&self) -> Result<(), RangeError> {
+        self.noise.check().map_err(|e| e.under("noise"))?;
+        self.kf.check().map_err(|e| e.under("kf"))
     }
 }
 

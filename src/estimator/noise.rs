@@ -6,6 +6,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::plant::Sensors;
+use crate::range::RangeError;
 
 /// `[estimator.noise]`: standard deviations per reading and constant biases.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -49,7 +50,7 @@ impl Default for SensorNoise {
 
 impl SensorNoise {
     /// Checks ranges: `(field, allowed range, value)` of the first bad one.
-    pub fn check(&self) -> Result<(), (&'static str, &'static str, String)> {
+    pub fn check(&self) -> Result<(), RangeError> {
         for (field, v, max, range) in [
             ("gyro", self.gyro, 10.0, "[0, 10] rad/s"),
             ("accelerometer", self.accelerometer, 100.0, "[0, 100] m/s²"),
@@ -64,7 +65,7 @@ impl SensorNoise {
             ("foot_force", self.foot_force, 1000.0, "[0, 1000] N"),
         ] {
             if !(v.is_finite() && (0.0..=max).contains(&v)) {
-                return Err((field, range, v.to_string()));
+                return Err(RangeError::new(field, range, v.to_string()));
             }
         }
         for (field, b, max, range) in [
@@ -77,7 +78,7 @@ impl SensorNoise {
             ),
         ] {
             if !b.iter().all(|v| v.is_finite() && v.abs() <= max) {
-                return Err((field, range, format!("{b:?}")));
+                return Err(RangeError::new(field, range, format!("{b:?}")));
             }
         }
         Ok(())

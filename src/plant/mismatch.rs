@@ -5,6 +5,7 @@ use nalgebra::{Matrix3, SymmetricEigen, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::model::params::parallel_axis;
+use crate::range::RangeError;
 
 /// Model mismatch. The physical fields change the simulated robot when the MJCF is loaded;
 /// the controller keeps planning with the nominal model's SRB parameters, so they are true
@@ -79,14 +80,18 @@ impl Mismatch {
     }
 
     /// Checks ranges: `(field, allowed range, value)` of the first bad one.
-    pub fn check(&self) -> Result<(), (&'static str, &'static str, String)> {
+    pub fn check(&self) -> Result<(), RangeError> {
         let positive = |v: f64| v.is_finite() && v > 0.0;
         if !(self.payload_mass.is_finite() && self.payload_mass >= 0.0 && self.payload_mass <= 50.0)
         {
-            return Err(("payload_mass", "[0, 50] kg", self.payload_mass.to_string()));
+            return Err(RangeError::new(
+                "payload_mass",
+                "[0, 50] kg",
+                self.payload_mass.to_string(),
+            ));
         }
         if !self.payload_offset.iter().all(|v| (-1.0..=1.0).contains(v)) {
-            return Err((
+            return Err(RangeError::new(
                 "payload_offset",
                 "each within ±1 m",
                 format!("{:?}", self.payload_offset),
@@ -99,7 +104,7 @@ impl Mismatch {
             ("srb_inertia_scale", self.srb_inertia_scale),
         ] {
             if !positive(v) {
-                return Err((field, "> 0", v.to_string()));
+                return Err(RangeError::new(field, "> 0", v.to_string()));
             }
         }
         for (field, v) in [
@@ -107,11 +112,15 @@ impl Mismatch {
             ("joint_friction_scale", self.joint_friction_scale),
         ] {
             if !(v.is_finite() && (0.0..=100.0).contains(&v)) {
-                return Err((field, "[0, 100]", v.to_string()));
+                return Err(RangeError::new(field, "[0, 100]", v.to_string()));
             }
         }
         if self.latency_ticks > 1000 {
-            return Err(("latency_ticks", "0..=1000", self.latency_ticks.to_string()));
+            return Err(RangeError::new(
+                "latency_ticks",
+                "0..=1000",
+                self.latency_ticks.to_string(),
+            ));
         }
         for (field, v) in [
             ("foot_friction", self.foot_friction),
@@ -121,7 +130,7 @@ impl Mismatch {
         ] {
             if let Some(v) = v {
                 if !positive(v) {
-                    return Err((field, "> 0", v.to_string()));
+                    return Err(RangeError::new(field, "> 0", v.to_string()));
                 }
             }
         }
@@ -204,12 +213,12 @@ mod tests {
             link_mass_scale: 0.0,
             ..Mismatch::default()
         };
-        assert_eq!(m.check().unwrap_err().0, "link_mass_scale");
+        assert_eq!(m.check().unwrap_err().field, "link_mass_scale");
         let m = Mismatch {
             joint_friction_scale: -1.0,
             ..Mismatch::default()
         };
-        assert_eq!(m.check().unwrap_err().0, "joint_friction_scale");
+        assert_eq!(m.check().unwrap_err().field, "joint_friction_scale");
         assert!(Mismatch::default().is_nominal_plant());
     }
 }

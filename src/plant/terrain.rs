@@ -15,6 +15,7 @@
 //!   at both ends; a MuJoCo heightfield sampled every `rough_wavelength / 8`, interpolated
 //!   the same way here.
 
+use crate::range::RangeError;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -96,7 +97,7 @@ const WAVES: usize = 24;
 
 impl Terrain {
     /// Checks ranges: `(field, allowed range, value)` of the first bad one.
-    pub fn check(&self) -> Result<(), (&'static str, &'static str, String)> {
+    pub fn check(&self) -> Result<(), RangeError> {
         let rows: [(&'static str, f64, f64, f64, &'static str); 11] = [
             ("terrain.start", self.start, 0.0, 100.0, "[0, 100] m"),
             (
@@ -172,7 +173,7 @@ impl Terrain {
         ];
         for (field, v, lo, hi, range) in rows {
             if !(v.is_finite() && v >= lo && v <= hi) {
-                return Err((field, range, v.to_string()));
+                return Err(RangeError::new(field, range, v.to_string()));
             }
         }
         Ok(())

@@ -42,15 +42,11 @@ pub enum ScenarioError {
         message: String,
     },
     /// A value is out of range.
-    #[error("scenario {path}: `{field}` = {value} is out of range (allowed: {range})")]
+    #[error("scenario {path}: {error}")]
     Range {
         /// The file.
         path: PathBuf,
-        /// Dotted field name.
-        field: String,
-        /// The value.
-        value: String,
-        /// Allowed range.
-        range: String,
+        /// The field, its allowed range and the value.
+        error: crate::range::RangeError,
     },
 }

@@ -27,6 +27,7 @@
 //! azimuth_deg = [0.0, 360.0]     # direction in the horizontal plane (0 = +x, 90 = +y)
 //! ```
 
+use crate::range::RangeError;
 use serde::{Deserialize, Serialize};
 
 /// Standard deviations of the initial-state perturbation.
@@ -127,9 +128,6 @@ pub struct Randomize {
     pub pushes: Vec<RandomPushes>,
 }
 
-/// A check failure: field (relative to `randomize.`), allowed range, value.
-type Failure = (String, &'static str, String);
-
 fn std_ok(v: f64) -> bool {
     v.is_finite() && v >= 0.0
 }
@@ -137,18 +135,22 @@ fn std_ok(v: f64) -> bool {
 impl Randomize {
     /// Checks every value: standard deviations finite and ≥ 0 (and small enough to keep the
     /// robot on its feet), ranges ordered and finite.
-    pub fn check(&self) -> Result<(), Failure> {
+    pub fn check(&self) -> Result<(), RangeError> {
         let vec3 = |name: &str, v: &[f64; 3], max: f64, range: &'static str| {
             if v.iter().all(|s| std_ok(*s) && *s <= max) {
                 Ok(())
             } else {
-                Err((name.to_string(), range, format!("{v:?}")))
+                Err(RangeError::new(name.to_string(), range, format!("{v:?}")))
             }
         };
         let i = &self.initial;
         vec3("initial.position", &i.position, 0.05, "each in [0, 0.05] m")?;
         if !(std_ok(i.yaw) && i.yaw <= std::f64::consts::PI) {
-            return Err(("initial.yaw".into(), "[0, π] rad", i.yaw.to_string()));
+            return Err(RangeError::new(
+                "initial.yaw",
+                "[0, π] rad",
+                i.yaw.to_string(),
+            ));
         }
         vec3("initial.velocity", &i.velocity, 1.0, "each in [0, 1] m/s")?;
         vec3(
@@ -184,7 +186,7 @@ impl Randomize {
             ("yaw_rate", c.yaw_rate, 3.0),
         ] {
             if !(std_ok(v) && v <= max) {
-                return Err((
+                return Err(RangeError::new(
                     format!("command.{name}"),
                     "[0, 2] (m/s or rad/s: [0, 3])",
                     v.to_string(),
@@ -194,7 +196,7 @@ impl Randomize {
         for (k, p) in self.pushes.iter().enumerate() {
             let ordered = |r: &[f64; 2]| r.iter().all(|v| v.is_finite()) && r[0] <= r[1];
             if !(1..=100).contains(&p.count) {
-                return Err((
+                return Err(RangeError::new(
                     format!("pushes[{k}].count"),
                     "[1, 100]",
                     p.count.to_string(),
@@ -207,7 +209,7 @@ impl Randomize {
                 ("azimuth_deg", &p.azimuth_deg, true),
             ] {
                 if !(ordered(r) && ok) {
-                    return Err((
+                    return Err(RangeError::new(
                         format!("pushes[{k}].{name}"),
                         "[low, high], finite, low <= high (t >= 0, duration > 0, 0 <= force <= 10000 N)",
                         format!("{r:?}"),

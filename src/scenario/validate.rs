@@ -3,6 +3,7 @@
 
 use super::{PlantKind, Scenario, ScenarioError};
 use crate::locomotion::gait::BUILT_IN;
+use crate::range::RangeError;
 
 /// `v ≥ 0` and finite (NaN fails).
 fn non_negative(v: f64) -> bool {
@@ -16,11 +17,13 @@ fn positive(v: f64) -> bool {
 
 impl Scenario {
     fn range(&self, field: &str, value: impl ToString, range: &str) -> ScenarioError {
+        self.out_of_range(RangeError::new(field, range, value))
+    }
+
+    fn out_of_range(&self, error: RangeError) -> ScenarioError {
         ScenarioError::Range {
             path: self.source.clone(),
-            field: field.to_string(),
-            value: value.to_string(),
-            range: range.to_string(),
+            error,
         }
     }
 
@@ -30,23 +33,19 @@ impl Scenario {
             return Err(self.range("duration", self.duration, "(0, 3600] s"));
         }
         self.controller.mpc.validate().map_err(|e| match e {
-            crate::control::mpc::MpcError::Setting {
-                field,
-                range,
-                value,
-            } => self.range(&format!("controller.{field}"), value, range),
+            crate::control::mpc::MpcError::Setting(e) => self.out_of_range(e.under("controller")),
             other => ScenarioError::Invalid {
                 path: self.source.clone(),
                 field: "controller".into(),
                 message: other.to_string(),
             },
         })?;
-        if let Err((field, range, value)) = self.mismatch.check() {
-            return Err(self.range(&format!("mismatch.{field}"), value, range));
-        }
-        if let Err((field, range, value)) = self.estimator.check() {
-            return Err(self.range(&format!("estimator.{field}"), value, range));
-        }
+        self.mismatch
+            .check()
+            .map_err(|e| self.out_of_range(e.under("mismatch")))?;
+        self.estimator
+            .check()
+            .map_err(|e| self.out_of_range(e.under("estimator")))?;
         if self.plant.kind == PlantKind::RigidBody
             && self.estimator.kind == crate::estimator::EstimatorKind::Kf
         {
@@ -56,12 +55,10 @@ impl Scenario {
                 message: "the kf estimator reads the MuJoCo plant's sensors; the rigid-body plant has none (use plant.kind = \"mujoco\" or estimator.kind = \"ground_truth\")".into(),
             });
         }
-        if let Err((field, range, value)) = self.randomize.check() {
-            return Err(self.range(&format!("randomize.{field}"), value, range));
-        }
-        if let Err((field, range, value)) = self.terrain.check() {
-            return Err(self.range(field, value, range));
-        }
+        self.randomize
+            .check()
+            .map_err(|e| self.out_of_range(e.under("randomize")))?;
+        self.terrain.check().map_err(|e| self.out_of_range(e))?;
         if self.plant.kind == PlantKind::RigidBody && !self.terrain.is_flat() {
             return Err(ScenarioError::Invalid {
                 path: self.source.clone(),
@@ -69,9 +66,10 @@ impl Scenario {
                 message: "the rigid-body plant has flat ground only; uneven terrain needs plant.kind = \"mujoco\"".into(),
             });
         }
-        if let Err((field, range, value)) = self.controller.critic.check() {
-            return Err(self.range(&format!("controller.{field}"), value, range));
-        }
+        self.controller
+            .critic
+            .check()
+            .map_err(|e| self.out_of_range(e.under("controller")))?;
         self.gait.resolve().map_err(|e| ScenarioError::Invalid {
             path: self.source.clone(),
             field: "gait".into(),

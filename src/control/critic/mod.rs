@@ -44,6 +44,7 @@ pub use self::saved::SavedCritic;
 use super::mpc::TerminalModel;
 pub use super::mpc::{z_vector, NZ};
 use crate::model::srb::NX;
+use crate::range::RangeError;
 
 /// Which entries of `z` the critic uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -179,25 +180,37 @@ impl Default for CriticSettings {
 
 impl CriticSettings {
     /// Checks ranges: `(field, allowed range, value)` of the first bad one.
-    pub fn check(&self) -> Result<(), (&'static str, &'static str, String)> {
+    pub fn check(&self) -> Result<(), RangeError> {
         if !(self.w_min >= 0.0 && self.w_max > self.w_min && self.w_max.is_finite()) {
-            return Err((
+            return Err(RangeError::new(
                 "critic.w_min/w_max",
                 "0 <= w_min < w_max, finite",
                 format!("{} / {}", self.w_min, self.w_max),
             ));
         }
         if !(self.lambda >= 0.0 && self.lambda.is_finite()) {
-            return Err(("critic.lambda", ">= 0", self.lambda.to_string()));
+            return Err(RangeError::new(
+                "critic.lambda",
+                ">= 0",
+                self.lambda.to_string(),
+            ));
         }
         if !(2..=1_000_000).contains(&self.buffer) {
-            return Err(("critic.buffer", "[2, 1000000]", self.buffer.to_string()));
+            return Err(RangeError::new(
+                "critic.buffer",
+                "[2, 1000000]",
+                self.buffer.to_string(),
+            ));
         }
         if !(self.gamma > 0.0 && self.gamma <= 1.0) {
-            return Err(("critic.gamma", "(0, 1]", self.gamma.to_string()));
+            return Err(RangeError::new(
+                "critic.gamma",
+                "(0, 1]",
+                self.gamma.to_string(),
+            ));
         }
         if !(self.initial_scale >= 0.0 && self.initial_scale.is_finite()) {
-            return Err((
+            return Err(RangeError::new(
                 "critic.initial_scale",
                 ">= 0",
                 self.initial_scale.to_string(),
@@ -205,7 +218,7 @@ impl CriticSettings {
         }
         if let Some(w) = &self.initial_weights {
             if w.len() != NZ || w.iter().any(|v| !v.is_finite() || *v < 0.0) {
-                return Err((
+                return Err(RangeError::new(
                     "critic.initial_weights",
                     "15 finite values >= 0",
                     format!("{w:?}"),
@@ -213,10 +226,14 @@ impl CriticSettings {
             }
         }
         if !(1..=4096).contains(&self.batch) {
-            return Err(("critic.batch", "[1, 4096]", self.batch.to_string()));
+            return Err(RangeError::new(
+                "critic.batch",
+                "[1, 4096]",
+                self.batch.to_string(),
+            ));
         }
         if !(self.learning_rate > 0.0 && self.learning_rate <= 1.0) {
-            return Err((
+            return Err(RangeError::new(
                 "critic.learning_rate",
                 "(0, 1]",
                 self.learning_rate.to_string(),
@@ -226,7 +243,7 @@ impl CriticSettings {
             || self.hidden.len() > 8
             || self.hidden.iter().any(|&h| !(1..=1024).contains(&h))
         {
-            return Err((
+            return Err(RangeError::new(
                 "critic.hidden",
                 "1 to 8 layer widths in [1, 1024]",
                 format!("{:?}", self.hidden),

@@ -6,15 +6,8 @@ use super::*;
 #[derive(Debug, Error)]
 pub enum MpcError {
     /// A setting is out of range.
-    #[error("controller setting `{field}` = {value} is out of range (allowed: {range})")]
-    Setting {
-        /// Field name.
-        field: &'static str,
-        /// Allowed range.
-        range: &'static str,
-        /// The value given.
-        value: String,
-    },
+    #[error("controller setting {0}")]
+    Setting(crate::range::RangeError),
     /// A critic file cannot be read, written or used.
     #[error("`controller.{field}` file {path}: {reason}")]
     CriticFile {

@@ -97,11 +97,9 @@ impl MpcSettings {
     /// Checks ranges; the error names the field and the allowed range.
     pub fn validate(&self) -> Result<(), MpcError> {
         let bad = |field: &'static str, range: &'static str, value: String| {
-            Err(MpcError::Setting {
-                field,
-                range,
-                value,
-            })
+            Err(MpcError::Setting(crate::range::RangeError::new(
+                field, range, value,
+            )))
         };
         if self.horizon == 0 || self.horizon > MAX_HORIZON {
             return bad("horizon", "1..=200", self.horizon.to_string());

@@ -28,10 +28,10 @@ impl MujocoPlant {
         if mismatch.is_nominal_plant() {
             return Ok(plant);
         }
-        if let Err((field, range, value)) = mismatch.check() {
+        if let Err(e) = mismatch.check() {
             return Err(PlantError::InvalidInput {
                 what: "mismatch",
-                detail: format!("`{field}` = {value} is out of range (allowed: {range})"),
+                detail: e.to_string(),
             });
         }
         let trunk = plant.trunk;
