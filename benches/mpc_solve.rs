@@ -155,8 +155,7 @@ fn bench(c: &mut Criterion) {
                     for (j, v) in x.iter_mut().enumerate() {
                         *v += 0.01 * ((k * (j + 3)) as f64 * 0.37).sin();
                     }
-                    let cost = rql.cost().eval(&x, &x_des[0], &u);
-                    rql.learn(&x, &x_des[0], &u, cost);
+                    rql.observe(&x, &x_des[0], &u);
                 }
                 let name = if learn { "learning" } else { "frozen" };
                 group.bench_with_input(

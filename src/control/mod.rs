@@ -17,9 +17,10 @@ use crate::model::srb::{Forces, State};
 pub trait ForcePlanner {
     /// Plans forces over the horizon into `out` (its vectors are reused).
     fn plan(&mut self, input: &MpcInput, out: &mut MpcOutput) -> Result<(), MpcError>;
-    /// Reports the tick's outcome `(x_k, x_des,k, u_k, r_k)` (RQL learns from it).
-    fn learn(&mut self, x: &State, x_des: &State, u: &Forces, cost: f64) {
-        let _ = (x, x_des, u, cost);
+    /// Reports what the tick led to, `(x_k, x_des,k, u_k)`, and returns its running cost
+    /// `r_k` under the planner's own cost (RQL also learns from it).
+    fn observe(&mut self, x: &State, x_des: &State, u: &Forces) -> f64 {
+        self.cost().eval(x, x_des, u)
     }
     /// The critic's state, for planners that have one.
     fn critic(&self) -> Option<CriticReport> {

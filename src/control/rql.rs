@@ -104,9 +104,11 @@ impl ForcePlanner for Rql {
         }
     }
 
-    fn learn(&mut self, x: &State, x_des: &State, u: &Forces, cost: f64) {
+    fn observe(&mut self, x: &State, x_des: &State, u: &Forces) -> f64 {
+        let cost = self.mpc.cost().eval(x, x_des, u);
         let z = z_vector(x, x_des, u, self.weight);
         self.critic.observe(&z, cost);
+        cost
     }
 
     fn critic(&self) -> Option<CriticReport> {

@@ -24,7 +24,6 @@ pub struct Metrics {
     /// Planner times (constant memory).
     solve_ms: TimeHistogram,
     qp_iterations: u64,
-    fallbacks: usize,
     window: Window,
     /// Leg-ticks scheduled in stance, and those of them whose foot sensed no contact.
     scheduled_stance: usize,
@@ -187,6 +186,36 @@ impl From<crate::control::critic::CriticReport> for CriticSummary {
     }
 }
 
+/// How a run ended and what its parts report, for [`Metrics::summary`].
+pub struct RunEnd {
+    /// How it ended.
+    pub status: Status,
+    /// Why it ended early, if it did.
+    pub reason: Option<String>,
+    /// Simulated time (s).
+    pub sim_time: f64,
+    /// Wall time (s).
+    pub wall_time: f64,
+    /// The planner's accounting.
+    pub planner: PlannerStats,
+    /// The estimator's errors.
+    pub estimator: crate::estimator::accuracy::AccuracySummary,
+    /// The mismatch the run used.
+    pub mismatch: crate::plant::mismatch::Mismatch,
+    /// What the seed drew (none when nothing is randomised).
+    pub randomization: Option<crate::sim::random::Draws>,
+}
+
+/// What the force planner counted over a run.
+pub struct PlannerStats {
+    /// Ticks that fell back because the QP did not solve.
+    pub fallbacks: usize,
+    /// QPs the Riccati solver handed to Clarabel.
+    pub riccati_fallbacks: usize,
+    /// The critic at the end (RQL).
+    pub critic: Option<CriticSummary>,
+}
+
 impl Summary {
     /// The summary without its wall-clock fields (those differ between identical runs).
     pub fn deterministic(&self) -> Summary {
@@ -234,7 +263,7 @@ impl Metrics {
     }
 
     /// Adds one tick: the state (yaw unwrapped), the desired state, its running cost, the
-    /// planner time and iterations, and whether it fell back.
+    /// planner time and iterations.
     pub fn tick(
         &mut self,
         x: &State,
@@ -242,7 +271,6 @@ impl Metrics {
         cost: f64,
         solve_time: f64,
         qp_iterations: u32,
-        fallback: bool,
     ) {
         self.ticks += 1;
         if self.start.is_none() {
@@ -258,7 +286,6 @@ impl Metrics {
         self.accumulated_cost += cost;
         self.solve_ms.add(solve_time * 1e3);
         self.qp_iterations += qp_iterations as u64;
-        self.fallbacks += fallback as usize;
     }
 
     /// Adds one planner tick's contact schedule against the feet's sensors.
@@ -316,14 +343,19 @@ impl Metrics {
         self.accumulated_cost
     }
 
-    /// The summary of a run that ended with `status` at `sim_time` after `wall_time` s.
-    pub fn summary(
-        &self,
-        status: Status,
-        reason: Option<String>,
-        sim_time: f64,
-        wall_time: f64,
-    ) -> Summary {
+    /// The run's summary, built once from these metrics and what the rest of the run
+    /// reports: how it ended, its planner's accounting, its estimator's errors.
+    pub fn summary(&self, end: RunEnd) -> Summary {
+        let RunEnd {
+            status,
+            reason,
+            sim_time,
+            wall_time,
+            planner,
+            estimator,
+            mismatch,
+            randomization,
+        } = end;
         let n = self.ticks.max(1) as f64;
         let ms = &self.solve_ms;
         let (start, last) = (
@@ -350,8 +382,8 @@ impl Metrics {
             mpc_solve_ms_p99: ms.quantile(0.99),
             mpc_solve_ms_max: ms.max(),
             qp_iterations_mean: self.qp_iterations as f64 / n,
-            solver_fallbacks: self.fallbacks,
-            riccati_fallbacks: 0,
+            solver_fallbacks: planner.fallbacks,
+            riccati_fallbacks: planner.riccati_fallbacks,
             mpc_ticks: self.ticks,
             final_position: [last[0], last[1], last[2]],
             final_yaw_rad: last[THETA + 2],
@@ -359,12 +391,12 @@ impl Metrics {
             stance_without_contact_fraction: self.stance_without_contact as f64
                 / self.scheduled_stance.max(1) as f64,
             force_without_contact_ns: self.force_without_contact,
-            estimator_velocity_rms_mps: 0.0,
-            estimator_position_drift_m: 0.0,
-            estimator_height_rms_m: 0.0,
-            critic: None,
-            mismatch: Default::default(),
-            randomization: None,
+            estimator_velocity_rms_mps: estimator.velocity_rms_mps,
+            estimator_position_drift_m: estimator.position_drift_m,
+            estimator_height_rms_m: estimator.height_rms_m,
+            critic: planner.critic,
+            mismatch,
+            randomization,
         }
     }
 }

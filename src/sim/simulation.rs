@@ -30,7 +30,7 @@ use std::time::Instant;
 use super::build::Parts;
 use super::disturbance::Disturbances;
 pub use super::error::RunError;
-use super::metrics::{Metrics, Status, Summary};
+use super::metrics::{Metrics, PlannerStats, RunEnd, Status, Summary};
 use super::random::{observed, Draw, Draws, Observer};
 use super::run::abandon;
 use super::stop::StopToken;
@@ -400,8 +400,7 @@ impl<'a> Simulation<'a> {
         let plan = &tick.plan;
         self.forces = plan.forces[0];
         // The planner learns from what it sees; the metrics score the exact state.
-        let cost = self.planner.cost().eval(&x, &x_des_now, &self.forces);
-        self.planner.learn(&x, &x_des_now, &self.forces, cost);
+        let cost = self.planner.observe(&x, &x_des_now, &self.forces);
         let x_true = truth.srb_state();
         let true_cost = if x_true == x {
             cost
@@ -418,7 +417,6 @@ impl<'a> Simulation<'a> {
             true_cost,
             plan.solve_time,
             plan.qp_iterations,
-            fallback,
         );
         self.metrics.track(t, &x_true, &target);
         if fallback {
@@ -452,22 +450,21 @@ impl<'a> Simulation<'a> {
 
     fn summarise(&mut self) -> Result<Summary, RunError> {
         let (status, reason) = self.ended.take().unwrap_or((Status::Completed, None));
-        let mut summary = self.metrics.summary(
+        let randomized = !self.draws.is_nominal() || self.scenario.randomize.observation.is_on();
+        let summary = self.metrics.summary(RunEnd {
             status,
             reason,
-            self.sim_time,
-            self.wall.elapsed().as_secs_f64(),
-        );
-        summary.critic = self.planner.critic().map(|c| c.into());
-        summary.riccati_fallbacks = self.planner.riccati_fallbacks();
-        summary.mismatch = self.scenario.mismatch.clone();
-        let accuracy = self.perception.accuracy().summary();
-        summary.estimator_velocity_rms_mps = accuracy.velocity_rms_mps;
-        summary.estimator_position_drift_m = accuracy.position_drift_m;
-        summary.estimator_height_rms_m = accuracy.height_rms_m;
-        if !self.draws.is_nominal() || self.scenario.randomize.observation.is_on() {
-            summary.randomization = Some(self.draws.clone());
-        }
+            sim_time: self.sim_time,
+            wall_time: self.wall.elapsed().as_secs_f64(),
+            planner: PlannerStats {
+                fallbacks: self.planner.fallbacks(),
+                riccati_fallbacks: self.planner.riccati_fallbacks(),
+                critic: self.planner.critic().map(|c| c.into()),
+            },
+            estimator: self.perception.accuracy().summary(),
+            mismatch: self.scenario.mismatch.clone(),
+            randomization: randomized.then(|| self.draws.clone()),
+        });
         self.planner.finish()?;
         self.sink.event(
             self.sim_time,
