@@ -14,6 +14,19 @@ use crate::model::srb::{self, leg_force, Forces, Levers, State, NLEGS, P, V};
 use crate::plant::terrain::Terrain;
 use crate::plant::{LegCommand, RobotState, NJOINTS};
 
+/// What one planner tick decides for the legs until the next: the reference's motion the
+/// leg-dynamics feed-forward plans the joints' speeds for, and the feet's touchdown targets.
+/// [`LegPlanner::horizon`] returns it; [`LegPlanner::command`] and the telemetry take it.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LegPlan {
+    /// The reference's CoM velocity now (world frame, m/s).
+    pub velocity_des: Vector3<f64>,
+    /// The reference's angular velocity now (world frame, rad/s).
+    pub omega_des: Vector3<f64>,
+    /// Touchdown targets of the feet (world, m).
+    pub touchdown: [Vector3<f64>; NLEGS],
+}
+
 /// Per-leg planning state.
 #[derive(Clone, Debug)]
 pub struct LegPlanner {
@@ -23,9 +36,6 @@ pub struct LegPlanner {
     swing: SwingSettings,
     dynamics: LegDynamicsSettings,
     terrain: Terrain,
-    /// The reference's CoM velocity and angular velocity (world frame) at the last plan.
-    velocity_des: Vector3<f64>,
-    omega_des: Vector3<f64>,
     torque_limits: [[f64; 2]; NJOINTS],
     /// Hip positions in the body frame relative to the CoM (x, y only).
     hip_offsets: [Vector3<f64>; NLEGS],
@@ -79,8 +89,6 @@ impl LegPlanner {
             swing,
             dynamics,
             terrain: Terrain::default(),
-            velocity_des: Vector3::zeros(),
-            omega_des: Vector3::zeros(),
             torque_limits,
             hip_offsets,
             liftoff: feet,
@@ -153,9 +161,12 @@ impl LegPlanner {
         std::array::from_fn(|leg| self.gait.in_stance(leg, t - self.gait_start))
     }
 
-    /// Current touchdown targets of the feet (world).
-    pub fn touchdown_targets(&self) -> &[Vector3<f64>; NLEGS] {
-        &self.touchdown
+    /// The plan before the first tick: standing still, touching down where the feet are.
+    pub fn initial_plan(&self) -> LegPlan {
+        LegPlan {
+            touchdown: self.touchdown,
+            ..LegPlan::default()
+        }
     }
 
     /// Progress of each leg through its swing at time `t` (`None` in stance).
@@ -168,24 +179,37 @@ impl LegPlanner {
         std::array::from_fn(|leg| self.gait.stance_progress(leg, t - self.gait_start))
     }
 
-    /// The swing path of `leg` from its lift-off position to its touchdown target,
-    /// `samples + 1` points (world); empty when the leg is in stance at `t`.
-    pub fn swing_path(&self, leg: usize, t: f64, samples: usize) -> Vec<Vector3<f64>> {
+    /// The swing path of `leg` under `plan`, `samples + 1` points (world), as the foot
+    /// tracks it (not reaching down past a late touchdown); empty when the leg is in stance
+    /// at `t`.
+    pub fn swing_path(
+        &self,
+        leg: usize,
+        plan: &LegPlan,
+        t: f64,
+        samples: usize,
+    ) -> Vec<Vector3<f64>> {
         if self.gait.swing_progress(leg, t - self.gait_start).is_none() {
             return Vec::new();
         }
+        let end = self.swing_end(leg, plan, 0.0);
         (0..=samples)
-            .map(|i| {
-                swing_point(
-                    &self.liftoff[leg],
-                    &self.touchdown[leg],
-                    self.swing.height,
-                    i as f64 / samples as f64,
-                    1.0,
-                )
-                .position
-            })
+            .map(|i| self.swing_at(leg, &end, i as f64 / samples as f64).position)
             .collect()
+    }
+
+    /// Where `leg`'s swing ends under `plan`: its touchdown target pushed `touchdown_depth`
+    /// into the ground (and `reach` further for a late foot).
+    fn swing_end(&self, leg: usize, plan: &LegPlan, reach: f64) -> Vector3<f64> {
+        let mut end = plan.touchdown[leg];
+        end.z -= self.swing.touchdown_depth + reach;
+        end
+    }
+
+    /// The swing path's point at progress `s` from the lift-off to `end`.
+    fn swing_at(&self, leg: usize, end: &Vector3<f64>, s: f64) -> super::swing::SwingPoint {
+        let duration = self.gait.swing_time();
+        swing_point(&self.liftoff[leg], end, self.swing.height, s, duration)
     }
 
     /// Lift-off positions of the feet's last swing (world).
@@ -207,13 +231,11 @@ impl LegPlanner {
         delta: f64,
         schedule: &mut Vec<[bool; NLEGS]>,
         levers: &mut Vec<Levers>,
-    ) {
+    ) -> LegPlan {
         self.advance_gait(t);
         let n = x_des.len();
         let tg = t - self.gait_start;
         let body = body_motion(state, x_des_now);
-        self.velocity_des = srb::block(x_des_now, V);
-        self.omega_des = state.rotation * srb::block(x_des_now, srb::OMEGA);
         let stance_time = self.gait.stance_time();
         for leg in 0..NLEGS {
             if !self.gait.in_stance(leg, tg) {
@@ -287,11 +309,23 @@ impl LegPlanner {
                 foothold - com
             })
         }));
+        LegPlan {
+            velocity_des: srb::block(x_des_now, V),
+            omega_des: state.rotation * srb::block(x_des_now, srb::OMEGA),
+            touchdown: self.touchdown,
+        }
     }
 
-    /// The legs' command for one physics step of length `dt` from time `t`: stance legs
-    /// exert `forces`, swing legs track their paths.
-    pub fn command(&mut self, state: &RobotState, forces: &Forces, t: f64, dt: f64) -> LegCommand {
+    /// The legs' command for one physics step of length `dt` from time `t` under the last
+    /// tick's `plan`: stance legs exert `forces`, swing legs track their paths.
+    pub fn command(
+        &mut self,
+        state: &RobotState,
+        forces: &Forces,
+        plan: &LegPlan,
+        t: f64,
+        dt: f64,
+    ) -> LegCommand {
         self.advance_gait(t);
         let tg = t - self.gait_start;
         let scheduled = self.stance(t);
@@ -316,8 +350,8 @@ impl LegPlanner {
                         &self.dynamics,
                         state,
                         leg,
-                        &self.velocity_des,
-                        &self.omega_des,
+                        &plan.velocity_des,
+                        &plan.omega_des,
                     )
             } else {
                 let lead = self.swing.lead / swing_time.max(1e-9);
@@ -325,29 +359,19 @@ impl LegPlanner {
                     .gait
                     .swing_progress(leg, tg)
                     .map_or(1.0, |s| (s + lead).min(1.0));
-                let mut end = self.touchdown[leg];
-                end.z -= self.swing.touchdown_depth;
                 // Past its scheduled touchdown and still in the air: keep reaching down.
                 let reach = if legs[leg] == LegContact::Late {
                     REACH_SPEED * (tg - self.gait.stance_start(leg, tg))
                 } else {
                     0.0
                 };
-                end.z -= reach.min(REACH_DEPTH);
-                let mut target =
-                    swing_point(&self.liftoff[leg], &end, self.swing.height, s, swing_time);
+                let end = self.swing_end(leg, plan, reach.min(REACH_DEPTH));
+                let mut target = self.swing_at(leg, &end, s);
                 if reach > 0.0 && reach < REACH_DEPTH {
                     target.velocity.z -= REACH_SPEED;
                 }
                 let s_next = (s + dt / swing_time.max(1e-9)).min(1.0);
-                command.swing_targets[leg] = swing_point(
-                    &self.liftoff[leg],
-                    &end,
-                    self.swing.height,
-                    s_next,
-                    swing_time,
-                )
-                .position;
+                command.swing_targets[leg] = self.swing_at(leg, &end, s_next).position;
                 swing_torques(
                     &self.swing,
                     &foot.jacobian,
@@ -359,8 +383,8 @@ impl LegPlanner {
                         state,
                         leg,
                         &target.velocity,
-                        &self.velocity_des,
-                        &self.omega_des,
+                        &plan.velocity_des,
+                        &plan.omega_des,
                     ),
                 )
             };
@@ -369,5 +393,82 @@ impl LegPlanner {
             command.torques[3 * leg..3 * leg + 3].copy_from_slice(tau.as_slice());
         }
         command
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Matrix3;
+
+    use super::*;
+    use crate::model::srb::NLEGS;
+
+    /// The drawn swing path is the tracked one: at the swing's last physics step the swing
+    /// target is the path's last point (before, the drawing went to the touchdown target
+    /// while the foot tracked it `touchdown_depth` lower).
+    #[test]
+    fn the_drawn_swing_path_ends_where_the_tracked_one_does() {
+        let mut state = RobotState {
+            com_position: Vector3::new(0.0, 0.0, 0.26),
+            rotation: Matrix3::identity(),
+            ..Default::default()
+        };
+        for (leg, (x, y)) in [(0.18, -0.13), (0.18, 0.13), (-0.18, -0.13), (-0.18, 0.13)]
+            .into_iter()
+            .enumerate()
+        {
+            state.feet[leg].position = Vector3::new(x, y, 0.02);
+            state.feet[leg].jacobian = Matrix3::identity();
+        }
+        let gait = Gait::built_in("trot").unwrap();
+        let mut legs = LegPlanner::new(
+            gait.clone(),
+            0.0,
+            FootholdSettings::default(),
+            SwingSettings::default(),
+            LegDynamicsSettings::default(),
+            [[-33.5, 33.5]; NJOINTS],
+            &state,
+        );
+        let x_des = crate::model::srb::state(
+            state.com_position,
+            Vector3::zeros(),
+            Vector3::new(0.5, 0.0, 0.0),
+            Vector3::zeros(),
+        );
+        let dt = 0.002;
+        // Leg 0 (FR) swings in the trot's second half-period; plan at its lift-off and step
+        // through to one step before its touchdown.
+        let swing_leg = (0..NLEGS).find(|&l| !gait.in_stance(l, 0.0)).unwrap_or(0);
+        let t0 = (0..1000)
+            .map(|k| k as f64 * dt)
+            .find(|&t| gait.swing_progress(swing_leg, t).is_some_and(|s| s < 0.05))
+            .unwrap();
+        let (mut schedule, mut levers) = (Vec::new(), Vec::new());
+        let plan = legs.horizon(
+            &state,
+            &x_des,
+            &[x_des; 4],
+            t0,
+            0.03,
+            &mut schedule,
+            &mut levers,
+        );
+        let forces = Forces::zeros();
+        let t_end = t0 + gait.swing_time();
+        let mut t = t0;
+        let mut last_target = Vector3::zeros();
+        let mut path = Vec::new();
+        while t + dt < t_end - 1e-9 {
+            path = legs.swing_path(swing_leg, &plan, t, 20);
+            last_target = legs.command(&state, &forces, &plan, t, dt).swing_targets[swing_leg];
+            t += dt;
+        }
+        let end = *path.last().unwrap();
+        // One physics step short of the end of a 0.2 s swing: within 0.1 mm of the path's
+        // end, where the old drawing was `touchdown_depth` (1 cm) off.
+        assert!((end - last_target).norm() < 1e-4, "{end} vs {last_target}");
+        let depth = SwingSettings::default().touchdown_depth;
+        assert!((end.z - (plan.touchdown[swing_leg].z - depth)).abs() < 1e-12);
     }
 }

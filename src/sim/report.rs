@@ -36,9 +36,9 @@ impl Simulation<'_> {
         let progress = self.legs.swing_progress(t);
         let swing: [SwingInfo; 4] = std::array::from_fn(|leg| SwingInfo {
             liftoff: self.legs.liftoff_positions()[leg],
-            touchdown: self.legs.touchdown_targets()[leg],
+            touchdown: tick.legs.touchdown[leg],
             progress: progress[leg],
-            path: self.legs.swing_path(leg, t, SWING_SAMPLES),
+            path: self.legs.swing_path(leg, &tick.legs, t, SWING_SAMPLES),
         });
         self.sink.tick(&TickRecord {
             time: t,
@@ -48,7 +48,7 @@ impl Simulation<'_> {
             x_des_horizon: &tick.x_des,
             plan: &tick.plan,
             stance: *stance,
-            footholds: self.legs.touchdown_targets(),
+            footholds: &tick.legs.touchdown,
             running_cost: tick.running_cost,
             accumulated_cost: self.metrics.accumulated_cost(),
             torques,

@@ -41,7 +41,7 @@ use crate::control::mpc::{MpcInput, MpcOutput, Outcome};
 use crate::control::ForcePlanner;
 use crate::estimator::Perception;
 use crate::locomotion::gait::Gait;
-use crate::locomotion::planner::LegPlanner;
+use crate::locomotion::planner::{LegPlan, LegPlanner};
 use crate::locomotion::reference::Reference;
 use crate::model::rotation::unwrap_near;
 use crate::model::srb::{Forces, Levers, State};
@@ -89,6 +89,8 @@ pub struct PlannerTick {
     pub x_des_now: State,
     /// The tick's running cost.
     pub running_cost: f64,
+    /// What the tick decided for the legs until the next one.
+    pub legs: LegPlan,
 }
 
 /// One scenario running on one plant.
@@ -196,6 +198,7 @@ impl<'a> Simulation<'a> {
             .cloned()
             .collect();
         let metrics = Metrics::new(scenario.duration);
+        let initial_plan = legs.initial_plan();
         Self {
             commands: CommandTimeline::new(draws.jittered(&scenario.commands), rest),
             disturbances: Disturbances::new(pushes),
@@ -222,7 +225,10 @@ impl<'a> Simulation<'a> {
             sim_time: 0.0,
             yaw,
             forces: Forces::zeros(),
-            tick: PlannerTick::default(),
+            tick: PlannerTick {
+                legs: initial_plan,
+                ..PlannerTick::default()
+            },
             has_tick: false,
             contacts: Vec::new(),
             levers: Vec::new(),
@@ -305,7 +311,9 @@ impl<'a> Simulation<'a> {
         if planned {
             self.planner_tick(t, state, &truth)?;
         }
-        let command = self.legs.command(state, &self.forces, t, self.dt);
+        let command = self
+            .legs
+            .command(state, &self.forces, &self.tick.legs, t, self.dt);
         self.delay.sent(&command.forces);
         let sensed = state.feet.each_ref().map(|f| f.contact);
         self.metrics
@@ -374,7 +382,7 @@ impl<'a> Simulation<'a> {
         let tick = &mut self.tick;
         self.reference
             .horizon_into(self.delta, self.horizon, &mut tick.x_des);
-        self.legs.horizon(
+        tick.legs = self.legs.horizon(
             state,
             &x_des_now,
             &tick.x_des,
