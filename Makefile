@@ -31,18 +31,26 @@ bench: build
 	$(CARGO) run --release --quiet -- bench
 	$(CARGO) bench
 
+# The report scripts' plotting library (matplotlib, from PyPI) in a git-ignored venv.
+VENV := .venv
+$(VENV)/bin/python:
+	python3 -m venv $(VENV)
+	$(VENV)/bin/pip install --quiet matplotlib==3.11.2 numpy==2.4.6
+
 # Studies. `make study-NAME` runs studies/NAME.toml into runs/studies/NAME (resuming a
-# stopped run) and, where scripts/NAME_report.py exists (or the report named in REPORT_NAME),
-# writes its report.md there and its results page docs/results/NAME.md. Every shipped study
-# has a rule; the names below are shorthands.
+# stopped run), draws its figures (scripts/plot_study.py: OUT/*.png, docs/results/NAME_*.png),
+# then its report — scripts/NAME_report.py (or the one REPORT_NAME names),
+# else scripts/aggregate_report.py — writes report.md there and the results page
+# docs/results/NAME.md. Every shipped study has a rule; the names below are shorthands.
 STUDIES := $(basename $(notdir $(wildcard studies/*.toml)))
 REPORT_envelope_contact := envelope
 .PHONY: studies $(addprefix study-,$(STUDIES))
 studies: $(addprefix study-,$(STUDIES))
-$(addprefix study-,$(STUDIES)): study-%: build
+$(addprefix study-,$(STUDIES)): study-%: build $(VENV)/bin/python
 	$(CARGO) run --release --quiet -- study studies/$*.toml --out $(DEMO_OUT)/studies/$*
-	@r=$(or $(REPORT_$*),$*); if [ -f scripts/$${r}_report.py ]; then \
-	  python3 scripts/$${r}_report.py $(DEMO_OUT)/studies/$* docs/results/$*.md; fi
+	$(VENV)/bin/python scripts/plot_study.py studies/$*.toml $(DEMO_OUT)/studies/$* docs/results
+	@r=$(or $(REPORT_$*),$*); if [ -f scripts/$${r}_report.py ]; then r=scripts/$${r}_report.py; \
+	  else r=scripts/aggregate_report.py; fi; python3 $$r $(DEMO_OUT)/studies/$* docs/results/$*.md
 
 # The MPC-vs-RQL ablation (7 variants × 5 horizons × 2 plants × 10 seeds; about a minute).
 ablation: study-ablation

@@ -81,7 +81,7 @@ enum Command {
         /// The number of shards for JOB_COMPLETION_INDEX (or QUADLAB_SHARD_COUNT).
         #[arg(long, value_name = "N")]
         shard_count: Option<usize>,
-        /// Run nothing: write the tables and plots from the cases finished in the output folder.
+        /// Run nothing: write the tables from the cases finished in the output folder.
         #[arg(long)]
         gather: bool,
         /// Output folder (default: the study's `out`, else runs/studies/<name>).

@@ -1,12 +1,11 @@
 //! Gathering a study's finished cases into tables: `results.csv` and `results.json` (one row
 //! per case), `aggregate.csv` (one row per grid cell: `n`, `completed_fraction`, and the
-//! mean, standard deviation and 95 % interval half-width over seeds of every metric), and
-//! the plots.
+//! mean, standard deviation and 95 % interval half-width over seeds of every metric), which
+//! the report and plot scripts (`scripts/`) read.
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use super::charts::write_plots;
 use super::metrics::{self, Value};
 use super::stats::spread;
 use super::{Case, Study, StudyError};
@@ -28,7 +27,7 @@ fn csv_writer(path: &Path) -> Result<csv::Writer<std::fs::File>, StudyError> {
     csv::Writer::from_path(path).map_err(|e| write_err(path, e))
 }
 
-/// Writes the tables and plots from every finished case of `cases`; returns how many.
+/// Writes the tables from every finished case of `cases`; returns how many.
 pub fn gather(study: &Study, cases: &[Case]) -> Result<usize, StudyError> {
     let mut rows: Vec<Row> = Vec::new();
     for case in cases {
@@ -44,7 +43,6 @@ pub fn gather(study: &Study, cases: &[Case]) -> Result<usize, StudyError> {
         .unwrap_or_default();
     write_results(study, &keys, &rows)?;
     write_aggregate(study, &keys, &rows)?;
-    write_plots(study, &rows)?;
     Ok(rows.len())
 }
 

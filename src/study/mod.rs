@@ -27,11 +27,9 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 use thiserror::Error;
 
-mod charts;
 mod execute;
 mod gather;
 pub mod metrics;
-pub mod plot;
 mod shard;
 pub mod stats;
 
@@ -128,8 +126,9 @@ fn overrides_of(table: &toml::Table) -> Vec<String> {
         .collect()
 }
 
-/// `[plot]` of a study: one PNG per metric in `y`, against the grid key `x`, one line per
-/// combination of the other keys (seeds averaged).
+/// `[plot]` of a study: one figure per metric in `y`, against the grid key `x`, one line per
+/// combination of the other keys (seeds averaged). The study checks it; the figures are
+/// drawn by `scripts/plot_study.py` (matplotlib) from `aggregate.csv`.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlotSpec {

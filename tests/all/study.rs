@@ -132,10 +132,8 @@ fn a_two_case_study_runs_writes_its_tables_and_resumes() {
         summary["accumulated_running_cost"],
         json["cases"][1]["accumulated_running_cost"]
     );
-    // The plot: a PNG of the accumulated cost against the horizon.
-    let png = std::fs::read(s.out.join("accumulated_running_cost.png")).unwrap();
-    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
-    assert!(png.len() > 5_000, "{} bytes", png.len());
+    // No figures: those are scripts/plot_study.py's, drawn from aggregate.csv.
+    assert!(!s.out.join("accumulated_running_cost.png").exists());
     // Running again skips both.
     let again = run(&s, 2, None, &StopToken::new(), &|_| {}).unwrap();
     assert_eq!((again.ran, again.skipped, again.gathered), (0, 2, 2));
