@@ -74,6 +74,8 @@ def marker(label, conditions):
     """One marker per condition (the label without its controller)."""
     c = controller(label)
     rest = label.replace(c, "") if c else label
+    if not rest.strip(", "):
+        rest = label  # controllers alone: one marker each
     if rest not in conditions:
         conditions.append(rest)
     return MARKERS[conditions.index(rest) % len(MARKERS)]
@@ -124,7 +126,11 @@ def main(study_path, out, docdir=None):
                     h = [v if math.isfinite(v) else 0.0 for v in h]
                 values += [v for v in m if math.isfinite(v)]
                 c = colour(label)
-                ax.plot(xs, m, marker=marker(label, conditions), color=c, label=label, lw=1.5, ms=5)
+                # Earlier series on top, hollow markers: a line hidden under an equal one
+                # still shows.
+                ax.plot(xs, m, marker=marker(label, conditions), color=c, label=label, lw=1.5,
+                        ms=7 - min(len(conditions), 4), mfc="none", mew=1.5,
+                        zorder=3 + len(series) - len(conditions))
                 ax.fill_between(xs, [a - b for a, b in zip(m, h)], [a + b for a, b in zip(m, h)],
                                 color=c, alpha=0.15, lw=0)
             positive = [v for v in values if v > 0]
