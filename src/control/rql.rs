@@ -53,10 +53,10 @@ impl Rql {
         let load = critic.load.clone();
         let mut critic = Critic::new(critic, w0, running);
         if let Some(path) = load {
-            let bad = |reason: String| MpcError::CriticFile {
+            let bad = |reason: crate::control::critic::CriticFileError| MpcError::CriticFile {
                 field: "critic.load",
                 path: path.display().to_string(),
-                reason,
+                reason: reason.to_string(),
             };
             let saved = SavedCritic::read(&path).map_err(bad)?;
             critic.restore(&saved).map_err(bad)?;
@@ -87,7 +87,7 @@ impl Rql {
             .map_err(|reason| MpcError::CriticFile {
                 field: "critic.save",
                 path: path.display().to_string(),
-                reason,
+                reason: reason.to_string(),
             })
     }
 }

@@ -100,7 +100,7 @@ impl Diagonal {
     }
 
     /// Replaces the weights by saved ones (clamped to the bounds like initial weights).
-    pub fn restore(&mut self, saved: &SavedCritic) -> Result<(), String> {
+    pub fn restore(&mut self, saved: &SavedCritic) -> Result<(), super::saved::CriticFileError> {
         let w = saved.diagonal_weights()?;
         *self = Diagonal::new(self.settings.clone(), w, self.floor);
         Ok(())

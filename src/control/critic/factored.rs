@@ -292,7 +292,7 @@ impl Factored {
     }
 
     /// Replaces the parameters by saved ones; the error says what does not fit.
-    pub fn restore(&mut self, saved: &SavedCritic) -> Result<(), String> {
+    pub fn restore(&mut self, saved: &SavedCritic) -> Result<(), super::saved::CriticFileError> {
         saved.expect_model(self.settings.model)?;
         let same_scale = saved.input_scale.len() == NZ
             && saved
@@ -301,16 +301,16 @@ impl Factored {
                 .zip(&self.scale)
                 .all(|(a, b)| (a - b).abs() <= 1e-9 * b.abs().max(1e-300));
         if !same_scale {
-            return Err(format!(
+            return Err(super::saved::CriticFileError::Content(format!(
                 "input_scale {:?} differs from this controller's {:?} (saved with other running-cost weights or features)",
                 saved.input_scale, self.scale
-            ));
+            )));
         }
         if saved.l.len() != TRIANGLE || saved.l.iter().any(|v| !v.is_finite()) {
-            return Err(format!(
+            return Err(super::saved::CriticFileError::Content(format!(
                 "`l` has {} entries (need {TRIANGLE} finite values)",
                 saved.l.len()
-            ));
+            )));
         }
         let mut theta = self.theta.clone();
         theta[..TRIANGLE].copy_from_slice(&saved.l);
@@ -319,9 +319,9 @@ impl Factored {
             let got: Vec<(usize, usize)> =
                 saved.layers.iter().map(|l| (l.inputs, l.outputs)).collect();
             if shapes != got {
-                return Err(format!(
+                return Err(super::saved::CriticFileError::Content(format!(
                     "layers {got:?} (inputs, outputs) do not match critic.hidden: {shapes:?}"
-                ));
+                )));
             }
             for (l, layer) in saved.layers.iter().enumerate() {
                 let (w, b) = net.layer_mut(&mut theta[TRIANGLE..], l);
@@ -333,19 +333,21 @@ impl Factored {
                         .chain(&layer.bias)
                         .any(|v| !v.is_finite())
                 {
-                    return Err(format!(
+                    return Err(super::saved::CriticFileError::Content(format!(
                         "layer {l}: {} weights and {} biases (need {} and {}, finite)",
                         layer.weights.len(),
                         layer.bias.len(),
                         w.len(),
                         b.len()
-                    ));
+                    )));
                 }
                 w.copy_from_slice(&layer.weights);
                 b.copy_from_slice(&layer.bias);
             }
         } else if !saved.layers.is_empty() {
-            return Err("a `full` critic has no layers".into());
+            return Err(super::saved::CriticFileError::Content(
+                "a `full` critic has no layers".into(),
+            ));
         }
         self.theta_initial.clone_from(&theta);
         self.theta = theta;

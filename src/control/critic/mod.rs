@@ -40,7 +40,7 @@ pub use self::box_qp::bounded_quadratic_min;
 pub use self::diagonal::Diagonal;
 pub use self::factored::Factored;
 pub use self::network::Network;
-pub use self::saved::SavedCritic;
+pub use self::saved::{CriticFileError, SavedCritic};
 use super::mpc::TerminalModel;
 pub use super::mpc::{z_vector, NZ};
 use crate::model::srb::NX;
@@ -366,7 +366,7 @@ impl Critic {
     }
 
     /// Replaces the parameters by `saved` (from `load`). The error names what does not fit.
-    pub fn restore(&mut self, saved: &SavedCritic) -> Result<(), String> {
+    pub fn restore(&mut self, saved: &SavedCritic) -> Result<(), CriticFileError> {
         match self {
             Critic::Diagonal(c) => c.restore(saved),
             Critic::Factored(c) => c.restore(saved),

@@ -65,40 +65,54 @@ impl SavedCritic {
         }
     }
 
-    /// Reads and parses `path`; the error names the file.
-    pub fn read(path: &std::path::Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
-        serde_json::from_str(&text).map_err(|e| e.to_string())
+    /// Reads and parses `path`.
+    pub fn read(path: &std::path::Path) -> Result<Self, CriticFileError> {
+        let text = std::fs::read_to_string(path)?;
+        Ok(serde_json::from_str(&text)?)
     }
 
     /// Writes `self` to `path` as pretty JSON.
-    pub fn write(&self, path: &std::path::Path) -> Result<(), String> {
-        let text = serde_json::to_string_pretty(self).map_err(|e| e.to_string())?;
-        std::fs::write(path, text + "\n").map_err(|e| e.to_string())
+    pub fn write(&self, path: &std::path::Path) -> Result<(), CriticFileError> {
+        let text = serde_json::to_string_pretty(self)?;
+        Ok(std::fs::write(path, text + "\n")?)
     }
 
     /// Checks that the file holds a `model` critic.
-    pub fn expect_model(&self, model: CriticModel) -> Result<(), String> {
+    pub fn expect_model(&self, model: CriticModel) -> Result<(), CriticFileError> {
         if self.model == model {
             Ok(())
         } else {
-            Err(format!(
+            Err(CriticFileError::Content(format!(
                 "it holds a `{}` critic, but `controller.critic.model` = \"{}\"",
                 self.model.name(),
                 model.name()
-            ))
+            )))
         }
     }
 
     /// The 15 diagonal weights, checked.
-    pub fn diagonal_weights(&self) -> Result<[f64; NZ], String> {
+    pub fn diagonal_weights(&self) -> Result<[f64; NZ], CriticFileError> {
         self.expect_model(CriticModel::Diagonal)?;
         if self.weights.len() != NZ || self.weights.iter().any(|w| !w.is_finite() || *w < 0.0) {
-            return Err(format!(
+            return Err(CriticFileError::Content(format!(
                 "{} weights (need 15 finite values >= 0)",
                 self.weights.len()
-            ));
+            )));
         }
         Ok(std::array::from_fn(|k| self.weights[k]))
     }
+}
+
+/// Why a critic file cannot be read, written or used.
+#[derive(Debug, thiserror::Error)]
+pub enum CriticFileError {
+    /// The file cannot be read or written.
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+    /// It is not a critic file.
+    #[error("{0}")]
+    Json(#[from] serde_json::Error),
+    /// It holds a critic this controller cannot use.
+    #[error("{0}")]
+    Content(String),
 }

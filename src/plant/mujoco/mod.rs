@@ -95,7 +95,7 @@ pub struct MujocoPlant {
     /// The ground reaction force on each foot over the last step (world, N).
     foot_forces: [Vector3<f64>; 4],
     /// The sensors the estimator reads, or which one the model lacks.
-    sensor_binding: Result<sensors::SensorBinding, String>,
+    sensor_binding: Result<sensors::SensorBinding, sensors::MissingSensor>,
     /// Joint speed at which a motor's torque has fallen to zero (rad/s; none: no limit).
     motor_speed_limit: Option<f64>,
 }
@@ -142,14 +142,14 @@ impl MujocoPlant {
             return Err(PlantError::FileNotFound { path });
         }
         let model = if !terrain.is_flat() {
-            terrain::load(&path, terrain).map_err(|message| PlantError::Load {
+            terrain::load(&path, terrain).map_err(|e| PlantError::Load {
                 path: path.clone(),
-                message: one_line(&message),
+                message: one_line(&e.to_string()),
             })?
         } else if let Some(name) = builtin {
             shipped::load(&name).map_err(|e| PlantError::Load {
                 path: path.clone(),
-                message: one_line(&e),
+                message: one_line(&e.to_string()),
             })?
         } else {
             MjModel::from_xml(&path).map_err(|e| PlantError::Load {

@@ -43,18 +43,23 @@ fn find(
         .map(|s| model.sensor_adr()[s] as usize)
 }
 
+/// A sensor the estimator needs that the model lacks (reported when a run asks for it).
+#[derive(Clone, Debug, thiserror::Error)]
+#[error("{0}")]
+pub(super) struct MissingSensor(String);
+
 /// Binds the sensors, or says which is missing.
 pub(super) fn bind(
     model: &MjModel,
     trunk: usize,
     legs: &[LegBinding],
     joint_ids: &[usize; NJOINTS],
-) -> Result<SensorBinding, String> {
+) -> Result<SensorBinding, MissingSensor> {
     let on_trunk = |site: usize| model.site_bodyid()[site] as usize == trunk;
     let site = MjtObjBase::mjOBJ_SITE;
     let imu = |kind, name: &str, dim| {
         find(model, kind, site, on_trunk, dim)
-            .ok_or_else(|| format!("no `{name}` sensor on a site of body `trunk`"))
+            .ok_or_else(|| MissingSensor(format!("no `{name}` sensor on a site of body `trunk`")))
     };
     let orientation = imu(mjtSensor::mjSENS_FRAMEQUAT, "framequat", 4)?;
     let gyro = imu(mjtSensor::mjSENS_GYRO, "gyro", 3)?;
@@ -66,7 +71,7 @@ pub(super) fn bind(
                 .id_to_name(joint, joint_ids[j])
                 .unwrap_or_default()
                 .to_string();
-            format!("no `{name}` sensor on joint `{joint_name}`")
+            MissingSensor(format!("no `{name}` sensor on joint `{joint_name}`"))
         })
     };
     let mut joint_positions = [0; NJOINTS];
@@ -77,8 +82,13 @@ pub(super) fn bind(
     }
     let mut touch = [0; 4];
     for (leg, b) in legs.iter().enumerate() {
-        touch[leg] = find(model, mjtSensor::mjSENS_TOUCH, site, |s| s == b.site, 1)
-            .ok_or_else(|| format!("no `touch` sensor on site `{}_foot`", LEG_NAMES[leg]))?;
+        touch[leg] =
+            find(model, mjtSensor::mjSENS_TOUCH, site, |s| s == b.site, 1).ok_or_else(|| {
+                MissingSensor(format!(
+                    "no `touch` sensor on site `{}_foot`",
+                    LEG_NAMES[leg]
+                ))
+            })?;
     }
     Ok(SensorBinding {
         orientation,
@@ -96,9 +106,9 @@ impl MujocoPlant {
         let b = self
             .sensor_binding
             .as_ref()
-            .map_err(|message| PlantError::BadObject {
+            .map_err(|missing| PlantError::BadObject {
                 path: self.path.clone(),
-                message: message.clone(),
+                message: missing.to_string(),
             })?;
         let d = self.data.sensordata();
         let v3 = |a: usize| Vector3::new(d[a], d[a + 1], d[a + 2]);

@@ -9,6 +9,7 @@ use mujoco_rs::prelude::*;
 use mujoco_rs::wrappers::MjVfs;
 
 use super::shipped;
+use super::shipped::LoadError;
 use crate::plant::terrain::{Terrain, TerrainKind};
 
 /// Thickness of a ramp slab (m).
@@ -129,16 +130,16 @@ impl super::MujocoPlant {
 }
 
 /// `scene` (MJCF text) with `terrain` added.
-pub(super) fn scene_text(scene: &str, terrain: &Terrain) -> Result<String, String> {
+pub(super) fn scene_text(scene: &str, terrain: &Terrain) -> Result<String, LoadError> {
     let (assets, world) = geoms(terrain);
-    let end = scene
-        .rfind("</worldbody>")
-        .ok_or("the scene has no <worldbody> to add terrain to")?;
+    let end = scene.rfind("</worldbody>").ok_or(LoadError::Scene(
+        "the scene has no <worldbody> to add terrain to",
+    ))?;
     let mut text = format!("{}{world}  {}", &scene[..end], &scene[end..]);
     if !assets.is_empty() {
-        let at = text
-            .find("<worldbody")
-            .ok_or("the scene has no <worldbody> to add terrain to")?;
+        let at = text.find("<worldbody").ok_or(LoadError::Scene(
+            "the scene has no <worldbody> to add terrain to",
+        ))?;
         text.insert_str(at, &format!("<asset>\n{assets}  </asset>\n\n  "));
     }
     Ok(text)
@@ -146,7 +147,7 @@ pub(super) fn scene_text(scene: &str, terrain: &Terrain) -> Result<String, Strin
 
 /// Compiles the scene at `path` (shipped or on disk) with `terrain` added; the files it
 /// includes come from the shipped set or from the scene's folder.
-pub(super) fn load(path: &Path, terrain: &Terrain) -> Result<MjModel, String> {
+pub(super) fn load(path: &Path, terrain: &Terrain) -> Result<MjModel, LoadError> {
     let shipped_name = path
         .to_str()
         .and_then(|p| p.strip_prefix(shipped::PREFIX))
@@ -157,25 +158,30 @@ pub(super) fn load(path: &Path, terrain: &Terrain) -> Result<MjModel, String> {
                 .iter()
                 .find(|(f, _)| *f == name)
                 .map(|(_, t)| t.to_string())
-                .ok_or_else(|| format!("no shipped file `{name}`"))?;
+                .ok_or_else(|| LoadError::file(&name)("no such shipped file"))?;
             (shipped::vfs_without(Some(&name))?, name, text)
         }
         None => {
             let mut vfs = MjVfs::new();
-            let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+            let text = std::fs::read_to_string(path)
+                .map_err(LoadError::file(&path.display().to_string()))?;
             let dir = path.parent().unwrap_or(Path::new("."));
             let name = path
                 .file_name()
                 .and_then(|n| n.to_str())
                 .unwrap_or("scene.xml")
                 .to_string();
-            for entry in std::fs::read_dir(dir).map_err(|e| e.to_string())?.flatten() {
+            let folder = dir.display().to_string();
+            for entry in std::fs::read_dir(dir)
+                .map_err(LoadError::file(&folder))?
+                .flatten()
+            {
                 let p = entry.path();
                 let file = p.file_name().and_then(|n| n.to_str()).unwrap_or_default();
                 if file != name && p.extension().is_some_and(|e| e == "xml") {
-                    let bytes = std::fs::read(&p).map_err(|e| e.to_string())?;
+                    let bytes = std::fs::read(&p).map_err(LoadError::file(file))?;
                     vfs.add_from_buffer(file, &bytes)
-                        .map_err(|e| format!("{file}: {e}"))?;
+                        .map_err(LoadError::file(file))?;
                 }
             }
             (vfs, name, text)
@@ -183,6 +189,6 @@ pub(super) fn load(path: &Path, terrain: &Terrain) -> Result<MjModel, String> {
     };
     let text = scene_text(&scene, terrain)?;
     vfs.add_from_buffer(&name, text.as_bytes())
-        .map_err(|e| format!("{name}: {e}"))?;
-    MjModel::from_xml_vfs(&name, &vfs).map_err(|e| e.to_string())
+        .map_err(LoadError::file(&name))?;
+    MjModel::from_xml_vfs(&name, &vfs).map_err(|e| LoadError::Compile(e.into()))
 }

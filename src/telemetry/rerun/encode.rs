@@ -69,13 +69,28 @@ pub(super) struct StreamWriter<W: Write> {
     capture: Arc<AtomicBool>,
 }
 
-fn text(e: impl std::fmt::Display) -> String {
-    e.to_string()
+/// A stream-encoding step that failed, with the encoder's error as its source.
+#[derive(Debug, thiserror::Error)]
+#[error("{step}: {source}")]
+pub(super) struct StreamError {
+    step: &'static str,
+    #[source]
+    source: Box<dyn std::error::Error + Send + Sync>,
+}
+
+/// Tags an error with the step it failed in.
+fn at<E: Into<Box<dyn std::error::Error + Send + Sync>>>(
+    step: &'static str,
+) -> impl FnOnce(E) -> StreamError {
+    move |e| StreamError {
+        step,
+        source: e.into(),
+    }
 }
 
 impl<W: Write> StreamWriter<W> {
     /// Starts a stream on `out` (its header is written now).
-    pub(super) fn new(out: W) -> Result<Self, String> {
+    pub(super) fn new(out: W) -> Result<Self, StreamError> {
         let version = rerun::external::re_build_info::CrateVersion::LOCAL;
         let options = EncodingOptions::PROTOBUF_COMPRESSED;
         let capture = Arc::new(AtomicBool::new(false));
@@ -86,32 +101,41 @@ impl<W: Write> StreamWriter<W> {
             tail_start: 0,
             tail: Vec::new(),
         };
-        let mut out = Encoder::new_eager(version, options, out).map_err(text)?;
+        let mut out =
+            Encoder::new_eager(version, options, out).map_err(at("starting the stream"))?;
         out.do_not_emit_footer();
         Ok(Self {
             out,
-            shadow: Encoder::new_eager(version, options, shadow).map_err(text)?,
+            shadow: Encoder::new_eager(version, options, shadow)
+                .map_err(at("starting the footer's shadow"))?,
             capture,
         })
     }
 
     /// Appends one message.
-    pub(super) fn append(&mut self, msg: &LogMsg) -> Result<(), String> {
-        self.out.append(msg).map_err(text)?;
-        self.shadow.append(msg).map_err(text)?;
+    pub(super) fn append(&mut self, msg: &LogMsg) -> Result<(), StreamError> {
+        self.out.append(msg).map_err(at("appending a message"))?;
+        self.shadow
+            .append(msg)
+            .map_err(at("appending to the footer's shadow"))?;
         Ok(())
     }
 
     /// Pushes what was appended to the writer's destination.
-    pub(super) fn flush(&mut self) -> Result<(), String> {
-        self.out.flush_blocking().map_err(text)
+    pub(super) fn flush(&mut self) -> Result<(), StreamError> {
+        self.out.flush_blocking().map_err(at("flushing"))
     }
 
     /// Writes the footer (sorted as described above) and returns the writer.
-    pub(super) fn finish(mut self) -> Result<W, String> {
+    pub(super) fn finish(mut self) -> Result<W, StreamError> {
         self.capture.store(true, Ordering::Relaxed);
-        self.shadow.finish().map_err(text)?;
-        let shadow = self.shadow.into_inner().map_err(text)?;
+        self.shadow
+            .finish()
+            .map_err(at("finishing the footer's shadow"))?;
+        let shadow = self
+            .shadow
+            .into_inner()
+            .map_err(at("closing the footer's shadow"))?;
         // The shadow stream as a sparse image: its header and its footer at their offsets,
         // zeros (untouched, zero-allocated pages) between.
         let mut image = vec![0u8; shadow.written as usize];
@@ -119,8 +143,8 @@ impl<W: Write> StreamWriter<W> {
         let start = shadow.tail_start as usize;
         image[start..start + shadow.tail.len()].copy_from_slice(&shadow.tail);
         let mut footer = block_on(re_log_encoding::read_rrd_footer(&bytes::Bytes::from(image)))
-            .map_err(text)?
-            .ok_or("the encoder wrote no footer")?;
+            .map_err(at("reading the footer"))?
+            .ok_or_else(|| at("reading the footer")("the encoder wrote no footer"))?;
         // One manifest only (the recording's): with two, the footer's order of manifests
         // would come from a HashMap again. The blueprint is small and read in full anyway.
         footer
@@ -139,9 +163,11 @@ impl<W: Write> StreamWriter<W> {
         // encoder computed this footer for exactly the messages the output encoder wrote,
         // encoded identically; only the order of its schema fields changed.
         unsafe {
-            self.out.finish_with_custom_footer(&footer).map_err(text)?;
+            self.out
+                .finish_with_custom_footer(&footer)
+                .map_err(at("writing the footer"))?;
         }
-        self.out.flush_blocking().map_err(text)?;
-        self.out.into_inner().map_err(text)
+        self.out.flush_blocking().map_err(at("flushing"))?;
+        self.out.into_inner().map_err(at("closing the stream"))
     }
 }

@@ -192,7 +192,8 @@ impl RerunSink {
                     std::fs::create_dir_all(dir).map_err(|e| write_err(e.to_string()))?;
                 }
                 let file = File::create(path).map_err(|e| write_err(e.to_string()))?;
-                let writer = encode::StreamWriter::new(BufWriter::new(file)).map_err(write_err)?;
+                let writer = encode::StreamWriter::new(BufWriter::new(file))
+                    .map_err(|e| write_err(e.to_string()))?;
                 Output::File {
                     writer: Box::new(writer),
                     path: path.clone(),
