@@ -14,7 +14,7 @@ import os
 import sys
 from collections import defaultdict
 
-from studylib import fmt, spread, write_report
+from studylib import aggregate, fmt, interval, spread, write_report
 
 def main(out, doc=None):
     rows = list(csv.DictReader(open(f"{out}/results.csv")))
@@ -33,8 +33,11 @@ def main(out, doc=None):
             return float("nan")
         return float(r[metric])
 
+    agg = aggregate(out, "plant.kind", "variant", "controller.horizon")
+
     def cell(plant, variant, n, metric):
-        return spread([val(plant, variant, n, s, metric) for s in seeds])
+        # The cell's mean and interval as the study computed them (aggregate.csv).
+        return interval(agg.get((plant, variant, str(n))), metric)
 
     def paired(plant, a, na, b, nb, metric, op):
         return spread([op(val(plant, a, na, s, metric), val(plant, b, nb, s, metric)) for s in seeds])
@@ -48,9 +51,7 @@ def main(out, doc=None):
         for v in variants:
             cells = []
             for n in horizons:
-                m, h, _ = cell(plant, v, n, "mean_running_cost")
-                done = [1.0 if by.get((plant, v, n, s), {}).get("status") == "completed" else 0.0 for s in seeds]
-                frac = sum(done) / len(done)
+                m, h, frac = cell(plant, v, n, "mean_running_cost")
                 cells.append(fmt(m, h) + (f" [{frac:.1f}]" if frac < 1 else ""))
             lines.append(f"| {v} | " + " | ".join(cells) + " |")
         lines += ["", "RMS roll (°):", "",

@@ -18,7 +18,7 @@ import os
 import sys
 from collections import defaultdict
 
-from studylib import fmt, spread, write_report
+from studylib import aggregate, fmt, interval, spread, write_report
 
 CONDITIONS = ["nominal", "payload4", "latency20ms", "latency20ms_comp", "floor_mu04", "rough3cm",
               "exact", "kf"]
@@ -37,17 +37,17 @@ LABEL = {"nominal": "nominal", "payload4": "4 kg payload", "latency20ms": "20 ms
 
 def main(out, doc=None):
     cost = defaultdict(dict)  # (variant, N) -> seed -> mean running cost
-    done = defaultdict(dict)
     for r in csv.DictReader(open(os.path.join(out, "results.csv"))):
         key = (r["variant"], int(r["controller.horizon"]))
         cost[key][int(r["seed"])] = float(r["mean_running_cost"])
-        done[key][int(r["seed"])] = r["status"] == "completed"
     horizons = sorted({n for (_, n) in cost})
     lines = ["# Live learning vs a frozen critic under mismatch (mean ± 95 % CI over seeds)", ""]
 
+    agg = aggregate(out, "variant", "controller.horizon")
+
     def cell(v, n):
-        m, h, k = spread(list(cost[(v, n)].values()))
-        frac = sum(done[(v, n)].values()) / max(1, len(done[(v, n)]))
+        # The cell's mean and interval as the study computed them (aggregate.csv).
+        m, h, frac = interval(agg.get((v, str(n))), "mean_running_cost")
         return fmt(m, h) + (f" [{frac:.1f}]" if frac < 1 else "")
 
     def paired(a, b, n):

@@ -40,3 +40,22 @@ def write_report(out, lines, doc=None):
         os.makedirs(os.path.dirname(doc) or ".", exist_ok=True)
         open(doc, "w").write(text)
     print(text)
+
+
+def aggregate(out, *keys):
+    """OUT/aggregate.csv as a dict from the values of `keys` (strings, as written) to rows."""
+    import csv
+    rows = csv.DictReader(open(os.path.join(out, "aggregate.csv")))
+    return {tuple(r[k] for k in keys): r for r in rows}
+
+
+def interval(row, metric):
+    """A cell's (mean, 95 % CI half-width, completed fraction), as the study computed them."""
+    def num(s):
+        try:
+            return float(s)
+        except (TypeError, ValueError):
+            return float("nan")
+    if row is None:
+        return float("nan"), float("nan"), 0.0
+    return num(row[f"{metric}_mean"]), num(row[f"{metric}_ci95"]), num(row["completed_fraction"])
