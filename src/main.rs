@@ -97,7 +97,7 @@ enum Command {
         #[arg(long, default_value_t = 5.0)]
         duration: f64,
     },
-    /// Measure the raw MuJoCo step rate and the closed-loop rate with the MPC at N = 5, 10, 20.
+    /// Measure the raw MuJoCo step rate and the closed-loop rate with the MPC at N = 5, 10, 20, 40.
     Bench {
         /// The MJCF scene.
         #[arg(long, default_value = DEFAULT_SCENE)]
@@ -341,7 +341,7 @@ fn bench(
         "--steps must be in 1..=100000000, got {steps}"
     );
     let scenario = Scenario::locate(scenario, &[format!("duration={duration}")])?;
-    let report = quadlab::sim::bench::bench(mjcf, steps, &scenario, &[5, 10, 20], stop)?;
+    let report = quadlab::sim::bench::bench(mjcf, steps, &scenario, &[5, 10, 20, 40], stop)?;
     let raw = report.raw_steps_per_s;
     println!("raw MuJoCo step ({}, PD hold, state extraction): {raw:.0} steps/s = {:.1} µs/step = {:.0}x real time",
         mjcf.display(), 1e6 / raw, raw * report.timestep);
