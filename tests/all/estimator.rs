@@ -215,3 +215,54 @@ fn the_rigid_body_plant_refuses_the_kf() {
         "{err}"
     );
 }
+
+#[test]
+fn the_new_mismatch_keys_change_the_simulated_robot() {
+    let path = format!("{MJCF}/scene_flat.xml");
+    let nominal = MujocoPlant::load(&path).unwrap();
+    let changed = MujocoPlant::load_with(
+        &path,
+        &quadlab::plant::mismatch::Mismatch {
+            joint_damping_scale: 3.0,
+            joint_friction_scale: 0.5,
+            ..Default::default()
+        },
+        &Default::default(),
+        None,
+    )
+    .unwrap();
+    let (n, c) = (nominal.state(), changed.state());
+    for j in 0..12 {
+        assert_eq!(c.joint_damping[j], 3.0 * n.joint_damping[j], "joint {j}");
+        assert_eq!(
+            c.joint_frictionloss[j],
+            0.5 * n.joint_frictionloss[j],
+            "joint {j}"
+        );
+    }
+    // Motors that lose their torque at 2 rad/s cannot swing the legs of a 1 m/s trot.
+    let (_, fast, _) = run_scenario(
+        "trot",
+        &[
+            "duration=4.0",
+            "commands=[{t = 0.0, vx = 0.0}, {t = 1.0, vx = 1.0}]",
+        ],
+    );
+    let (_, slow, _) = run_scenario(
+        "trot",
+        &[
+            "duration=4.0",
+            "commands=[{t = 0.0, vx = 0.0}, {t = 1.0, vx = 1.0}]",
+            "mismatch.motor_speed_limit=2.0",
+        ],
+    );
+    assert_completed(&fast, "unlimited motors");
+    assert!(
+        slow.status != quadlab::sim::metrics::Status::Completed
+            || slow.mean_running_cost > 3.0 * fast.mean_running_cost,
+        "{:?}: {} vs {}",
+        slow.status,
+        slow.mean_running_cost,
+        fast.mean_running_cost
+    );
+}
