@@ -9,8 +9,6 @@ a paired comparison over seeds (every variant sees the same seeded perturbations
     scripts/ablation_report.py runs/studies/ablation
 """
 import csv
-import math
-import os
 import sys
 from collections import defaultdict
 

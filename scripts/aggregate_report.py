@@ -10,7 +10,7 @@ import math
 import os
 import sys
 
-from studylib import write_report
+from studylib import interval_text, num, write_report
 
 METRICS = [
     ("mean_running_cost", "mean cost / tick", 1.0),
@@ -23,20 +23,6 @@ METRICS = [
     ("estimator_velocity_rms_mps", "estimator velocity RMS (m/s)", 1.0),
     ("solver_fallbacks", "fallbacks", 1.0),
 ]
-
-
-def num(s):
-    try:
-        return float(s)
-    except (TypeError, ValueError):
-        return float("nan")
-
-
-def cell(row, metric, scale):
-    m, h = num(row.get(f"{metric}_mean")) * scale, num(row.get(f"{metric}_ci95")) * scale
-    if not math.isfinite(m):
-        return "—"
-    return f"{m:.3g} ± {h:.2g}" if math.isfinite(h) else f"{m:.3g}"
 
 
 def main(out, doc=None):
@@ -56,7 +42,7 @@ def main(out, doc=None):
              "|" + "---|" * (len(keys) + 1 + len(metrics))]
     for r in rows:
         lines.append("| " + " | ".join(r[k] for k in keys) + f" | {num(r['completed_fraction']):.2f} | "
-                     + " | ".join(cell(r, m, s) for m, _, s in metrics) + " |")
+                     + " | ".join(interval_text(r, m, s) for m, _, s in metrics) + " |")
     write_report(out, lines, doc)
 
 

@@ -13,7 +13,6 @@ costs the frozen and the learning critics against the nominal robot.
     scripts/critic_report.py runs/studies/critic
 """
 import csv
-import math
 import os
 import sys
 from collections import defaultdict

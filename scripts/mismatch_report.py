@@ -8,12 +8,11 @@ writes OUT/report.md (and DOC, the results page, if given) and prints it.
     scripts/mismatch_report.py runs/studies/mismatch [docs/results/mismatch.md]
 """
 import csv
-import math
 import os
 import sys
 from collections import defaultdict
 
-from studylib import spread, write_report
+from studylib import interval_text, num, spread, write_report
 
 METRICS = [
     ("mean_running_cost", "mean cost / tick", 1.0, 3),
@@ -22,17 +21,6 @@ METRICS = [
     ("rms_height_error_m", "RMS height error (mm)", 1e3, 2),
     ("estimator_velocity_rms_mps", "estimator velocity RMS (m/s)", 1.0, 2),
 ]
-
-
-def num(s):
-    return float(s) if s not in ("", None) else float("nan")
-
-
-def cell(row, metric, scale, digits):
-    m, h = num(row[f"{metric}_mean"]) * scale, num(row[f"{metric}_ci95"]) * scale
-    if not math.isfinite(m):
-        return "—"
-    return f"{m:.{digits}g} ± {h:.2g}" if math.isfinite(h) else f"{m:.{digits}g}"
 
 
 def main(out, doc=None):
@@ -50,7 +38,7 @@ def main(out, doc=None):
                 continue
             lines.append(f"| {v} | {r['controller.kind'].upper()} | {num(r['mismatch.payload_mass']):g} | "
                          f"{num(r['completed_fraction']):.2f} | "
-                         + " | ".join(cell(r, m, s, d) for m, _, s, d in METRICS) + " |")
+                         + " | ".join(interval_text(r, m, s, d) for m, _, s, d in METRICS) + " |")
     # Paired: each condition against the nominal MuJoCo robot with the same noise model.
     by = defaultdict(dict)
     for r in rows:

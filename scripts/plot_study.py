@@ -11,12 +11,15 @@ and copies into DOCDIR as <study>_<metric>[_<split>].png when given.
 import csv
 import math
 import os
+import re
 import shutil
 import sys
 import tomllib
 import zlib
 
 import matplotlib
+
+from studylib import num
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -57,7 +60,6 @@ def words(name):
 
 def controller(label):
     """The controller a series label names (its last known controller word), if any."""
-    import re
     parts = [p for p in re.split(r"[^A-Za-z0-9.]+", label) if p]
     for part in reversed(parts):
         if part in COLOURS:
@@ -79,13 +81,6 @@ def marker(label, conditions):
     if rest not in conditions:
         conditions.append(rest)
     return MARKERS[conditions.index(rest) % len(MARKERS)]
-
-
-def num(s):
-    try:
-        return float(s)
-    except (TypeError, ValueError):
-        return float("nan")
 
 
 def main(study_path, out, docdir=None):

@@ -49,13 +49,26 @@ def aggregate(out, *keys):
     return {tuple(r[k] for k in keys): r for r in rows}
 
 
+def num(s):
+    """A CSV cell as a number (NaN when empty or not a number)."""
+    try:
+        return float(s)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
 def interval(row, metric):
     """A cell's (mean, 95 % CI half-width, completed fraction), as the study computed them."""
-    def num(s):
-        try:
-            return float(s)
-        except (TypeError, ValueError):
-            return float("nan")
     if row is None:
         return float("nan"), float("nan"), 0.0
-    return num(row[f"{metric}_mean"]), num(row[f"{metric}_ci95"]), num(row["completed_fraction"])
+    return (num(row.get(f"{metric}_mean")), num(row.get(f"{metric}_ci95")),
+            num(row.get("completed_fraction")))
+
+
+def interval_text(row, metric, scale=1.0, digits=3):
+    """`mean ± half-width` of a cell's metric (times `scale`), `—` when it has none."""
+    m, h, _ = interval(row, metric)
+    m, h = m * scale, h * scale
+    if not math.isfinite(m):
+        return "—"
+    return f"{m:.{digits}g} ± {h:.2g}" if math.isfinite(h) else f"{m:.{digits}g}"

@@ -87,7 +87,7 @@ impl Default for KfSettings {
 }
 
 impl KfSettings {
-    /// Checks ranges: `(field, allowed range, value)` of the first bad one.
+    /// Checks ranges: the first value out of its range, as a [`RangeError`].
     pub fn check(&self) -> Result<(), RangeError> {
         for (field, v) in [
             ("process_position", self.process_position),

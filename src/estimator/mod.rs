@@ -51,7 +51,7 @@ impl EstimatorSettings {
     }
 }
 
-/// The nominal model's state at `base`, with the feet's contact and force from `feet`.
+/// The nominal model's state at `base`, with the feet's `contact` and `force` readings.
 fn complete(
     model: &mut dyn RobotModel,
     base: &crate::plant::BaseState,

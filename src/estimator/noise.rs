@@ -49,7 +49,7 @@ impl Default for SensorNoise {
 }
 
 impl SensorNoise {
-    /// Checks ranges: `(field, allowed range, value)` of the first bad one.
+    /// Checks ranges: the first value out of its range, as a [`RangeError`].
     pub fn check(&self) -> Result<(), RangeError> {
         for (field, v, max, range) in [
             ("gyro", self.gyro, 10.0, "[0, 10] rad/s"),

@@ -17,6 +17,8 @@ pub struct Perception {
     kf: Option<Kf>,
     /// The controller's map of the ground.
     terrain: Terrain,
+    /// The nominal feet's radii (m): how high a planted foot's centre stands.
+    radii: [f64; 4],
     contact_threshold: f64,
     gravity: f64,
     dt: f64,
@@ -45,11 +47,13 @@ impl Perception {
             }
             plant.sensors()?;
         }
+        let radii = model.as_ref().map_or([0.0; 4], |m| m.foot_radii());
         Ok(Self {
             settings: settings.clone(),
             model,
             kf: None,
             terrain,
+            radii,
             contact_threshold,
             gravity: plant.srb_params().gravity,
             dt: plant.timestep(),
@@ -138,7 +142,6 @@ impl Perception {
             base.velocity = kf.velocity();
         }
         let model = self.model.as_mut().expect("kf runs on a model");
-        let radii = model.foot_radii();
         let force = s.foot_forces.map(|f| Vector3::new(0.0, 0.0, f));
         complete(model.as_mut(), &base, &contact, &force, &mut self.view);
         let view = &mut self.view;
@@ -152,7 +155,7 @@ impl Perception {
             self.kf = Some(Kf::new(self.settings.kf.clone(), base.position, &relative));
             return Ok(());
         };
-        let terrain = &self.terrain;
+        let (terrain, radii) = (&self.terrain, &self.radii);
         let feet = std::array::from_fn(|i| {
             let f = kf.foot(i);
             FootMeasurement {
@@ -172,6 +175,7 @@ impl Perception {
         for foot in view.feet.iter_mut() {
             foot.position += dp;
             foot.velocity += dv;
+            foot.ground_velocity += dv;
         }
         Ok(())
     }

@@ -79,7 +79,7 @@ impl Mismatch {
             && self.motor_speed_limit.is_none()
     }
 
-    /// Checks ranges: `(field, allowed range, value)` of the first bad one.
+    /// Checks ranges: the first value out of its range, as a [`RangeError`].
     pub fn check(&self) -> Result<(), RangeError> {
         let positive = |v: f64| v.is_finite() && v > 0.0;
         if !(self.payload_mass.is_finite() && self.payload_mass >= 0.0 && self.payload_mass <= 50.0)

@@ -96,7 +96,7 @@ impl Default for Terrain {
 const WAVES: usize = 24;
 
 impl Terrain {
-    /// Checks ranges: `(field, allowed range, value)` of the first bad one.
+    /// Checks ranges: the first value out of its range, as a [`RangeError`].
     pub fn check(&self) -> Result<(), RangeError> {
         let rows: [(&'static str, f64, f64, f64, &'static str); 11] = [
             ("terrain.start", self.start, 0.0, 100.0, "[0, 100] m"),

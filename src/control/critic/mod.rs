@@ -179,7 +179,7 @@ impl Default for CriticSettings {
 }
 
 impl CriticSettings {
-    /// Checks ranges: `(field, allowed range, value)` of the first bad one.
+    /// Checks ranges: the first value out of its range, as a [`RangeError`].
     pub fn check(&self) -> Result<(), RangeError> {
         if !(self.w_min >= 0.0 && self.w_max > self.w_min && self.w_max.is_finite()) {
             return Err(RangeError::new(

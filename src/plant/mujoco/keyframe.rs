@@ -53,8 +53,8 @@ pub(super) fn choose(
 }
 
 impl MujocoPlant {
-    /// Checks the start pose (positions current): no foot below the floor (z = 0), and every
-    /// hip within its leg's reach of it.
+    /// Checks the start pose (positions current): no foot below the floor (z = 0), and at
+    /// least one hip within its leg's reach of it.
     pub(super) fn check_start_pose(&self) -> Result<(), PlantError> {
         let model = self.data.model();
         let d = &self.data;

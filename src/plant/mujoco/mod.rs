@@ -420,21 +420,31 @@ impl MujocoPlant {
         base_quaternion: [f64; 4],
         joints: &[f64; NJOINTS],
     ) {
-        let free = self.free_qpos;
-        let qpos = self.data.qpos_mut();
-        qpos[free..free + 3].copy_from_slice(base_position.as_slice());
-        qpos[free + 3..free + 7].copy_from_slice(&base_quaternion);
-        for (leg, binding) in self.legs.iter().enumerate() {
-            for k in 0..3 {
-                qpos[binding.qpos[k]] = joints[3 * leg + k];
-            }
-        }
+        self.write_pose(&base_position, &base_quaternion, joints);
         self.data.forward();
         self.read_foot_forces();
         self.refresh_state();
     }
 
-    /// Pairs of geom names in contact, for checking what touches the floor.    /// Bodies of the robot: the trunk's subtree.
+    /// Writes the trunk pose and the leg joints into `qpos` (nothing recomputed).
+    pub(super) fn write_pose(
+        &mut self,
+        position: &Vector3<f64>,
+        quaternion: &[f64; 4],
+        joints: &[f64; NJOINTS],
+    ) {
+        let free = self.free_qpos;
+        let qpos = self.data.qpos_mut();
+        qpos[free..free + 3].copy_from_slice(position.as_slice());
+        qpos[free + 3..free + 7].copy_from_slice(quaternion);
+        for (leg, binding) in self.legs.iter().enumerate() {
+            for k in 0..3 {
+                qpos[binding.qpos[k]] = joints[3 * leg + k];
+            }
+        }
+    }
+
+    /// Bodies of the robot: the trunk's subtree.
     fn robot_bodies(&self) -> Vec<usize> {
         let model = self.data.model();
         let root = model.body_rootid()[self.trunk];

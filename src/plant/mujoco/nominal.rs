@@ -27,15 +27,8 @@ impl NominalModel {
 impl RobotModel for NominalModel {
     fn evaluate(&mut self, base: &BaseState) -> &RobotState {
         let m = &mut self.model;
-        let (free, dof) = (m.free_qpos, m.trunk_dof);
-        let qpos = m.data.qpos_mut();
-        qpos[free..free + 3].copy_from_slice(base.position.as_slice());
-        qpos[free + 3..free + 7].copy_from_slice(&base.quaternion);
-        for (leg, b) in m.legs.iter().enumerate() {
-            for k in 0..3 {
-                qpos[b.qpos[k]] = base.joint_positions[3 * leg + k];
-            }
-        }
+        m.write_pose(&base.position, &base.quaternion, &base.joint_positions);
+        let dof = m.trunk_dof;
         let qvel = m.data.qvel_mut();
         qvel[dof..dof + 3].copy_from_slice(base.velocity.as_slice());
         qvel[dof + 3..dof + 6].copy_from_slice(base.omega_body.as_slice());
