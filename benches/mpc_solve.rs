@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, Vector3};
 use quadlab::control::critic::{CriticModel, CriticSettings};
 use quadlab::control::mpc::{FrictionModel, Mpc, MpcInput, MpcOutput, MpcSettings, QpMethod};
 use quadlab::control::rql::Rql;
-use quadlab::control::ForcePlanner;
+use quadlab::control::{ForcePlanner, Sample};
 use quadlab::model::params::SrbParams;
 use quadlab::model::srb::{self, Levers, State};
 
@@ -150,19 +150,27 @@ fn bench(c: &mut Criterion) {
                 let mut rql = Rql::new(params(), settings.clone(), critic).unwrap();
                 // A full replay buffer: states wobbling around the reference.
                 let u = srb::Forces::from_fn(|i, _| if i % 3 == 2 { 30.0 } else { 1.0 });
-                for k in 0..600 {
+                let sample = |k: usize, rql: &Rql| {
                     let mut x = x_des[0];
                     for (j, v) in x.iter_mut().enumerate() {
                         *v += 0.01 * ((k * (j + 3)) as f64 * 0.37).sin();
                     }
-                    rql.observe(&x, &x_des[0], &u);
+                    Sample::new(rql.cost(), &x, &x_des[0], &u)
+                };
+                for k in 0..600 {
+                    rql.observe(&sample(k, &rql));
                 }
                 let name = if learn { "learning" } else { "frozen" };
+                // A tick as the simulation runs it: a new sample (a transition in, the
+                // oldest out), the critic's update, the actor's plan.
+                let mut k = 600;
                 group.bench_with_input(
                     BenchmarkId::new(format!("{}/{name}", model.name()), n),
                     &n,
                     |b, _| {
                         b.iter(|| {
+                            k += 1;
+                            rql.observe(&sample(k % 600, &rql));
                             rql.forget_plan();
                             rql.plan(&input, &mut out).unwrap()
                         })

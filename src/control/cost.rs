@@ -45,6 +45,11 @@ impl RunningCost {
             .sum()
     }
 
+    /// `m g`, the weight `u_des` carries (exact: 4 `u_des,z`).
+    pub fn weight(&self) -> f64 {
+        self.force_reference.z * NLEGS as f64
+    }
+
     /// `r(x, x_des, u)`.
     pub fn eval(&self, x: &State, x_des: &State, u: &Forces) -> f64 {
         self.state_term(x, x_des) + self.force_term(u)

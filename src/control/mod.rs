@@ -9,19 +9,42 @@ pub mod riccati;
 pub mod rql;
 
 use self::cost::RunningCost;
-use self::critic::CriticReport;
+use self::critic::{z_vector, CriticReport, NZ};
 use self::mpc::{Mpc, MpcError, MpcInput, MpcOutput};
 use crate::model::srb::{Forces, State};
+
+/// What a tick shows a learner, in the critic's coordinates:
+/// `z_k = [x_k − x_des,k; Σᵢ fᵢ − m g]` and `r_k = r(x_k, x_des,k, u_{k−1})`, with `u_{k−1}`
+/// the command that *led to* `x_k`. This is the actor's convention: its stages pair `x̂ᵢ`
+/// with the `uᵢ` of `x̂ᵢ = Φ(x̂ᵢ₋₁, uᵢ)`, and its terminal is `Q(x̂_N, u_N)`, so the
+/// critic learns the function the terminal evaluates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// `z_k`.
+    pub z: [f64; NZ],
+    /// `r_k`.
+    pub cost: f64,
+}
+
+impl Sample {
+    /// The sample of state `x` (desired `x_des`) reached under the command `u_led`, scored
+    /// by `cost`.
+    pub fn new(cost: &RunningCost, x: &State, x_des: &State, u_led: &Forces) -> Self {
+        Self {
+            z: z_vector(x, x_des, u_led, cost.weight()),
+            cost: cost.eval(x, x_des, u_led),
+        }
+    }
+}
 
 /// A force planner the runner calls every δ: MPC or RQL.
 pub trait ForcePlanner {
     /// Plans forces over the horizon into `out` (its vectors are reused).
     fn plan(&mut self, input: &MpcInput, out: &mut MpcOutput) -> Result<(), MpcError>;
-    /// Reports what the tick led to, `(x_k, x_des,k, u_k)`, and returns its running cost
-    /// `r_k` under the planner's own cost (RQL also learns from it).
-    fn observe(&mut self, x: &State, x_des: &State, u: &Forces) -> f64 {
-        self.cost().eval(x, x_des, u)
-    }
+    /// Reports the sample of this tick, [`Sample`]: the state paired with the command that
+    /// led to it. Called before `plan` at every tick but the first (RQL learns from it;
+    /// MPC ignores it).
+    fn observe(&mut self, _sample: &Sample) {}
     /// The critic's state, for planners that have one.
     fn critic(&self) -> Option<CriticReport> {
         None

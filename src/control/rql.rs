@@ -7,20 +7,20 @@
 //! ```
 
 use std::path::Path;
+use std::time::Instant;
 
 use super::cost::RunningCost;
-use super::critic::{z_vector, Critic, CriticReport, CriticSettings, SavedCritic, NZ};
+use super::critic::{Critic, CriticReport, CriticSettings, SavedCritic, NZ};
 use super::mpc::{Mpc, MpcError, MpcInput, MpcOutput, MpcSettings, Terminal};
-use super::ForcePlanner;
+use super::{ForcePlanner, Sample};
 use crate::model::params::SrbParams;
-use crate::model::srb::{Forces, State, NX};
+use crate::model::srb::NX;
 
 /// The RQL planner.
 pub struct Rql {
     mpc: Mpc,
     critic: Critic,
     running: [f64; NZ],
-    weight: f64,
 }
 
 impl Rql {
@@ -34,7 +34,6 @@ impl Rql {
         critic: CriticSettings,
     ) -> Result<Self, MpcError> {
         critic.check().map_err(MpcError::Setting)?;
-        let weight = params.mg();
         let mpc = Mpc::new(params, settings)?;
         let running: [f64; NZ] = {
             let c = mpc.cost();
@@ -65,7 +64,6 @@ impl Rql {
             mpc,
             critic,
             running,
-            weight,
         })
     }
 
@@ -94,6 +92,8 @@ impl Rql {
 
 impl ForcePlanner for Rql {
     fn plan(&mut self, input: &MpcInput, out: &mut MpcOutput) -> Result<(), MpcError> {
+        // The tick's time includes the critic's update.
+        let start = Instant::now();
         self.critic.update();
         match &mut self.critic {
             Critic::Diagonal(c) => {
@@ -101,14 +101,13 @@ impl ForcePlanner for Rql {
                 self.mpc.solve_into(input, out)
             }
             critic => self.mpc.solve_with(input, out, critic.terminal_model()),
-        }
+        }?;
+        out.solve_time = start.elapsed().as_secs_f64();
+        Ok(())
     }
 
-    fn observe(&mut self, x: &State, x_des: &State, u: &Forces) -> f64 {
-        let cost = self.mpc.cost().eval(x, x_des, u);
-        let z = z_vector(x, x_des, u, self.weight);
-        self.critic.observe(&z, cost);
-        cost
+    fn observe(&mut self, sample: &Sample) {
+        self.critic.observe(&sample.z, sample.cost);
     }
 
     fn critic(&self) -> Option<CriticReport> {

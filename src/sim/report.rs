@@ -54,6 +54,7 @@ impl Simulation<'_> {
             torques,
             swing: &swing,
             critic: self.planner.critic(),
+            sample: tick.sample.as_ref(),
         });
     }
 }

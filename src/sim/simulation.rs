@@ -36,9 +36,10 @@ use super::run::abandon;
 use super::stop::StopToken;
 use super::termination::FallCheck;
 use super::timeline::CommandTimeline;
+use crate::control::critic::CriticReport;
 use crate::control::delay::DelayCompensator;
 use crate::control::mpc::{MpcInput, MpcOutput, Outcome};
-use crate::control::ForcePlanner;
+use crate::control::{ForcePlanner, Sample};
 use crate::estimator::Perception;
 use crate::locomotion::gait::Gait;
 use crate::locomotion::planner::{LegPlan, LegPlanner};
@@ -91,6 +92,8 @@ pub struct PlannerTick {
     pub running_cost: f64,
     /// What the tick decided for the legs until the next one.
     pub legs: LegPlan,
+    /// The sample the planner was shown ([`Sample`]; none at the first tick).
+    pub sample: Option<Sample>,
 }
 
 /// One scenario running on one plant.
@@ -123,6 +126,8 @@ pub struct Simulation<'a> {
     pub(super) sim_time: f64,
     pub(super) yaw: f64,
     pub(super) forces: Forces,
+    /// Whether `forces` holds a planned command yet (the critic's first sample waits for it).
+    pub(super) commanded: bool,
     /// The latest tick (valid once `has_tick`); its vectors are reused tick after tick.
     pub(super) tick: PlannerTick,
     pub(super) has_tick: bool,
@@ -225,6 +230,7 @@ impl<'a> Simulation<'a> {
             sim_time: 0.0,
             yaw,
             forces: Forces::zeros(),
+            commanded: false,
             tick: PlannerTick {
                 legs: initial_plan,
                 ..PlannerTick::default()
@@ -253,6 +259,11 @@ impl<'a> Simulation<'a> {
     /// The force planner's latest tick.
     pub fn plan(&self) -> Option<&PlannerTick> {
         self.has_tick.then_some(&self.tick)
+    }
+
+    /// The critic's state, for planners that have one.
+    pub fn critic(&self) -> Option<CriticReport> {
+        self.planner.critic()
     }
 
     /// The metrics so far.
@@ -392,6 +403,13 @@ impl<'a> Simulation<'a> {
             &mut self.levers,
         );
         // With a known actuation delay, plan from the state the next command will meet.
+        // The tick's sample pairs this state with the command that led to it.
+        let sample = self
+            .commanded
+            .then(|| Sample::new(self.planner.cost(), &x, &x_des_now, &self.forces));
+        if let Some(sample) = &sample {
+            self.planner.observe(sample);
+        }
         let com = state.com_position;
         let x0 = self
             .delay
@@ -407,14 +425,10 @@ impl<'a> Simulation<'a> {
         )?;
         let plan = &tick.plan;
         self.forces = plan.forces[0];
-        // The planner learns from what it sees; the metrics score the exact state.
-        let cost = self.planner.observe(&x, &x_des_now, &self.forces);
+        self.commanded = true;
+        // The metrics score the exact state with the force applied from it.
         let x_true = truth.srb_state();
-        let true_cost = if x_true == x {
-            cost
-        } else {
-            self.planner.cost().eval(&x_true, &x_des_now, &self.forces)
-        };
+        let true_cost = self.planner.cost().eval(&x_true, &x_des_now, &self.forces);
         let fallback = matches!(
             plan.outcome,
             Outcome::FallbackShifted | Outcome::FallbackStatic
@@ -441,6 +455,7 @@ impl<'a> Simulation<'a> {
         tick.time = t;
         tick.x_des_now = x_des_now;
         tick.running_cost = true_cost;
+        tick.sample = sample;
         self.has_tick = true;
         Ok(())
     }

@@ -92,6 +92,9 @@ pub struct TickRecord<'a> {
     pub swing: &'a [SwingInfo; 4],
     /// The RQL critic after this tick's update.
     pub critic: Option<CriticReport>,
+    /// The sample the planner was shown: `z_k` and `r(x_k, x_des,k, u_{k−1})` (none at the
+    /// first tick).
+    pub sample: Option<&'a crate::control::Sample>,
 }
 
 /// Receives a run's traces.

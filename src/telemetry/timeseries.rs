@@ -1,5 +1,8 @@
 //! A sink that writes one CSV row per MPC tick (streamed, so memory stays flat): time,
-//! state, desired state, planned forces, running and accumulated cost, planner iterations.
+//! state, desired state, planned forces, running and accumulated cost, planner iterations,
+//! and the critic's sample (`z_k` as `z_<state>`, `z_fx`/`z_fy`/`z_fz`, and `sample_cost`
+//! = `r(x_k, x_des,k, u_{k−1})`; empty at the first tick): what an offline fit of a
+//! terminal cost needs.
 
 use std::fs::File;
 use std::io::BufWriter;
@@ -41,9 +44,14 @@ impl TimeseriesSink {
             h.extend(["fx", "fy", "fz"].iter().map(|c| format!("{leg}_{c}")));
         }
         h.extend(["running_cost", "accumulated_cost", "qp_iterations"].map(String::from));
+        h.extend(STATE_NAMES.iter().map(|s| format!("z_{s}")));
+        h.extend(["z_fx", "z_fy", "z_fz", "sample_cost"].map(String::from));
         h
     }
 }
+
+/// Columns of the sample: `z` and its cost.
+const SAMPLE_COLUMNS: usize = crate::control::critic::NZ + 1;
 
 impl Sink for TimeseriesSink {
     fn tick(&mut self, r: &TickRecord) {
@@ -56,6 +64,13 @@ impl Sink for TimeseriesSink {
         row.push(r.running_cost.to_string());
         row.push(r.accumulated_cost.to_string());
         row.push(r.plan.qp_iterations.to_string());
+        match r.sample {
+            Some(s) => {
+                row.extend(s.z.iter().map(f64::to_string));
+                row.push(s.cost.to_string());
+            }
+            None => row.extend(std::iter::repeat_n(String::new(), SAMPLE_COLUMNS)),
+        }
         if let Err(e) = self.writer.write_record(&row) {
             self.error.get_or_insert(e.to_string());
         }

@@ -33,6 +33,7 @@ fn out_of_range_and_non_finite_values_name_their_key() {
         ("leg_dynamics.stiffness=1", "unknown field `stiffness`, expected one of `compensate`, `swing`, `friction_velocity`"),
         ("terrain.slope_deg=45", "`terrain.slope_deg` = 45 is out of range (allowed: [-30, 30]°)"),
         ("terrain.kind=\"lava\"", "after overrides [\"terrain.kind=\\\"lava\\\"\"]: unknown variant `lava`, expected one of `flat`, `slope`, `steps`, `rough`"),
+        ("controller.critic.w_max_relative=0", "`controller.critic.w_max_relative` = 0 is out of range (allowed: > 0, finite)"),
         ("controller.critic.batch=0", "`controller.critic.batch` = 0 is out of range (allowed: [1, 4096])"),
         ("controller.critic.model=\"cnn\"", "controller.critic: unknown variant `cnn`, expected one of `diagonal`, `full`, `mlp`"),
         ("controller.sqp_tolerance=nan", "`controller.sqp_tolerance` = NaN is out of range (allowed: > 0, finite)"),

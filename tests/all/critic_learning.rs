@@ -22,10 +22,17 @@ struct Synthetic {
 
 impl Synthetic {
     fn new() -> Self {
+        Self::spanning(4.0)
+    }
+
+    /// Channel scales spanning `decades` orders of magnitude around 1.
+    fn spanning(decades: f64) -> Self {
         Self {
             a: std::array::from_fn(|i| 0.5 + 0.03 * i as f64),
             p: std::array::from_fn(|i| 1.0 + (i % 4) as f64),
-            scale: std::array::from_fn(|i| 10f64.powf(-2.0 + 4.0 * i as f64 / (NZ - 1) as f64)),
+            scale: std::array::from_fn(|i| {
+                10f64.powf(decades * (i as f64 / (NZ - 1) as f64 - 0.5))
+            }),
         }
     }
 
@@ -141,4 +148,75 @@ fn no_update_during_warm_up() {
     assert_eq!(critic.transitions(), 4);
     assert!(!critic.update());
     assert_eq!(critic.weights(), &[3.0; NZ]);
+}
+
+/// The largest relative weight difference between a critic on running sums and one whose
+/// sums are recomputed from the buffer before every update, over 200 chains of 12 through a
+/// buffer of 500 (so eviction runs), and the largest TD-residual difference.
+fn incremental_against_afresh(sys: &Synthetic) -> (f64, f64) {
+    let mut fast = Diagonal::new(settings(0.9), [2.0; NZ], [0.0; NZ]);
+    let mut exact = fast.clone();
+    let (mut s1, mut s2) = (11u64, 11u64);
+    let (mut worst_w, mut worst_r) = (0.0f64, 0.0f64);
+    for _ in 0..200 {
+        sys.feed(&mut fast, &mut s1, 12);
+        sys.feed(&mut exact, &mut s2, 12);
+        exact.resum();
+        assert_eq!(fast.update(), exact.update());
+        for (a, b) in fast.weights().iter().zip(exact.weights()) {
+            worst_w = worst_w.max((a - b).abs() / b.abs());
+        }
+        let (ra, rb) = (fast.report().td_residual, exact.report().td_residual);
+        worst_r = worst_r.max((ra - rb).abs());
+    }
+    assert!(fast.report().updates > 150);
+    (worst_w, worst_r)
+}
+
+#[test]
+fn the_incremental_refit_gives_the_weights_of_a_refit_over_the_whole_buffer() {
+    // Channels of one scale, and scales over 4 decades (features over 8, as angles² beside
+    // newtons²): with compensated running sums the two agree to 1e-9 even where the normal
+    // equations are badly conditioned (plain running sums differed by 4e-8 and 5e-6).
+    for decades in [0.0, 4.0] {
+        let (w, r) = incremental_against_afresh(&Synthetic::spanning(decades));
+        assert!(
+            w <= 1e-9,
+            "{decades} decades: relative weight difference {w:e}"
+        );
+        assert!(r <= 1e-9, "{decades} decades: TD residual difference {r:e}");
+    }
+}
+
+#[test]
+fn unit_aware_bounds_cap_each_weight_at_a_multiple_of_its_running_weight() {
+    // True weights p / (1 − γ a²) are 1.3–40× p; capped at 3× the running weight p, the
+    // slow channels bind at their own bound and the fast ones stay free.
+    let sys = Synthetic::new();
+    let s = CriticSettings {
+        w_max_relative: Some(3.0),
+        ..settings(0.9)
+    };
+    let mut critic = Diagonal::new(s, [0.0; NZ], sys.p);
+    let mut seed = 5u64;
+    for _ in 0..100 {
+        sys.feed(&mut critic, &mut seed, 12);
+        critic.update();
+    }
+    let truth = sys.true_weights(0.9);
+    for i in 0..NZ {
+        let w = critic.weights()[i];
+        let cap = 3.0 * sys.p[i];
+        assert!(w <= cap * (1.0 + 1e-12), "w[{i}] = {w} above {cap}");
+        if truth[i] > 1.2 * cap {
+            assert!(
+                (w - cap).abs() < 1e-9 * cap,
+                "w[{i}] = {w} should bind at {cap}"
+            );
+        }
+    }
+    assert!(
+        (0..NZ).any(|i| truth[i] < 0.9 * 3.0 * sys.p[i]),
+        "some channel is free"
+    );
 }

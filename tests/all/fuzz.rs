@@ -91,6 +91,7 @@ const KEYS: &[&str] = &[
     "controller.state_weights",
     "controller.critic.buffer",
     "controller.critic.gamma",
+    "controller.critic.w_max_relative",
     "controller.critic.w_max",
     "controller.critic.model",
     "terrain.kind",

@@ -55,6 +55,33 @@ fn timeseries_rows_match_the_run() {
     );
     assert_eq!(memory.ticks.len(), summary.mpc_ticks);
     assert!(memory.finished);
+    // The sample columns: empty at the first tick; then z's force entries are Σ f − m g of
+    // the previous row's applied forces (the command that led to this state).
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = lines[1..].iter().map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows[0][col("z_fz")], "");
+    assert_eq!(rows[0][col("sample_cost")], "");
+    let num = |row: &[&str], name: &str| row[col(name)].parse::<f64>().unwrap();
+    let (mut weights, mut costly) = (Vec::new(), 0);
+    for k in 1..rows.len() {
+        let sum = |c: &str| -> f64 {
+            ["FR", "FL", "RR", "RL"]
+                .iter()
+                .map(|leg| num(&rows[k - 1], &format!("{leg}_{c}")))
+                .sum()
+        };
+        assert!((num(&rows[k], "z_fx") - sum("fx")).abs() < 1e-9, "row {k}");
+        weights.push(sum("fz") - num(&rows[k], "z_fz"));
+        assert!(
+            (num(&rows[k], "z_vx") - (num(&rows[k], "vx") - num(&rows[k], "vx_des"))).abs() < 1e-9
+        );
+        costly += usize::from(num(&rows[k], "sample_cost") > 0.0);
+    }
+    // m g of the A1 (12.45 kg), the same at every row.
+    assert!(weights
+        .iter()
+        .all(|w| (w - weights[0]).abs() < 1e-9 && (w - 122.13).abs() < 0.5));
+    assert_eq!(costly, rows.len() - 1);
 }
 
 #[test]

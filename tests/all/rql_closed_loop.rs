@@ -28,8 +28,9 @@ fn rql_stands_and_trots_on_both_plants() {
             let critic = trot.critic.as_ref().expect("RQL reports its critic");
             // One update per tick once the buffer holds the warm-up of 100 transitions.
             assert_eq!(critic.updates, trot.mpc_ticks - 100 - 1);
-            // One transition per pair of consecutive ticks, up to M = 500.
-            assert_eq!(critic.buffer_fill, (trot.mpc_ticks - 1).min(500));
+            // A sample from every tick but the first (it pairs a state with the command
+            // that led to it), one transition per pair of samples, up to M = 500.
+            assert_eq!(critic.buffer_fill, (trot.mpc_ticks - 2).min(500));
             assert!(critic.weights.iter().all(|w| w.is_finite() && *w >= 0.0));
         }
     }
@@ -90,5 +91,56 @@ fn weights_are_saved_and_loaded_for_warm_starts() {
             && err.contains(&saved.display().to_string())
             && err.contains("2 weights"),
         "{err}"
+    );
+}
+
+/// The critic pairs each state with the command that led to it — the convention of the
+/// actor's stages and terminal (`x̂ᵢ = Φ(x̂ᵢ₋₁, uᵢ)`, terminal `Q(x̂_N, u_N)`): the force
+/// entries of the sample observed at tick k are Σ f − m g of tick k − 1's applied forces,
+/// not of tick k's.
+#[test]
+fn the_critic_pairs_a_state_with_the_force_that_led_to_it() {
+    use quadlab::sim::{SimOptions, Simulation};
+    let scenario = common::run::load_scenario("trot", &["controller.kind=rql", "duration=1.5"]);
+    let mut sink = ();
+    let mut sim = Simulation::new(&scenario, &SimOptions::default(), &mut sink).unwrap();
+    let total = |f: &quadlab::model::srb::Forces| -> [f64; 3] {
+        std::array::from_fn(|k| (0..4).map(|leg| f[3 * leg + k]).sum())
+    };
+    let (mut last_time, mut previous) = (f64::NAN, None::<[f64; 3]>);
+    let (mut ticks, mut differs_from_current) = (0, 0);
+    let mut weight = None::<f64>;
+    while sim.step().unwrap().running() {
+        let plan = sim.plan().unwrap();
+        if plan.time == last_time {
+            continue;
+        }
+        last_time = plan.time;
+        let current = total(&plan.plan.forces[0]);
+        let latest = sim.critic().unwrap().latest;
+        match previous {
+            None => assert!(latest.is_none(), "no sample before a command was applied"),
+            Some(p) => {
+                let z = latest.expect("a sample every tick after the first");
+                assert_eq!([z[12], z[13]], [p[0], p[1]], "tick at {}", plan.time);
+                // z's vertical entry is Σ f_z − m g with the planner's own m g.
+                let mg = p[2] - z[14];
+                assert!((mg - *weight.get_or_insert(mg)).abs() < 1e-9, "m g {mg}");
+                differs_from_current += usize::from([z[12], z[13]] != [current[0], current[1]]);
+                ticks += 1;
+            }
+        }
+        previous = Some(current);
+    }
+    assert!(ticks >= 45, "{ticks} ticks");
+    // The A1 of A1_FACTS.md: 12.45 kg in all.
+    assert!(
+        (weight.unwrap() - 12.45 * 9.81).abs() < 0.5,
+        "m g = {:?}",
+        weight
+    );
+    assert!(
+        differs_from_current > ticks / 2,
+        "{differs_from_current} of {ticks}"
     );
 }

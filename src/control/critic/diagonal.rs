@@ -28,6 +28,7 @@ use nalgebra::{SMatrix, SVector};
 use super::box_qp::bounded_quadratic_min;
 use super::replay::Replay;
 use super::saved::SavedCritic;
+use super::td_sums::TdSums;
 use super::{features, relative_change, CriticReport, CriticSettings, NZ};
 
 /// The diagonal critic: weights and replay buffer.
@@ -36,8 +37,10 @@ pub struct Diagonal {
     settings: CriticSettings,
     w: [f64; NZ],
     lower: [f64; NZ],
-    floor: [f64; NZ],
+    upper: [f64; NZ],
+    running: [f64; NZ],
     replay: Replay,
+    sums: TdSums,
     updates: usize,
     td_residual: f64,
     w_initial: [f64; NZ],
@@ -45,25 +48,38 @@ pub struct Diagonal {
 }
 
 impl Diagonal {
-    /// A critic with initial weights `w0` (clamped to the bounds; inactive features zeroed)
-    /// and per-weight lower bounds `max(w_min, floor)`.
-    pub fn new(settings: CriticSettings, w0: [f64; NZ], floor: [f64; NZ]) -> Self {
+    /// A critic with initial weights `w0` (clamped to the bounds; inactive features zeroed).
+    /// `running` holds the running cost's weights on `z`: the lower bounds are
+    /// `max(w_min, running)` with `floor_at_running_cost` (else `w_min`), the upper ones
+    /// `w_max_relative · running` where that is set and the running weight is > 0 (else
+    /// `w_max`).
+    pub fn new(settings: CriticSettings, w0: [f64; NZ], running: [f64; NZ]) -> Self {
         let n = settings.features.len();
-        let lower: [f64; NZ] =
-            std::array::from_fn(|k| settings.w_min.max(floor[k]).min(settings.w_max));
+        let upper: [f64; NZ] = std::array::from_fn(|k| match settings.w_max_relative {
+            Some(rel) if running[k] > 0.0 => rel * running[k],
+            _ => settings.w_max,
+        });
+        let floor = if settings.floor_at_running_cost {
+            running
+        } else {
+            [0.0; NZ]
+        };
+        let lower: [f64; NZ] = std::array::from_fn(|k| settings.w_min.max(floor[k]).min(upper[k]));
         let w = std::array::from_fn(|k| {
             if k < n {
-                w0[k].clamp(lower[k], settings.w_max)
+                w0[k].clamp(lower[k], upper[k])
             } else {
                 0.0
             }
         });
         Self {
             replay: Replay::new(settings.buffer),
+            sums: TdSums::default(),
             settings,
             w,
             lower,
-            floor,
+            upper,
+            running,
             updates: 0,
             td_residual: 0.0,
             w_initial: w,
@@ -95,6 +111,7 @@ impl Diagonal {
             updates: self.updates,
             initial_weights: self.w_initial,
             td_residual_first: self.td_residual_first,
+            latest: self.replay.latest().copied(),
             parameter_change: relative_change(&self.w, &self.w_initial),
         }
     }
@@ -102,7 +119,7 @@ impl Diagonal {
     /// Replaces the weights by saved ones (clamped to the bounds like initial weights).
     pub fn restore(&mut self, saved: &SavedCritic) -> Result<(), super::saved::CriticFileError> {
         let w = saved.diagonal_weights()?;
-        *self = Diagonal::new(self.settings.clone(), w, self.floor);
+        *self = Diagonal::new(self.settings.clone(), w, self.running);
         Ok(())
     }
 
@@ -117,12 +134,32 @@ impl Diagonal {
     }
 
     fn push(&mut self, z: &[f64; NZ], cost: f64, continues: bool) {
-        self.replay.push(z, cost, continues);
+        if !self.settings.learn {
+            self.replay.push(z, cost, continues);
+            return;
+        }
+        let set = self.settings.features;
+        let sums = &mut self.sums;
+        self.replay
+            .push_tracked(z, cost, continues, &mut |(z, r, zn), entered| {
+                let sign = if entered { 1.0 } else { -1.0 };
+                sums.add(&features(z, set), r, &features(zn, set), sign);
+            });
+        // Afresh every M changes: the subtractions' round-off cannot build up.
+        if self.sums.changes() >= self.settings.buffer {
+            self.resum();
+        }
     }
 
     /// Transitions in the buffer.
     pub fn transitions(&self) -> usize {
         self.replay.transitions()
+    }
+
+    /// Recomputes the running sums from the buffer (they are also recomputed every M
+    /// changes; for checks of the incremental sums).
+    pub fn resum(&mut self) {
+        self.sums = TdSums::over(self.pairs());
     }
 
     /// `(φ_k, r_k, φ_{k+1})` of every buffered transition.
@@ -161,18 +198,10 @@ impl Diagonal {
             self.td_residual_first = self.td_rms(&w_prev, &w_prev);
         }
         // Normal equations: H = Σ φ φᵀ + λ' 1, b = Σ φ (r + γ φ'ᵀ w_prev) + λ' w_prev,
-        // on the first n features (fixed-size: an update allocates nothing).
-        let mut h = SMatrix::<f64, NZ, NZ>::zeros();
-        let mut b = SVector::<f64, NZ>::zeros();
-        for (p, r, pn) in self.pairs() {
-            let target = r + g * dot(&pn, &w_prev);
-            for i in 0..n {
-                b[i] += p[i] * target;
-                for j in 0..n {
-                    h[(i, j)] += p[i] * p[j];
-                }
-            }
-        }
+        // on the first n features, from the running sums (inactive features are 0 in
+        // them; fixed-size: an update allocates nothing).
+        let mut h = self.sums.h();
+        let mut b = self.sums.rhs(g, &w_prev);
         // Regularise each weight by λ times its feature's energy H_ii (unit-free), then
         // solve in Jacobi-scaled coordinates w̃ = s ∘ w, s_i = √H_ii, since the features
         // span many orders of magnitude (angles² vs newtons²).
@@ -191,7 +220,7 @@ impl Diagonal {
         let bs = SVector::<f64, NZ>::from_fn(|i, _| b[i] / s[i]);
         let pinned = |i: usize, bound: f64| if i < n { bound } else { w_prev[i] };
         let lo = SVector::<f64, NZ>::from_fn(|i, _| pinned(i, self.lower[i]) * s[i]);
-        let hi = SVector::<f64, NZ>::from_fn(|i, _| pinned(i, self.settings.w_max) * s[i]);
+        let hi = SVector::<f64, NZ>::from_fn(|i, _| pinned(i, self.upper[i]) * s[i]);
         let start = SVector::<f64, NZ>::from_fn(|i, _| w_prev[i] * s[i]);
         let ws = bounded_quadratic_min(&hs, &bs, &lo, &hi, start);
         // The solution is exact up to round-off; never accept a worse objective than the
@@ -203,7 +232,7 @@ impl Diagonal {
             start
         };
         for i in 0..n {
-            self.w[i] = (ws[i] / s[i]).clamp(self.lower[i], self.settings.w_max);
+            self.w[i] = (ws[i] / s[i]).clamp(self.lower[i], self.upper[i]);
         }
         self.updates += 1;
         self.td_residual = self.td_rms(&self.w, &w_prev);

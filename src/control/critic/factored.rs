@@ -261,6 +261,7 @@ impl Factored {
             updates: self.updates,
             initial_weights: self.w_initial,
             td_residual_first: self.td_residual_first,
+            latest: self.replay.latest().copied(),
             parameter_change: relative_change(&self.theta, &self.theta_initial),
         }
     }

@@ -33,6 +33,7 @@ mod factored;
 mod network;
 mod replay;
 mod saved;
+mod td_sums;
 
 use serde::{Deserialize, Serialize};
 
@@ -116,6 +117,11 @@ pub struct CriticSettings {
     pub w_min: f64,
     /// Upper bound of every diagonal weight (`diagonal` only).
     pub w_max: f64,
+    /// Unit-aware upper bounds: each diagonal weight at most this multiple of the running
+    /// cost's weight on its feature (so each bound is in its feature's own units, m⁻², rad⁻²
+    /// or N⁻²); replaces `w_max` where that weight is > 0 (`diagonal` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub w_max_relative: Option<f64>,
     /// Floor the critic at the running cost (`Q ≥ r`, since `Q(z) = r(z) + γ Q(z′)` with
     /// `r, Q ≥ 0`): each diagonal weight on top of `w_min`, or `F = I` for `full`/`mlp`.
     pub floor_at_running_cost: bool,
@@ -162,6 +168,7 @@ impl Default for CriticSettings {
             initial_scale: 10.0,
             w_min: 0.0,
             w_max: 1e6,
+            w_max_relative: None,
             floor_at_running_cost: true,
             lambda: 1e-3,
             buffer: 500,
@@ -187,6 +194,15 @@ impl CriticSettings {
                 "0 <= w_min < w_max, finite",
                 format!("{} / {}", self.w_min, self.w_max),
             ));
+        }
+        if let Some(rel) = self.w_max_relative {
+            if !(rel > 0.0 && rel.is_finite()) {
+                return Err(RangeError::new(
+                    "critic.w_max_relative",
+                    "> 0, finite",
+                    rel.to_string(),
+                ));
+            }
         }
         if !(self.lambda >= 0.0 && self.lambda.is_finite()) {
             return Err(RangeError::new(
@@ -278,6 +294,9 @@ pub struct CriticReport {
     pub td_residual_first: f64,
     /// How far the parameters moved from their start, `‖θ − θ₀‖ / ‖θ₀‖`.
     pub parameter_change: f64,
+    /// The latest sample `z_k = [x_k − x_des,k; Σ f − m g]` observed, `f` the command that
+    /// led to `x_k` (none before the first).
+    pub latest: Option<[f64; NZ]>,
 }
 
 /// `‖θ − θ₀‖ / ‖θ₀‖` (the plain distance when `θ₀ = 0`).
@@ -311,13 +330,8 @@ impl Critic {
     /// holds the running cost's weights on `z` (state weights, then `P_u / 4`), which set the
     /// floor and (for `full`/`mlp`) the input scaling.
     pub fn new(settings: CriticSettings, w0: [f64; NZ], running: [f64; NZ]) -> Self {
-        let floor = if settings.floor_at_running_cost {
-            running
-        } else {
-            [0.0; NZ]
-        };
         match settings.model {
-            CriticModel::Diagonal => Critic::Diagonal(Diagonal::new(settings, w0, floor)),
+            CriticModel::Diagonal => Critic::Diagonal(Diagonal::new(settings, w0, running)),
             CriticModel::Full | CriticModel::Mlp => {
                 let seed = settings.seed.unwrap_or(0);
                 Critic::Factored(Factored::new(settings, w0, running, seed))

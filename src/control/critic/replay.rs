@@ -4,6 +4,9 @@ use std::collections::VecDeque;
 
 use super::NZ;
 
+/// A transition `(z_k, r_k, z_{k+1})`.
+pub type Transition<'a> = (&'a [f64; NZ], f64, &'a [f64; NZ]);
+
 /// One buffered sample: `z_k`, `r_k`, and whether it follows the previous sample.
 #[derive(Clone, Debug)]
 struct Sample {
@@ -32,7 +35,26 @@ impl Replay {
 
     /// Adds a sample; with `continues` it forms a transition with the previous one.
     pub fn push(&mut self, z: &[f64; NZ], cost: f64, continues: bool) {
+        self.push_tracked(z, cost, continues, &mut |_, _| {});
+    }
+
+    /// [`Replay::push`], reporting each transition that enters (`true`) or leaves
+    /// (`false`) the buffer to `change` (for running sums over the buffer).
+    pub fn push_tracked(
+        &mut self,
+        z: &[f64; NZ],
+        cost: f64,
+        continues: bool,
+        change: &mut dyn FnMut(Transition<'_>, bool),
+    ) {
         let continues = continues && !self.samples.is_empty();
+        if continues {
+            let last = self
+                .samples
+                .back()
+                .expect("a transition continues a sample");
+            change((&last.z, last.cost, z), true);
+        }
         self.samples.push_back(Sample {
             z: *z,
             cost,
@@ -40,10 +62,14 @@ impl Replay {
         });
         self.transitions += usize::from(continues);
         while self.samples.len() > self.capacity + 1 {
-            self.samples.pop_front();
+            let gone = self
+                .samples
+                .pop_front()
+                .expect("the buffer is over capacity");
             if let Some(first) = self.samples.front_mut() {
                 if first.continues {
                     self.transitions -= 1;
+                    change((&gone.z, gone.cost, &first.z), false);
                 }
                 first.continues = false;
             }
@@ -53,6 +79,11 @@ impl Replay {
     /// Transitions in the buffer.
     pub fn transitions(&self) -> usize {
         self.transitions
+    }
+
+    /// The latest sample's `z`.
+    pub fn latest(&self) -> Option<&[f64; NZ]> {
+        self.samples.back().map(|s| &s.z)
     }
 
     /// Samples in the buffer.
@@ -92,6 +123,27 @@ mod tests {
         // The oldest kept transition starts at sample 14.
         let (z, cost, next) = r.pair(0).unwrap();
         assert_eq!((z[0], cost, next[0]), (14.0, 14.0, 15.0));
+    }
+
+    #[test]
+    fn tracked_pushes_report_every_transition_that_enters_and_leaves() {
+        let mut r = Replay::new(3);
+        let mut net = 0i64;
+        let mut left = Vec::new();
+        for k in 0..10 {
+            r.push_tracked(&[k as f64; NZ], k as f64, k != 4, &mut |t, entered| {
+                if entered {
+                    net += 1;
+                } else {
+                    net -= 1;
+                    left.push(t.1);
+                }
+            });
+            assert_eq!(net, r.transitions() as i64, "after {} samples", k + 1);
+        }
+        // Transitions start at samples 0..=8 except 3 (sample 4 starts a new chain); the
+        // last three stay.
+        assert_eq!(left, vec![0.0, 1.0, 2.0, 4.0, 5.0]);
     }
 
     #[test]
