@@ -5,7 +5,7 @@ CARGO ?= cargo
 MUJOCO_LIB := .mujoco/lib/libmujoco.so.3.17.0
 DEMO_OUT ?= runs
 
-.PHONY: all mujoco build demo test bench lint clean ablation critic critic-lr envelope fuzz horizon-long contact latency envelope-contact mismatch
+.PHONY: all mujoco build demo test bench lint clean ablation critic critic-lr envelope fuzz horizon-long contact latency envelope-contact mismatch critic-design bound
 
 all: build
 
@@ -52,11 +52,18 @@ $(addprefix study-,$(STUDIES)): study-%: build $(VENV)/bin/python
 	@r=$(or $(REPORT_$*),$*); if [ -f scripts/$${r}_report.py ]; then r=scripts/$${r}_report.py; \
 	  else r=scripts/aggregate_report.py; fi; python3 $$r $(DEMO_OUT)/studies/$* docs/results/$*.md
 
-# The MPC-vs-RQL ablation (7 variants × 5 horizons × 2 plants × 10 seeds; about a minute).
+# The MPC-vs-RQL ablation (7 variants × 5 horizons × 2 plants × 20 design seeds; ≈ 2 min).
 ablation: study-ablation
 # Live learning (each critic model) vs a frozen critic under mismatch and with the Kalman
-# filter (72 variants × 4 horizons × 10 seeds, about nine minutes on 2 cores).
+# filter (88 variants × 4 horizons × 20 seeds, CRITIC_TIME on 2 cores).
 critic: study-critic
+# The diagonal critic's knobs: γ_c, floor, bounds, buffer (84 variants × 3 horizons × 20
+# design seeds, DESIGN_TIME).
+critic-design: study-critic_design
+# The bound: critics fitted offline to N = 20 MPC returns, TD pre-trained critics, beside
+# the baselines (scripts/bound.py; BOUND_TIME).
+bound: build $(VENV)/bin/python
+	$(VENV)/bin/python scripts/bound.py $(DEMO_OUT)/bound docs/results/bound.md
 # Every mismatch the planner does not know of, MPC and RQL, 0/2/4 kg (480 cases, ≈ 50 s).
 mismatch: study-mismatch
 # The locomotion envelope (100 variants × 10 seeds, ≈ 100 s; scripts/envelope_study.py

@@ -4,7 +4,8 @@ critic beat the diagonal one? (studies/critic.toml)
 
 Reads OUT/results.csv and writes OUT/report.md (and prints it): per condition (nominal,
 payload, latency, floor friction, rough ground) and horizon, the mean running cost of MPC, of the critic
-frozen at 10× and 1× and of each critic model learning from there (mean ± 95 % CI over
+frozen at 10×, 3× and 1×, of each critic model learning from 10× and 1×, and of the diagonal
+critic with the settings studies/critic_design.toml chose (`design1`) (mean ± 95 % CI over
 seeds, Student t; completed fraction in brackets when < 1), then the paired differences
 (same seeds, same perturbations; negative = the first is better): learning − frozen for each
 model, and the nonlinear models against the diagonal one; last, how much each mismatch
@@ -24,9 +25,13 @@ CONDITIONS = ["nominal", "payload4", "latency20ms", "latency20ms_comp", "floor_m
 # What each condition is compared with in the cost table: the nominal robot with the same
 # observation model (`kf` replaces the white observation noise, so its baseline is `exact`).
 BASELINE = {"kf": "exact"}
-CONTROLLERS = ["mpc", "fixed10", "rql10", "full10", "mlp10", "fixed1", "rql1", "full1", "mlp1"]
-# (first, second) pairs of the paired-difference tables.
-LEARNING = [(f"{m}{s}", f"fixed{s}") for s in ("10", "1") for m in ("rql", "full", "mlp")]
+CONTROLLERS = ["mpc", "fixed10", "rql10", "full10", "mlp10", "fixed3", "fixed1", "rql1", "design1",
+               "full1", "mlp1"]
+# (first, second) pairs of the paired-difference tables: each learner against its frozen
+# start, and the learners from 1× against the fixed 3× weight (chosen on other seeds by
+# studies/ablation.toml) that they would have to find.
+LEARNING = ([(f"{m}{s}", f"fixed{s}") for s in ("10", "1") for m in ("rql", "full", "mlp")]
+            + [("design1", "fixed1")] + [(f"{m}1", "fixed3") for m in ("rql", "design1", "full", "mlp")])
 MODELS = [(a + s, b + s) for s in ("10", "1") for a, b in (("full", "rql"), ("mlp", "rql"), ("mlp", "full"))]
 LABEL = {"nominal": "nominal", "payload4": "4 kg payload", "latency20ms": "20 ms latency",
          "latency20ms_comp": "20 ms latency, compensated",
@@ -58,7 +63,7 @@ def main(out, doc=None):
                   "|---|" + "---|" * len(horizons)]
         for k in CONTROLLERS:
             lines.append(f"| {k} | " + " | ".join(cell(f"{c}_{k}", n) for n in horizons) + " |")
-        lines += ["", "| learning − frozen | " + " | ".join(f"N = {n}" for n in horizons) + " |",
+        lines += ["", "| learner − baseline | " + " | ".join(f"N = {n}" for n in horizons) + " |",
                   "|---|" + "---|" * len(horizons)]
         for learn, frozen in LEARNING:
             lines.append(f"| {learn} − {frozen} | " + " | ".join(
@@ -75,7 +80,7 @@ def main(out, doc=None):
               "|---|---|---|" + "---|" * len(horizons)]
     for c in CONDITIONS[1:]:
         base = BASELINE.get(c, "nominal")
-        for k in ["mpc", "fixed10", "rql10", "full10", "mlp10"]:
+        for k in ["mpc", "fixed10", "rql10", "full10", "mlp10", "fixed3", "design1"]:
             lines.append(f"| {LABEL[c]} | {base} | {k} | " + " | ".join(
                 fmt(*paired(f"{c}_{k}", f"{base}_{k}", n)[:2]) for n in horizons) + " |")
     write_report(out, lines, doc)

@@ -1,6 +1,6 @@
 //! A sink that writes one CSV row per MPC tick (streamed, so memory stays flat): time,
 //! state, desired state, planned forces, running and accumulated cost, planner iterations,
-//! and the critic's sample (`z_k` as `z_<state>`, `z_fx`/`z_fy`/`z_fz`, and `sample_cost`
+//! and the critic's sample (`z_k` as `sample_<state>`, `sample_fx`/`_fy`/`_fz`, and `sample_cost`
 //! = `r(x_k, x_des,k, u_{k−1})`; empty at the first tick): what an offline fit of a
 //! terminal cost needs.
 
@@ -44,8 +44,8 @@ impl TimeseriesSink {
             h.extend(["fx", "fy", "fz"].iter().map(|c| format!("{leg}_{c}")));
         }
         h.extend(["running_cost", "accumulated_cost", "qp_iterations"].map(String::from));
-        h.extend(STATE_NAMES.iter().map(|s| format!("z_{s}")));
-        h.extend(["z_fx", "z_fy", "z_fz", "sample_cost"].map(String::from));
+        h.extend(STATE_NAMES.iter().map(|s| format!("sample_{s}")));
+        h.extend(["sample_fx", "sample_fy", "sample_fz", "sample_cost"].map(String::from));
         h
     }
 }

@@ -59,7 +59,7 @@ fn timeseries_rows_match_the_run() {
     // the previous row's applied forces (the command that led to this state).
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     let rows: Vec<Vec<&str>> = lines[1..].iter().map(|l| l.split(',').collect()).collect();
-    assert_eq!(rows[0][col("z_fz")], "");
+    assert_eq!(rows[0][col("sample_fz")], "");
     assert_eq!(rows[0][col("sample_cost")], "");
     let num = |row: &[&str], name: &str| row[col(name)].parse::<f64>().unwrap();
     let (mut weights, mut costly) = (Vec::new(), 0);
@@ -70,10 +70,14 @@ fn timeseries_rows_match_the_run() {
                 .map(|leg| num(&rows[k - 1], &format!("{leg}_{c}")))
                 .sum()
         };
-        assert!((num(&rows[k], "z_fx") - sum("fx")).abs() < 1e-9, "row {k}");
-        weights.push(sum("fz") - num(&rows[k], "z_fz"));
         assert!(
-            (num(&rows[k], "z_vx") - (num(&rows[k], "vx") - num(&rows[k], "vx_des"))).abs() < 1e-9
+            (num(&rows[k], "sample_fx") - sum("fx")).abs() < 1e-9,
+            "row {k}"
+        );
+        weights.push(sum("fz") - num(&rows[k], "sample_fz"));
+        assert!(
+            (num(&rows[k], "sample_vx") - (num(&rows[k], "vx") - num(&rows[k], "vx_des"))).abs()
+                < 1e-9
         );
         costly += usize::from(num(&rows[k], "sample_cost") > 0.0);
     }
