@@ -3,7 +3,8 @@
 mean over seeds against the grid key `[plot] x` with its 95 % interval as a band, one line
 (with markers) per combination of the other keys, one colour per controller across every
 figure, a log axis where the values span more than a decade, labels with units. Reads
-OUT/aggregate.csv (the intervals the study computed) and writes OUT/<metric>[_<split>].png,
+OUT/aggregate.csv (the intervals the study computed; `[plot] variants` keeps only those) and
+writes OUT/<metric>[_<split>].png,
 and copies into DOCDIR as <study>_<metric>[_<split>].png when given.
 
     .venv/bin/python scripts/plot_study.py studies/horizon.toml runs/studies/horizon [docs/results]
@@ -89,6 +90,9 @@ def main(study_path, out, docdir=None):
     ys = plot.get("y", ["accumulated_running_cost"])
     rows = list(csv.DictReader(open(os.path.join(out, "aggregate.csv"))))
     header = list(rows[0].keys())
+    if "variants" in plot:
+        # Only these variants (a study with many draws a readable slice).
+        rows = [r for r in rows if r.get("variant") in plot["variants"]]
     keys = header[: header.index("n")]
     x = plot.get("x") or next((k for k in keys if len({r[k] for r in rows}) > 1
                                and all(math.isfinite(num(r[k])) for r in rows)), None)
