@@ -31,7 +31,7 @@ CONTROLLERS = ["mpc", "fixed10", "rql10", "full10", "mlp10", "fixed3", "fixed1",
 # start, and the learners from 1× against the fixed 3× weight (chosen on other seeds by
 # studies/ablation.toml) that they would have to find.
 LEARNING = ([(f"{m}{s}", f"fixed{s}") for s in ("10", "1") for m in ("rql", "full", "mlp")]
-            + [("design1", "fixed1")] + [(f"{m}1", "fixed3") for m in ("rql", "design1", "full", "mlp")])
+            + [("design1", "fixed1")] + [(m, "fixed3") for m in ("rql1", "design1", "full1", "mlp1")])
 MODELS = [(a + s, b + s) for s in ("10", "1") for a, b in (("full", "rql"), ("mlp", "rql"), ("mlp", "full"))]
 LABEL = {"nominal": "nominal", "payload4": "4 kg payload", "latency20ms": "20 ms latency",
          "latency20ms_comp": "20 ms latency, compensated",
@@ -52,7 +52,7 @@ def main(out, doc=None):
     def cell(v, n):
         # The cell's mean and interval as the study computed them (aggregate.csv).
         m, h, frac = interval(agg.get((v, str(n))), "mean_running_cost")
-        return fmt(m, h) + (f" [{frac:.1f}]" if frac < 1 else "")
+        return fmt(m, h) + (f" [{frac:.2f}]" if frac < 1 else "")
 
     def paired(a, b, n):
         sa, sb = cost[(a, n)], cost[(b, n)]
