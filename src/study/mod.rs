@@ -138,6 +138,8 @@ pub struct PlotSpec {
     pub y: Vec<String>,
     /// A grid key whose values get separate charts (`<metric>_<value>.png`).
     pub split: Option<String>,
+    /// Only these variants are drawn (a study with many draws a readable slice).
+    pub variants: Option<Vec<String>>,
 }
 
 impl Default for PlotSpec {
@@ -146,6 +148,7 @@ impl Default for PlotSpec {
             x: None,
             y: vec!["accumulated_running_cost".into()],
             split: None,
+            variants: None,
         }
     }
 }
@@ -272,6 +275,11 @@ impl Study {
                     "[plot] y: unknown metric `{y}` (known: {})",
                     metrics::NAMES.join(", ")
                 )));
+            }
+        }
+        for v in file.plot.variants.iter().flatten() {
+            if !variants.iter().any(|known| &known.name == v) {
+                return Err(err(format!("[plot] variants: no variant `{v}`")));
             }
         }
         for (what, key) in [("x", &file.plot.x), ("split", &file.plot.split)] {

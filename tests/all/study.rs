@@ -199,6 +199,16 @@ fn a_plotted_metric_that_does_not_exist_is_an_error_at_load() {
 }
 
 #[test]
+fn a_plotted_variant_that_does_not_exist_is_an_error_at_load() {
+    let path = study_file(
+        "badplotvariant",
+        "\"duration\" = [0.3]\n[[variants]]\nname = \"mpc\"\nset = { \"controller.kind\" = \"mpc\" }\n[plot]\nvariants = [\"mpc\", \"rql\"]\n",
+    );
+    let err = Study::load(&path).unwrap_err().to_string();
+    assert!(err.contains("[plot] variants: no variant `rql`"), "{err}");
+}
+
+#[test]
 fn a_sharded_study_gathers_the_same_results_as_a_local_run() {
     let path = study_file(
         "shards",
