@@ -10,7 +10,7 @@ pub mod rql;
 
 use self::cost::RunningCost;
 use self::critic::{z_vector, CriticReport, NZ};
-use self::mpc::{Mpc, MpcError, MpcInput, MpcOutput};
+use self::mpc::{Mpc, MpcError, MpcInput, MpcOutput, Terminal};
 use crate::model::srb::{Forces, State};
 
 /// What a tick shows a learner, in the critic's coordinates:
@@ -55,6 +55,13 @@ pub trait ForcePlanner {
     fn fallbacks(&self) -> usize;
     /// QPs the Riccati solver handed to Clarabel.
     fn riccati_fallbacks(&self) -> usize;
+    /// Replaces the terminal cost from the next plan on (a user's terminal cost; plain MPC
+    /// only — RQL's terminal is its critic). The terminal is checked (finite, and for a
+    /// quadratic, PSD) here, so a bad one is refused before it is planned with.
+    fn set_terminal(&mut self, terminal: Terminal) -> Result<(), MpcError> {
+        let _ = terminal;
+        Err(MpcError::TerminalOwned)
+    }
     /// The run ended (RQL saves its weights here if asked to).
     fn finish(&mut self) -> Result<(), MpcError> {
         Ok(())
@@ -76,5 +83,11 @@ impl ForcePlanner for Mpc {
 
     fn riccati_fallbacks(&self) -> usize {
         Mpc::riccati_fallbacks(self)
+    }
+
+    fn set_terminal(&mut self, terminal: Terminal) -> Result<(), MpcError> {
+        Mpc::check_terminal(&terminal)?;
+        Mpc::set_terminal(self, terminal);
+        Ok(())
     }
 }

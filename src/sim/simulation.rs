@@ -27,6 +27,8 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
+use nalgebra::{SMatrix, SVector};
+
 use super::build::Parts;
 use super::disturbance::Disturbances;
 pub use super::error::RunError;
@@ -37,8 +39,9 @@ use super::stop::StopToken;
 use super::termination::FallCheck;
 use super::timeline::CommandTimeline;
 use crate::control::critic::CriticReport;
+use crate::control::critic::NZ;
 use crate::control::delay::DelayCompensator;
-use crate::control::mpc::{MpcInput, MpcOutput, Outcome};
+use crate::control::mpc::{MpcInput, MpcOutput, Outcome, Terminal};
 use crate::control::{ForcePlanner, Sample};
 use crate::estimator::Perception;
 use crate::locomotion::gait::Gait;
@@ -275,6 +278,41 @@ impl<'a> Simulation<'a> {
         self.sink.event(self.sim_time, &event);
         self.ended = Some((status, Some(event.to_string())));
         Progress::Ended(status)
+    }
+
+    /// Physics steps through the next planner tick: `true` when one ran, `false` once the
+    /// run has ended (duration reached, a fall, divergence).
+    pub fn tick(&mut self) -> Result<bool, RunError> {
+        let last = self.has_tick.then_some(self.tick.time);
+        loop {
+            if !self.step()?.running() {
+                return Ok(false);
+            }
+            if self.has_tick && Some(self.tick.time) != last {
+                return Ok(true);
+            }
+        }
+    }
+
+    /// Replaces the planner's terminal cost from the next plan on: `zᵀ M z + gᵀ z` in the
+    /// critic's coordinates `z = [x − x_des; Σ f − m g]` (a diagonal `M` with `g = 0` is the
+    /// frozen diagonal critic's `Terminal::Q`, so it plans exactly as that critic does).
+    /// Plain MPC only; `M` must be symmetric positive semi-definite and everything finite.
+    pub fn set_terminal(
+        &mut self,
+        m: &[[f64; NZ]; NZ],
+        g: &[f64; NZ],
+    ) -> Result<(), crate::control::mpc::MpcError> {
+        let diagonal = (0..NZ).all(|i| (0..NZ).all(|j| i == j || m[i][j] == 0.0));
+        let terminal = if diagonal && g.iter().all(|v| *v == 0.0) {
+            Terminal::Q(std::array::from_fn(|i| m[i][i]))
+        } else {
+            Terminal::Quadratic {
+                m: SMatrix::from_fn(|i, j| m[i][j]),
+                g: SVector::from_fn(|i, _| g[i]),
+            }
+        };
+        self.planner.set_terminal(terminal)
     }
 
     /// One physics step (and, every δ, one planner tick).

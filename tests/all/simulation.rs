@@ -99,3 +99,63 @@ fn a_run_record_reads_back_as_written() {
         .to_string();
     assert!(err.starts_with("cannot read run record "), "{err}");
 }
+
+/// `tick()` runs through one planner tick at a time; a user terminal `diag(w)` set on plain
+/// MPC plans exactly as the critic frozen at `w` does (the same summary, bit for bit); RQL
+/// refuses a user terminal, and a non-PSD one is refused by name.
+#[test]
+fn ticking_with_a_user_terminal_reproduces_the_frozen_critic() {
+    let frozen = load_scenario(
+        "trot_randomized",
+        &[
+            "duration=2.0",
+            "controller.kind=rql",
+            "controller.critic.learn=false",
+            "controller.critic.initial_scale=3.0",
+        ],
+    );
+    let expected = quadlab::sim::run(&frozen, &SimOptions::default(), &mut ()).unwrap();
+    let w = expected.critic.as_ref().unwrap().initial_weights.clone();
+    let mpc = load_scenario("trot_randomized", &["duration=2.0", "controller.kind=mpc"]);
+    let mut sink = ();
+    let mut sim = Simulation::new(&mpc, &SimOptions::default(), &mut sink).unwrap();
+    let m: [[f64; 15]; 15] =
+        std::array::from_fn(|i| std::array::from_fn(|j| if i == j { w[i] } else { 0.0 }));
+    sim.set_terminal(&m, &[0.0; 15]).unwrap();
+    let mut ticks = 0;
+    while sim.tick().unwrap() {
+        ticks += 1;
+    }
+    let got = sim.finish().unwrap();
+    assert_eq!(ticks, expected.mpc_ticks);
+    assert_eq!(
+        got.accumulated_running_cost,
+        expected.accumulated_running_cost
+    );
+    assert_eq!(got.final_position, expected.final_position);
+    // Without the terminal the MPC run differs.
+    let plain = quadlab::sim::run(&mpc, &SimOptions::default(), &mut ()).unwrap();
+    assert_ne!(
+        plain.accumulated_running_cost,
+        expected.accumulated_running_cost
+    );
+
+    let mut sink = ();
+    let mut rql = Simulation::new(&frozen, &SimOptions::default(), &mut sink).unwrap();
+    let err = rql.set_terminal(&m, &[0.0; 15]).unwrap_err().to_string();
+    assert!(err.contains("belongs to the RQL critic"), "{err}");
+    let mut sink = ();
+    let mut sim = Simulation::new(&mpc, &SimOptions::default(), &mut sink).unwrap();
+    let mut bad = m;
+    bad[0][0] = -1.0;
+    let err = sim.set_terminal(&bad, &[0.0; 15]).unwrap_err().to_string();
+    assert!(err.contains("terminal Q weights"), "{err}");
+    bad[0][0] = 1.0;
+    bad[0][1] = 1e4;
+    bad[1][0] = 1e4;
+    let err = sim.set_terminal(&bad, &[0.0; 15]).unwrap_err().to_string();
+    assert!(
+        err.contains("not symmetric positive semi-definite"),
+        "{err}"
+    );
+}

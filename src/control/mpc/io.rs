@@ -42,6 +42,9 @@ pub enum MpcError {
         /// The smallest eigenvalue.
         smallest: f64,
     },
+    /// A terminal cost was given to a planner whose terminal is its critic.
+    #[error("the terminal cost belongs to the RQL critic; set_terminal needs `controller.kind = \"mpc\"`")]
+    TerminalOwned,
     /// The SRB inertia is singular.
     #[error("SRB inertia is not invertible")]
     SingularInertia,
