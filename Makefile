@@ -4,8 +4,10 @@
 CARGO ?= cargo
 MUJOCO_LIB := .mujoco/lib/libmujoco.so.3.17.0
 DEMO_OUT ?= runs
+# The git-ignored Python venv: matplotlib for the study figures, the Python package.
+VENV := .venv
 
-.PHONY: all mujoco build demo test bench lint clean ablation critic critic-lr envelope fuzz horizon-long contact latency envelope-contact mismatch critic-design bound
+.PHONY: all mujoco build demo test bench lint clean ablation critic critic-lr envelope fuzz horizon-long contact latency envelope-contact mismatch critic-design bound python
 
 all: build
 
@@ -26,13 +28,23 @@ demo: build
 
 test: $(MUJOCO_LIB)
 	$(CARGO) test --release
+	$(MAKE) --no-print-directory python
+	$(VENV)/bin/python -m pytest -q python/tests
+
+# The Python package (python/): maturin builds the wheel from the release build's crates
+# into $(TARGET)/wheels and installs it, with numpy, gymnasium, pytest and the mujoco
+# wheel whose libmujoco it loads, into the git-ignored .venv/.
+TARGET := $(or $(CARGO_TARGET_DIR),target)
+python: $(MUJOCO_LIB) $(VENV)/bin/python
+	$(VENV)/bin/pip install --quiet --no-input maturin==1.16.0 pytest==9.2.0 gymnasium==1.4.0 mujoco==3.17.0
+	$(VENV)/bin/maturin build --quiet --release --auditwheel skip -m python/Cargo.toml -o $(TARGET)/wheels
+	$(VENV)/bin/pip install --quiet --no-input --force-reinstall --no-deps $$(ls -t $(TARGET)/wheels/quadlab-*.whl | head -1)
 
 bench: build
 	$(CARGO) run --release --quiet -- bench
 	$(CARGO) bench
 
 # The report scripts' plotting library (matplotlib, from PyPI) in a git-ignored venv.
-VENV := .venv
 $(VENV)/bin/python:
 	python3 -m venv $(VENV)
 	$(VENV)/bin/pip install --quiet matplotlib==3.11.2 numpy==2.4.6
@@ -86,7 +98,7 @@ fuzz: $(MUJOCO_LIB)
 
 lint: $(MUJOCO_LIB)
 	$(CARGO) fmt --check
-	$(CARGO) clippy --release --all-targets -- -D warnings
+	$(CARGO) clippy --release --workspace --all-targets -- -D warnings
 
 clean:
 	$(CARGO) clean

@@ -259,6 +259,11 @@ impl<'a> Simulation<'a> {
         self.sim_time
     }
 
+    /// The contact schedule the latest plan was made with, one entry per horizon step.
+    pub fn contact_schedule(&self) -> &[[bool; 4]] {
+        &self.contacts
+    }
+
     /// The force planner's latest tick.
     pub fn plan(&self) -> Option<&PlannerTick> {
         self.has_tick.then_some(&self.tick)

@@ -1,0 +1,333 @@
+//! `quadlab._quadlab`: the Rust simulation behind the Python package (`python/quadlab`).
+//!
+//! Scenarios come in by name or path with `key=value` overrides (the CLI's `--set`); summaries
+//! go out as JSON text, which the Python side turns into a dict (so every float is the one
+//! the CLI writes). Every error is a `ValueError` with the CLI's one-line message.
+
+use std::path::PathBuf;
+
+use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use quadlab::control::critic::NZ;
+use quadlab::scenario::Scenario;
+use quadlab::sim::record::RunRecord;
+use quadlab::sim::{SimOptions, Simulation as RustSimulation};
+use quadlab::telemetry::rerun::{RerunOptions, RerunSink, Target};
+use quadlab::telemetry::Sink;
+
+/// Any displayable error as a `ValueError` with its full chain on one line.
+fn value_error(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+fn load(scenario: &str, overrides: Vec<String>) -> PyResult<Scenario> {
+    Scenario::locate(scenario, &overrides).map_err(value_error)
+}
+
+fn options(mjcf: Option<PathBuf>) -> SimOptions {
+    SimOptions {
+        mjcf,
+        ..SimOptions::default()
+    }
+}
+
+fn summary_json(summary: &quadlab::sim::metrics::Summary) -> PyResult<String> {
+    serde_json::to_string(summary).map_err(value_error)
+}
+
+/// The shipped scenarios' names.
+#[pyfunction]
+fn scenarios() -> Vec<&'static str> {
+    quadlab::scenario::shipped::SCENARIOS
+        .iter()
+        .map(|(name, _)| *name)
+        .collect()
+}
+
+/// Runs a scenario to its end; returns the summary as JSON. With `out`, writes
+/// `out/summary.json` (the CLI's record) and `out/recording.rrd` unless the scenario turns
+/// recording off.
+#[pyfunction]
+#[pyo3(signature = (scenario, overrides, out=None, mjcf=None))]
+fn run(
+    py: Python<'_>,
+    scenario: &str,
+    overrides: Vec<String>,
+    out: Option<PathBuf>,
+    mjcf: Option<PathBuf>,
+) -> PyResult<String> {
+    let scenario = load(scenario, overrides)?;
+    let options = options(mjcf);
+    py.detach(|| -> PyResult<String> {
+        let mut sink: Box<dyn Sink> = match &out {
+            Some(dir) => {
+                std::fs::create_dir_all(dir)
+                    .map_err(|e| value_error(format!("cannot create {}: {e}", dir.display())))?;
+                if scenario.output.record {
+                    Box::new(
+                        RerunSink::create(
+                            &Target::File(dir.join("recording.rrd")),
+                            &recording_options(&scenario),
+                        )
+                        .map_err(value_error)?,
+                    )
+                } else {
+                    Box::new(())
+                }
+            }
+            None => Box::new(()),
+        };
+        let summary = quadlab::sim::run(&scenario, &options, sink.as_mut()).map_err(value_error)?;
+        if let Some(dir) = &out {
+            RunRecord::new(summary.clone(), &scenario)
+                .write(&dir.join("summary.json"))
+                .map_err(value_error)?;
+        }
+        summary_json(&summary)
+    })
+}
+
+fn recording_options(scenario: &Scenario) -> RerunOptions {
+    RerunOptions {
+        frame_rate: scenario.output.frame_rate,
+        recording_id: format!("{}-seed{}", scenario.name, scenario.seed),
+        solve_times: scenario.output.solve_times,
+    }
+}
+
+/// A running simulation, stepped from Python.
+#[pyclass(unsendable, module = "quadlab._quadlab")]
+struct Simulation {
+    /// Dropped before `sink`, which it borrows.
+    sim: Option<RustSimulation<'static>>,
+    /// The sink `sim` writes to, owned here (see `Drop`).
+    sink: *mut dyn Sink,
+    scenario: Scenario,
+    summary: Option<String>,
+}
+
+impl Drop for Simulation {
+    fn drop(&mut self) {
+        // The simulation borrows the sink: it goes first.
+        self.sim.take();
+        // SAFETY: `sink` came from `Box::into_raw` in `new`, and nothing borrows it any more.
+        drop(unsafe { Box::from_raw(self.sink) });
+    }
+}
+
+impl Simulation {
+    fn sim(&mut self) -> PyResult<&mut RustSimulation<'static>> {
+        self.sim
+            .as_mut()
+            .ok_or_else(|| PyRuntimeError::new_err("the simulation has finished"))
+    }
+}
+
+#[pymethods]
+impl Simulation {
+    #[new]
+    #[pyo3(signature = (scenario, overrides, mjcf=None, rrd=None))]
+    fn new(
+        scenario: &str,
+        overrides: Vec<String>,
+        mjcf: Option<PathBuf>,
+        rrd: Option<PathBuf>,
+    ) -> PyResult<Self> {
+        let scenario = load(scenario, overrides)?;
+        let sink: Box<dyn Sink> = match &rrd {
+            Some(path) => Box::new(
+                RerunSink::create(&Target::File(path.clone()), &recording_options(&scenario))
+                    .map_err(value_error)?,
+            ),
+            None => Box::new(()),
+        };
+        let sink = Box::into_raw(sink);
+        // SAFETY: the box lives until `Drop`, which drops the simulation first.
+        let borrowed: &'static mut dyn Sink = unsafe { &mut *sink };
+        match RustSimulation::new(&scenario, &options(mjcf), borrowed) {
+            Ok(sim) => Ok(Self {
+                sim: Some(sim),
+                sink,
+                scenario,
+                summary: None,
+            }),
+            Err(e) => {
+                // SAFETY: as in `Drop`; the failed constructor holds no borrow.
+                drop(unsafe { Box::from_raw(sink) });
+                Err(value_error(e))
+            }
+        }
+    }
+
+    /// Physics steps; returns whether the run is still going.
+    #[pyo3(signature = (n=1))]
+    fn step(&mut self, n: usize) -> PyResult<bool> {
+        let sim = self.sim()?;
+        for _ in 0..n {
+            if !sim.step().map_err(value_error)?.running() {
+                return Ok(false);
+            }
+        }
+        Ok(true)
+    }
+
+    /// Through the next planner tick; `False` once the run has ended.
+    fn tick(&mut self) -> PyResult<bool> {
+        self.sim()?.tick().map_err(value_error)
+    }
+
+    /// Simulation time (s).
+    #[getter]
+    fn time(&mut self) -> PyResult<f64> {
+        Ok(self.sim()?.time())
+    }
+
+    /// The robot's state now, as float64 arrays.
+    #[getter]
+    fn state<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = self.sim()?.state().clone();
+        let d = PyDict::new(py);
+        d.set_item("time", s.time)?;
+        d.set_item(
+            "com_position",
+            PyArray1::from_slice(py, s.com_position.as_slice()),
+        )?;
+        d.set_item(
+            "com_velocity",
+            PyArray1::from_slice(py, s.com_velocity.as_slice()),
+        )?;
+        d.set_item("euler", PyArray1::from_slice(py, s.euler.as_slice()))?;
+        d.set_item(
+            "omega_body",
+            PyArray1::from_slice(py, s.omega_body.as_slice()),
+        )?;
+        d.set_item(
+            "joint_positions",
+            PyArray1::from_slice(py, &s.joint_positions),
+        )?;
+        d.set_item(
+            "joint_velocities",
+            PyArray1::from_slice(py, &s.joint_velocities),
+        )?;
+        let feet: Vec<Vec<f64>> = s
+            .feet
+            .iter()
+            .map(|f| vec![f.position.x, f.position.y, f.position.z])
+            .collect();
+        d.set_item(
+            "foot_positions",
+            PyArray2::from_vec2(py, &feet).map_err(value_error)?,
+        )?;
+        let contacts: Vec<f64> = s
+            .feet
+            .iter()
+            .map(|f| f64::from(u8::from(f.contact)))
+            .collect();
+        d.set_item("contacts", PyArray1::from_slice(py, &contacts))?;
+        Ok(d)
+    }
+
+    /// The latest plan: `forces` (N×4×3, world frame), `states` (N×12, predicted),
+    /// `references` (N×12), `contacts` (N×4 schedule, 1 = stance), `time`; `None` before
+    /// the first tick.
+    #[getter]
+    fn plan<'py>(&mut self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let sim = self.sim()?;
+        let schedule: Vec<Vec<f64>> = sim
+            .contact_schedule()
+            .iter()
+            .map(|c| c.iter().map(|&s| f64::from(u8::from(s))).collect())
+            .collect();
+        let Some(tick) = sim.plan() else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        d.set_item("time", tick.time)?;
+        let forces: Vec<Vec<Vec<f64>>> = tick
+            .plan
+            .forces
+            .iter()
+            .map(|f| {
+                (0..4)
+                    .map(|leg| (0..3).map(|k| f[3 * leg + k]).collect())
+                    .collect()
+            })
+            .collect();
+        d.set_item(
+            "forces",
+            PyArray3::from_vec3(py, &forces).map_err(value_error)?,
+        )?;
+        let rows = |xs: &[quadlab::model::srb::State]| -> Vec<Vec<f64>> {
+            xs.iter().map(|x| x.iter().copied().collect()).collect()
+        };
+        d.set_item(
+            "states",
+            PyArray2::from_vec2(py, &rows(&tick.plan.states)).map_err(value_error)?,
+        )?;
+        d.set_item(
+            "references",
+            PyArray2::from_vec2(py, &rows(&tick.x_des)).map_err(value_error)?,
+        )?;
+        d.set_item(
+            "contacts",
+            PyArray2::from_vec2(py, &schedule).map_err(value_error)?,
+        )?;
+        Ok(Some(d))
+    }
+
+    /// A terminal cost `zᵀ M z + gᵀ z` in the critic's coordinates, from the next plan on.
+    fn set_terminal(
+        &mut self,
+        m: PyReadonlyArray2<'_, f64>,
+        g: PyReadonlyArray1<'_, f64>,
+    ) -> PyResult<()> {
+        let (m, g) = (m.as_array(), g.as_array());
+        if m.shape() != [NZ, NZ] || g.shape() != [NZ] {
+            return Err(PyValueError::new_err(format!(
+                "set_terminal: M must be {NZ}×{NZ} and g {NZ} long, got M {:?} and g {:?}",
+                m.shape(),
+                g.shape()
+            )));
+        }
+        let mm: [[f64; NZ]; NZ] = std::array::from_fn(|i| std::array::from_fn(|j| m[[i, j]]));
+        let gg: [f64; NZ] = std::array::from_fn(|i| g[i]);
+        self.sim()?.set_terminal(&mm, &gg).map_err(value_error)
+    }
+
+    /// Ends the run (writing the recording, if any); returns the summary as JSON.
+    fn finish(&mut self) -> PyResult<String> {
+        if let Some(s) = &self.summary {
+            return Ok(s.clone());
+        }
+        let sim = self
+            .sim
+            .take()
+            .ok_or_else(|| PyRuntimeError::new_err("the simulation has finished"))?;
+        let summary = sim.finish().map_err(value_error)?;
+        let json = summary_json(&summary)?;
+        self.summary = Some(json.clone());
+        Ok(json)
+    }
+
+    /// The summary of a finished run as JSON (`None` while it runs).
+    fn summary(&self) -> Option<String> {
+        self.summary.clone()
+    }
+
+    /// The resolved scenario's name.
+    #[getter]
+    fn scenario_name(&self) -> String {
+        self.scenario.name.clone()
+    }
+}
+
+#[pymodule]
+fn _quadlab(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(scenarios, m)?)?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_class::<Simulation>()?;
+    m.add("MUJOCO_VERSION", quadlab::plant::mujoco::mujoco_version())?;
+    Ok(())
+}
