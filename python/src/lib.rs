@@ -61,24 +61,15 @@ fn run(
     let scenario = load(scenario, overrides)?;
     let options = options(mjcf);
     py.detach(|| -> PyResult<String> {
-        let mut sink: Box<dyn Sink> = match &out {
+        let sink_path = match &out {
             Some(dir) => {
                 std::fs::create_dir_all(dir)
                     .map_err(|e| value_error(format!("cannot create {}: {e}", dir.display())))?;
-                if scenario.output.record {
-                    Box::new(
-                        RerunSink::create(
-                            &Target::File(dir.join("recording.rrd")),
-                            &recording_options(&scenario),
-                        )
-                        .map_err(value_error)?,
-                    )
-                } else {
-                    Box::new(())
-                }
+                scenario.output.record.then(|| dir.join("recording.rrd"))
             }
-            None => Box::new(()),
+            None => None,
         };
+        let mut sink = sink_for(sink_path.as_ref(), &scenario)?;
         let summary = quadlab::sim::run(&scenario, &options, sink.as_mut()).map_err(value_error)?;
         if let Some(dir) = &out {
             RunRecord::new(summary.clone(), &scenario)
@@ -86,6 +77,17 @@ fn run(
                 .map_err(value_error)?;
         }
         summary_json(&summary)
+    })
+}
+
+/// A Rerun recording to `path`, or no sink.
+fn sink_for(path: Option<&PathBuf>, scenario: &Scenario) -> PyResult<Box<dyn Sink>> {
+    Ok(match path {
+        Some(path) => Box::new(
+            RerunSink::create(&Target::File(path.clone()), &recording_options(scenario))
+                .map_err(value_error)?,
+        ),
+        None => Box::new(()),
     })
 }
 
@@ -136,13 +138,7 @@ impl Simulation {
         rrd: Option<PathBuf>,
     ) -> PyResult<Self> {
         let scenario = load(scenario, overrides)?;
-        let sink: Box<dyn Sink> = match &rrd {
-            Some(path) => Box::new(
-                RerunSink::create(&Target::File(path.clone()), &recording_options(&scenario))
-                    .map_err(value_error)?,
-            ),
-            None => Box::new(()),
-        };
+        let sink = sink_for(rrd.as_ref(), &scenario)?;
         let sink = Box::into_raw(sink);
         // SAFETY: the box lives until `Drop`, which drops the simulation first.
         let borrowed: &'static mut dyn Sink = unsafe { &mut *sink };

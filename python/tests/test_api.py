@@ -119,3 +119,16 @@ def test_the_wheel_installs_and_runs_in_a_fresh_venv_away_from_the_checkout(tmp_
     deps = subprocess.run(["ldd", ext], capture_output=True, text=True, env=env).stdout
     assert "site-packages/quadlab/../mujoco/libmujoco.so.3.17.0" in deps or \
         str(env_dir) in [l for l in deps.splitlines() if "libmujoco" in l][0], deps
+
+
+def test_outputs_are_written_as_the_cli_writes_them(tmp_path):
+    s = quadlab.run("stand", {"duration": 0.3}, out=str(tmp_path / "run"))
+    record = json.load(open(tmp_path / "run" / "summary.json"))
+    assert record["accumulated_running_cost"] == s["accumulated_running_cost"]
+    assert (tmp_path / "run" / "recording.rrd").stat().st_size > 1000
+    rrd = tmp_path / "sim.rrd"
+    with quadlab.Simulation("stand", {"duration": 0.3}, rrd=str(rrd)) as sim:
+        sim.step(50)
+    assert rrd.stat().st_size > 1000
+    with pytest.raises(ValueError, match="cannot create"):
+        quadlab.run("stand", {"duration": 0.1}, out="/proc/no/such/dir")
