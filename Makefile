@@ -67,13 +67,13 @@ $(addprefix study-,$(STUDIES)): study-%: build $(VENV)/bin/python
 # The MPC-vs-RQL ablation (7 variants × 5 horizons × 2 plants × 20 design seeds; ≈ 2 min).
 ablation: study-ablation
 # Live learning (each critic model) vs a frozen critic under mismatch and with the Kalman
-# filter (88 variants × 4 horizons × 20 seeds, CRITIC_TIME on 2 cores).
+# filter (88 variants × 4 horizons × 20 seeds, about 13 minutes on 2 cores).
 critic: study-critic
 # The diagonal critic's knobs: γ_c, floor, bounds, buffer (84 variants × 3 horizons × 20
-# design seeds, DESIGN_TIME).
+# design seeds, about 8 minutes).
 critic-design: study-critic_design
 # The bound: critics fitted offline to N = 20 MPC returns, TD pre-trained critics, beside
-# the baselines (scripts/bound.py; BOUND_TIME).
+# the baselines (scripts/bound.py; about 5 minutes).
 bound: build $(VENV)/bin/python
 	$(VENV)/bin/python scripts/bound.py $(DEMO_OUT)/bound docs/results/bound.md
 # Every mismatch the planner does not know of, MPC and RQL, 0/2/4 kg (480 cases, ≈ 50 s).
