@@ -97,6 +97,12 @@ class Simulation:
         return self._sim.time
 
     @property
+    def status(self) -> Optional[str]:
+        """How the run ended ("completed", "fell", "diverged", "interrupted"); `None` while it
+        runs."""
+        return self._sim.status
+
+    @property
     def state(self) -> dict:
         """The robot's state: time, com_position, com_velocity, euler, omega_body,
         joint_positions, joint_velocities, foot_positions (4×3), contacts (4, 1 = touching)."""
@@ -105,7 +111,8 @@ class Simulation:
     @property
     def plan(self) -> Optional[dict]:
         """The latest plan: forces (N×4×3), states (N×12), references (N×12), contacts
-        (N×4), time; `None` before the first planner tick."""
+        (N×4), time, reference (the desired state now) and running_cost (the tick's);
+        `None` before the first planner tick."""
         return self._sim.plan
 
     def set_terminal(self, m, g=None) -> None:
@@ -138,3 +145,11 @@ class Simulation:
                 self._sim.finish()
             except RuntimeError:
                 pass
+
+
+try:  # gymnasium is optional (`pip install quadlab[gym]`)
+    from .envs import register as _register_envs
+except ImportError:  # pragma: no cover
+    pass
+else:
+    _register_envs()

@@ -174,6 +174,18 @@ impl Simulation {
         self.sim()?.tick().map_err(value_error)
     }
 
+    /// How the run ended (`"completed"`, `"fell"`, `"diverged"`, `"interrupted"`), `None`
+    /// while it runs.
+    #[getter]
+    fn status(&mut self) -> PyResult<Option<String>> {
+        Ok(self.sim()?.status().map(|s| {
+            serde_json::to_value(s)
+                .ok()
+                .and_then(|v| v.as_str().map(String::from))
+                .unwrap_or_default()
+        }))
+    }
+
     /// Simulation time (s).
     #[getter]
     fn time(&mut self) -> PyResult<f64> {
@@ -226,8 +238,9 @@ impl Simulation {
     }
 
     /// The latest plan: `forces` (N×4×3, world frame), `states` (N×12, predicted),
-    /// `references` (N×12), `contacts` (N×4 schedule, 1 = stance), `time`; `None` before
-    /// the first tick.
+    /// `references` (N×12), `contacts` (N×4 schedule, 1 = stance), `time`, `reference`
+    /// (the desired state now, 12) and `running_cost` (the tick's, on the true state);
+    /// `None` before the first tick.
     #[getter]
     fn plan<'py>(&mut self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
         let sim = self.sim()?;
@@ -241,6 +254,11 @@ impl Simulation {
         };
         let d = PyDict::new(py);
         d.set_item("time", tick.time)?;
+        d.set_item("running_cost", tick.running_cost)?;
+        d.set_item(
+            "reference",
+            PyArray1::from_slice(py, tick.x_des_now.as_slice()),
+        )?;
         let forces: Vec<Vec<Vec<f64>>> = tick
             .plan
             .forces

@@ -132,3 +132,27 @@ def test_outputs_are_written_as_the_cli_writes_them(tmp_path):
     assert rrd.stat().st_size > 1000
     with pytest.raises(ValueError, match="cannot create"):
         quadlab.run("stand", {"duration": 0.1}, out="/proc/no/such/dir")
+
+
+def test_the_terminal_cost_env_passes_the_checker_and_replays_the_frozen_critic():
+    gym = pytest.importorskip("gymnasium")
+    from gymnasium.utils.env_checker import check_env
+    env = gym.make("quadlab/TerminalCost-v0", scenario="trot_randomized", overrides={"duration": 1.0})
+    check_env(env.unwrapped)
+    # Constant 3× weights every step: the rewards are the frozen 3× critic's running costs.
+    frozen = quadlab.run("trot_randomized", {"duration": 1.0, "controller.kind": "rql",
+                                             "controller.critic.learn": False,
+                                             "controller.critic.initial_scale": 3.0}, seed=2)
+    w = np.array(frozen["critic"]["initial_weights"], dtype=np.float32)
+    obs, _ = env.reset(seed=2)
+    assert obs.shape == (16,) and obs.dtype == np.float32
+    total, steps, done = 0.0, 0, False
+    while not done:
+        obs, reward, terminated, truncated, info = env.step(w)
+        total += reward
+        steps += 1
+        done = terminated or truncated
+    assert truncated and not terminated and info["status"] == "completed"
+    assert steps == frozen["mpc_ticks"]
+    # The first tick's cost is not a reward (it precedes the first action).
+    assert total < 0 and abs(-total - frozen["accumulated_running_cost"]) < 0.5

@@ -259,6 +259,11 @@ impl<'a> Simulation<'a> {
         self.sim_time
     }
 
+    /// How the run ended, once it has (`None` while it runs).
+    pub fn status(&self) -> Option<Status> {
+        self.ended.as_ref().map(|(status, _)| *status)
+    }
+
     /// The contact schedule the latest plan was made with, one entry per horizon step.
     pub fn contact_schedule(&self) -> &[[bool; 4]] {
         &self.contacts
