@@ -1,0 +1,75 @@
+#!/usr/bin/env python3
+"""Python's overhead on the Rust loop, measured in one run (`make python` first):
+
+- `rust`: `quadlab.run` — the whole closed loop in Rust (what `quadlab run` does);
+- `tick loop`: a Python `while sim.tick()` loop reading `sim.state` every tick;
+- `TerminalCost env`: `quadlab/TerminalCost-v0` stepped with constant weights (a
+  `set_terminal` and an observation every tick).
+
+Each is the fastest of three 10 s trots at N = 10; the raw MuJoCo step comes from
+`quadlab bench` in the same run. Prints steps/s and the ratio to the Rust loop.
+
+    .venv/bin/python python/bench.py
+"""
+import os
+import re
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+# The installed package, not the source folder next to this script (it has no extension).
+sys.path = [p for p in sys.path if os.path.abspath(p or ".") != os.path.dirname(os.path.abspath(__file__))]
+import quadlab  # noqa: E402
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+CLI = os.path.join(os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")), "release", "quadlab")
+SCENARIO, DURATION = "trot", 10.0
+OVERRIDES = {"duration": DURATION, "controller.horizon": 10}
+STEPS = DURATION / 0.002  # the shipped scene's timestep
+
+
+def fastest(f, n=3):
+    best = float("inf")
+    for _ in range(n):
+        start = time.perf_counter()
+        f()
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def rust():
+    quadlab.run(SCENARIO, OVERRIDES)
+
+
+def tick_loop():
+    with quadlab.Simulation(SCENARIO, OVERRIDES) as sim:
+        while sim.tick():
+            sim.state
+
+
+def env_loop():
+    import gymnasium as gym
+    env = gym.make("quadlab/TerminalCost-v0", scenario=SCENARIO, overrides=OVERRIDES)
+    env.reset(seed=0)
+    w = np.full(15, 3.0, dtype=np.float32)
+    done = False
+    while not done:
+        _, _, terminated, truncated, _ = env.step(w)
+        done = terminated or truncated
+
+
+def main():
+    out = subprocess.run([CLI, "bench", "--duration", "2"], capture_output=True, text=True, check=True).stdout
+    raw = re.search(r"= ([0-9.]+) µs/step", out).group(1)
+    base = fastest(rust)
+    print(f"raw MuJoCo step: {raw} µs (quadlab bench, this run); {SCENARIO}, N = 10, {DURATION:g} s simulated")
+    print(f"{'loop':<18} {'steps/s':>9} {'vs rust':>8}")
+    for name, f in [("rust", rust), ("tick loop", tick_loop), ("TerminalCost env", env_loop)]:
+        t = base if f is rust else fastest(f)
+        print(f"{name:<18} {STEPS / t:>9.0f} {base / t:>8.3f}")
+
+
+if __name__ == "__main__":
+    main()
