@@ -86,7 +86,7 @@ impl ForcePlanner for Mpc {
     }
 
     fn set_terminal(&mut self, terminal: Terminal) -> Result<(), MpcError> {
-        Mpc::check_terminal(&terminal)?;
+        terminal.check()?;
         Mpc::set_terminal(self, terminal);
         Ok(())
     }

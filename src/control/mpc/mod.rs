@@ -169,38 +169,8 @@ impl Mpc {
             }
         }
         match (&self.terminal, check_terminal) {
-            (Terminal::Q(_), _) | (Terminal::Quadratic { .. }, true) => {
-                Self::check_terminal(&self.terminal)
-            }
+            (Terminal::Q(_), _) | (Terminal::Quadratic { .. }, true) => self.terminal.check(),
             _ => Ok(()),
-        }
-    }
-
-    /// A terminal cost the QP stays convex with: `Q`'s weights finite and ≥ 0; a
-    /// quadratic's `M` and `g` finite and `M` symmetric positive semi-definite.
-    pub fn check_terminal(terminal: &Terminal) -> Result<(), MpcError> {
-        let non_finite = |what: &str| Err(MpcError::NonFinite { what: what.into() });
-        match terminal {
-            Terminal::Running => Ok(()),
-            Terminal::Q(w) if w.iter().any(|v| !v.is_finite() || *v < 0.0) => {
-                non_finite("terminal Q weights (must be finite and >= 0)")
-            }
-            Terminal::Q(_) => Ok(()),
-            Terminal::Quadratic { m, g } => {
-                if m.iter().chain(g.iter()).any(|v| !v.is_finite()) {
-                    return non_finite("terminal quadratic M or g");
-                }
-                let scale = m.amax().max(1e-300);
-                let asymmetry = (m - m.transpose()).amax();
-                let smallest = m.symmetric_eigenvalues().min();
-                if asymmetry > 1e-9 * scale || smallest < -1e-9 * scale {
-                    return Err(MpcError::NotConvex {
-                        asymmetry,
-                        smallest,
-                    });
-                }
-                Ok(())
-            }
         }
     }
 

@@ -54,6 +54,34 @@ pub trait TerminalModel {
 }
 
 impl Terminal {
+    /// A terminal cost the QP stays convex with: `Q`'s weights finite and ≥ 0; a
+    /// quadratic's `M` and `g` finite and `M` symmetric positive semi-definite.
+    pub fn check(&self) -> Result<(), MpcError> {
+        let non_finite = |what: &str| Err(MpcError::NonFinite { what: what.into() });
+        match self {
+            Terminal::Running => Ok(()),
+            Terminal::Q(w) if w.iter().any(|v| !v.is_finite() || *v < 0.0) => {
+                non_finite("terminal Q weights (must be finite and >= 0)")
+            }
+            Terminal::Q(_) => Ok(()),
+            Terminal::Quadratic { m, g } => {
+                if m.iter().chain(g.iter()).any(|v| !v.is_finite()) {
+                    return non_finite("terminal quadratic M or g");
+                }
+                let scale = m.amax().max(1e-300);
+                let asymmetry = (m - m.transpose()).amax();
+                let smallest = m.symmetric_eigenvalues().min();
+                if asymmetry > 1e-9 * scale || smallest < -1e-9 * scale {
+                    return Err(MpcError::NotConvex {
+                        asymmetry,
+                        smallest,
+                    });
+                }
+                Ok(())
+            }
+        }
+    }
+
     /// 0, 1, 2: which sparsity pattern of the last step's cost it needs.
     pub(super) fn pattern(&self) -> u8 {
         match self {
