@@ -110,15 +110,15 @@ def main(out, doc=None):
         fixed = min(("fixed1", "fixed3", "fixed10"), key=lambda v: spread(list(cost[(v, n)].values()))[0])
         ranked = sorted((v for v in learners if v.startswith("from1_")),
                         key=lambda v: spread(list(cost[(v, n)].values()))[0])
-        reach = [v for v in ranked if spread(paired(v, fixed, n))[0] + spread(paired(v, fixed, n))[1] >= 0
-                 and spread(paired(v, fixed, n))[0] - spread(paired(v, fixed, n))[1] <= 0]
-        better = [v for v in ranked if spread(paired(v, fixed, n))[0] + spread(paired(v, fixed, n))[1] < 0]
+        gap = {v: spread(paired(v, fixed, n))[:2] for v in ranked}  # (mean, half-width)
+        reach = [v for v in ranked if gap[v][0] + gap[v][1] >= 0 and gap[v][0] - gap[v][1] <= 0]
+        better = [v for v in ranked if gap[v][0] + gap[v][1] < 0]
         lines += [f"### N = {n}: best fixed weight {fixed} ({cell(fixed, n)})", "",
                   f"From 1×: {len(better)} of {len(ranked)} settings are better than {fixed} beyond the "
                   f"interval, {len(reach)} within it, the rest worse. The five best:", "",
                   f"| setting | cost | − {fixed} (paired) | − fixed1 (paired) | terminal scale |", "|---|---|---|---|---|"]
         for v in ranked[:5]:
-            m, h, _ = spread(paired(v, fixed, n))
+            m, h = gap[v]
             m1, h1, _ = spread(paired(v, "fixed1", n))
             sc = sorted(geo(w) for w in scale[(v, n)])
             lines.append(f"| {v} | {cell(v, n)} | {fmt(m, h)} | {fmt(m1, h1)} | {sc[len(sc) // 2]:.3g} |")

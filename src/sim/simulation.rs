@@ -38,8 +38,7 @@ use super::run::abandon;
 use super::stop::StopToken;
 use super::termination::FallCheck;
 use super::timeline::CommandTimeline;
-use crate::control::critic::CriticReport;
-use crate::control::critic::NZ;
+use crate::control::critic::{CriticReport, NZ};
 use crate::control::delay::DelayCompensator;
 use crate::control::mpc::{MpcInput, MpcOutput, Outcome, Terminal};
 use crate::control::{ForcePlanner, Sample};
@@ -129,8 +128,6 @@ pub struct Simulation<'a> {
     pub(super) sim_time: f64,
     pub(super) yaw: f64,
     pub(super) forces: Forces,
-    /// Whether `forces` holds a planned command yet (the critic's first sample waits for it).
-    pub(super) commanded: bool,
     /// The latest tick (valid once `has_tick`); its vectors are reused tick after tick.
     pub(super) tick: PlannerTick,
     pub(super) has_tick: bool,
@@ -233,7 +230,6 @@ impl<'a> Simulation<'a> {
             sim_time: 0.0,
             yaw,
             forces: Forces::zeros(),
-            commanded: false,
             tick: PlannerTick {
                 legs: initial_plan,
                 ..PlannerTick::default()
@@ -437,6 +433,8 @@ impl<'a> Simulation<'a> {
         }
         let x = state.srb_state();
         let x_des_now = self.reference.current();
+        // `forces` holds a planned command once a tick has completed.
+        let commanded = self.has_tick;
         self.has_tick = false;
         let tick = &mut self.tick;
         self.reference
@@ -450,14 +448,13 @@ impl<'a> Simulation<'a> {
             &mut self.contacts,
             &mut self.levers,
         );
-        // With a known actuation delay, plan from the state the next command will meet.
         // The tick's sample pairs this state with the command that led to it.
-        let sample = self
-            .commanded
-            .then(|| Sample::new(self.planner.cost(), &x, &x_des_now, &self.forces));
+        let sample =
+            commanded.then(|| Sample::new(self.planner.cost(), &x, &x_des_now, &self.forces));
         if let Some(sample) = &sample {
             self.planner.observe(sample);
         }
+        // With a known actuation delay, plan from the state the next command will meet.
         let com = state.com_position;
         let x0 = self
             .delay
@@ -473,7 +470,6 @@ impl<'a> Simulation<'a> {
         )?;
         let plan = &tick.plan;
         self.forces = plan.forces[0];
-        self.commanded = true;
         // The metrics score the exact state with the force applied from it.
         let x_true = truth.srb_state();
         let true_cost = self.planner.cost().eval(&x_true, &x_des_now, &self.forces);
