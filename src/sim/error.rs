@@ -25,6 +25,9 @@ pub enum RunError {
     /// A sink could not write its output.
     #[error(transparent)]
     Telemetry(#[from] TelemetryError),
+    /// A request the run cannot follow (joint torques on a plant without joints).
+    #[error("{0}")]
+    Mode(String),
     /// Stopped on request before a measurement finished (`quadlab bench`).
     #[error("interrupted")]
     Interrupted,

@@ -8,6 +8,7 @@ mod error;
 pub mod histogram;
 pub mod metrics;
 pub mod parallel;
+mod planner_tick;
 pub mod random;
 pub mod record;
 mod report;

@@ -40,17 +40,17 @@ use super::termination::FallCheck;
 use super::timeline::CommandTimeline;
 use crate::control::critic::{CriticReport, NZ};
 use crate::control::delay::DelayCompensator;
-use crate::control::mpc::{MpcInput, MpcOutput, Outcome, Terminal};
+use crate::control::mpc::{MpcOutput, Terminal};
 use crate::control::{ForcePlanner, Sample};
 use crate::estimator::Perception;
-use crate::locomotion::gait::Gait;
 use crate::locomotion::planner::{LegPlan, LegPlanner};
+use crate::locomotion::reference::Command;
 use crate::locomotion::reference::Reference;
 use crate::model::rotation::unwrap_near;
 use crate::model::srb::{Forces, Levers, State};
 use crate::plant::latency::Delayed;
-use crate::plant::{Plant, PlantError, RobotState};
-use crate::scenario::Scenario;
+use crate::plant::{JointTorques, LegCommand, Plant, PlantError, RobotState};
+use crate::scenario::{PlantKind, Scenario};
 use crate::telemetry::{Event, RunInfo, Sink};
 
 /// How a simulation is built, besides its scenario.
@@ -139,6 +139,10 @@ pub struct Simulation<'a> {
     pub(super) ticks_wanted: bool,
     pub(super) next_frame: f64,
     pub(super) ended: Option<(Status, Option<String>)>,
+    /// What the controller saw at the latest step (estimate, nominal model, noise).
+    pub(super) estimate: RobotState,
+    /// The command timeline's command at the latest tick.
+    pub(super) target: Command,
     pub(super) wall: Instant,
 }
 
@@ -196,6 +200,7 @@ impl<'a> Simulation<'a> {
             },
         );
         let yaw = plant.state().euler.z;
+        let plant_state = plant.state().clone();
         let pushes = scenario
             .pushes
             .iter()
@@ -241,6 +246,8 @@ impl<'a> Simulation<'a> {
             ticks_wanted,
             next_frame: 0.0,
             ended: None,
+            estimate: plant_state,
+            target: rest,
             wall: Instant::now(),
         }
     }
@@ -248,6 +255,17 @@ impl<'a> Simulation<'a> {
     /// The robot's state now.
     pub fn state(&self) -> &RobotState {
         self.plant.state()
+    }
+
+    /// What the controller saw at the latest step: its estimate completed by its nominal
+    /// model, with any observation noise (the initial state before the first step).
+    pub fn estimate(&self) -> &RobotState {
+        &self.estimate
+    }
+
+    /// The command timeline's command (heading frame) as of the latest planner tick.
+    pub fn command(&self) -> Command {
+        self.target
     }
 
     /// Simulation time (s).
@@ -323,6 +341,25 @@ impl<'a> Simulation<'a> {
 
     /// One physics step (and, every δ, one planner tick).
     pub fn step(&mut self) -> Result<Progress, RunError> {
+        self.advance(None)
+    }
+
+    /// One physics step under these joint torques (leg-major, N·m, clamped to the motors'
+    /// limits) instead of the controller's: nothing plans, and the estimator trusts every
+    /// foot its contact sensor reads in contact (there is no gait schedule to follow). The
+    /// estimate, the fall check, the disturbances, the command timeline and the recording's
+    /// frames go on as in [`Simulation::step`]; [`Simulation::step`] hands back to the
+    /// controller at any time. MuJoCo plant only (the rigid-body plant has no joints).
+    pub fn step_torques(&mut self, torques: &JointTorques) -> Result<Progress, RunError> {
+        if self.scenario.plant.kind != PlantKind::Mujoco {
+            return Err(RunError::Mode(
+                "step_torques: the rigid-body plant has no joints; joint torques need plant.kind = \"mujoco\"".into(),
+            ));
+        }
+        self.advance(Some(torques))
+    }
+
+    fn advance(&mut self, torques: Option<&JointTorques>) -> Result<Progress, RunError> {
         if let Some((status, _)) = &self.ended {
             return Ok(Progress::Ended(*status));
         }
@@ -343,42 +380,72 @@ impl<'a> Simulation<'a> {
         // What the controller sees: its estimate completed by its nominal model, with any
         // observation noise on top.
         let noise = &mut self.sensor_noise;
-        let stance = self.legs.stance_progress(t);
+        let stance = match torques {
+            None => self.legs.stance_progress(t),
+            Some(_) => [Some(0.5); 4],
+        };
         let view = self
             .perception
             .perceive(&self.plant, &truth, &stance, &mut || noise.normal())?;
         let seen = self.observer.noise().map(|n| observed(view, &n));
         let view = seen.unwrap_or_else(|| view.clone());
         self.perception.score(&view, &truth);
-        let state = &view;
+        let progress = self.act(t, &truth, &view, torques);
+        self.estimate = view;
+        progress
+    }
 
+    /// The rest of a step, from what the controller sees: stop and fall checks,
+    /// disturbances, the command (the controller's or `torques`), the plant step.
+    fn act(
+        &mut self,
+        t: f64,
+        truth: &RobotState,
+        state: &RobotState,
+        torques: Option<&JointTorques>,
+    ) -> Result<Progress, RunError> {
         self.telemetry_frame(t);
         if self.stop.requested() {
             return Ok(self.end(Status::Interrupted, Event::Interrupted { time: t }));
         }
-        if let Some(fell) = self.fall.check(t, &truth) {
+        if let Some(fell) = self.fall.check(t, truth) {
             return Ok(self.end(Status::Fell, fell));
         }
         if let Some(e) = self.disturbances.apply(t, &mut self.plant) {
             self.sink.event(t, &e);
         }
         let planned = self.k.is_multiple_of(self.every);
-        if planned {
-            self.planner_tick(t, state, &truth)?;
-        }
-        let command = self
-            .legs
-            .command(state, &self.forces, &self.tick.legs, t, self.dt);
-        self.delay.sent(&command.forces);
         let sensed = state.feet.each_ref().map(|f| f.contact);
-        self.metrics
-            .unsupported_force(&command.forces, &command.stance, &sensed, self.dt);
-        if planned {
-            self.metrics.contacts(&self.legs.stance(t), &sensed);
-        }
-        if planned && self.ticks_wanted {
-            self.telemetry_tick(t, &truth, state, &command.stance, &command.torques);
-        }
+        let command = match torques {
+            Some(torques) => {
+                if planned {
+                    self.follow_commands(t)?;
+                }
+                LegCommand {
+                    torques: *torques,
+                    stance: sensed,
+                    ..LegCommand::default()
+                }
+            }
+            None => {
+                if planned {
+                    self.planner_tick(t, state, truth)?;
+                }
+                let command = self
+                    .legs
+                    .command(state, &self.forces, &self.tick.legs, t, self.dt);
+                self.delay.sent(&command.forces);
+                self.metrics
+                    .unsupported_force(&command.forces, &command.stance, &sensed, self.dt);
+                if planned {
+                    self.metrics.contacts(&self.legs.stance(t), &sensed);
+                }
+                if planned && self.ticks_wanted {
+                    self.telemetry_tick(t, truth, state, &command.stance, &command.torques);
+                }
+                command
+            }
+        };
         match self.plant.step(&command) {
             Ok(()) => {
                 self.k += 1;
@@ -414,96 +481,6 @@ impl<'a> Simulation<'a> {
         }
     }
 
-    /// The force planner's tick: command timeline → reference → contact schedule and
-    /// levers → plan → learn → metrics.
-    fn planner_tick(
-        &mut self,
-        t: f64,
-        state: &RobotState,
-        truth: &RobotState,
-    ) -> Result<(), RunError> {
-        let (target, changed) = self.commands.at(t);
-        if let Some(e) = changed {
-            self.sink.event(t, &e);
-            if let Some(name) = self.commands.gait() {
-                let at = self.legs.change_gait(t, Gait::built_in(name)?);
-                let name = name.to_string();
-                self.sink.event(t, &Event::Gait { name, at });
-            }
-        }
-        let x = state.srb_state();
-        let x_des_now = self.reference.current();
-        // `forces` holds a planned command once a tick has completed.
-        let commanded = self.has_tick;
-        self.has_tick = false;
-        let tick = &mut self.tick;
-        self.reference
-            .horizon_into(self.delta, self.horizon, &mut tick.x_des);
-        tick.legs = self.legs.horizon(
-            state,
-            &x_des_now,
-            &tick.x_des,
-            t,
-            self.delta,
-            &mut self.contacts,
-            &mut self.levers,
-        );
-        // The tick's sample pairs this state with the command that led to it.
-        let sample =
-            commanded.then(|| Sample::new(self.planner.cost(), &x, &x_des_now, &self.forces));
-        if let Some(sample) = &sample {
-            self.planner.observe(sample);
-        }
-        // With a known actuation delay, plan from the state the next command will meet.
-        let com = state.com_position;
-        let x0 = self
-            .delay
-            .predict(&x, &state.feet.each_ref().map(|f| f.position - com));
-        self.planner.plan(
-            &MpcInput {
-                x0: &x0,
-                x_des: &tick.x_des,
-                levers: &self.levers,
-                contacts: &self.contacts,
-            },
-            &mut tick.plan,
-        )?;
-        let plan = &tick.plan;
-        self.forces = plan.forces[0];
-        // The metrics score the exact state with the force applied from it.
-        let x_true = truth.srb_state();
-        let true_cost = self.planner.cost().eval(&x_true, &x_des_now, &self.forces);
-        let fallback = matches!(
-            plan.outcome,
-            Outcome::FallbackShifted | Outcome::FallbackStatic
-        );
-        self.metrics.tick(
-            &x_true,
-            &x_des_now,
-            true_cost,
-            plan.solve_time,
-            plan.qp_iterations,
-        );
-        self.metrics.track(t, &x_true, &target);
-        if fallback {
-            self.sink.event(
-                t,
-                &Event::SolverFallback {
-                    outcome: plan.outcome,
-                    status: plan.status,
-                },
-            );
-        }
-        self.reference.advance(&target, &x, self.delta);
-        let tick = &mut self.tick;
-        tick.time = t;
-        tick.x_des_now = x_des_now;
-        tick.running_cost = true_cost;
-        tick.sample = sample;
-        self.has_tick = true;
-        Ok(())
-    }
-
     /// Ends the run (if it has not ended) and returns its summary; the sink is finished.
     pub fn finish(mut self) -> Result<Summary, RunError> {
         match self.summarise() {
@@ -515,10 +492,31 @@ impl<'a> Simulation<'a> {
         }
     }
 
+    /// The summary of the run so far: status `running` until it has ended (nothing is
+    /// written and the planner is not finished; [`Simulation::finish`] does both).
+    pub fn summary(&self) -> Summary {
+        let (status, reason) = self.ended.clone().unwrap_or((Status::Running, None));
+        self.summary_with(status, reason)
+    }
+
     fn summarise(&mut self) -> Result<Summary, RunError> {
         let (status, reason) = self.ended.take().unwrap_or((Status::Completed, None));
+        let summary = self.summary_with(status, reason);
+        self.planner.finish()?;
+        self.sink.event(
+            self.sim_time,
+            &Event::End {
+                status: summary.status,
+                sim_time: summary.sim_time_s,
+                accumulated_cost: summary.accumulated_running_cost,
+            },
+        );
+        Ok(summary)
+    }
+
+    fn summary_with(&self, status: Status, reason: Option<String>) -> Summary {
         let randomized = !self.draws.is_nominal() || self.scenario.randomize.observation.is_on();
-        let summary = self.metrics.summary(RunEnd {
+        self.metrics.summary(RunEnd {
             status,
             reason,
             sim_time: self.sim_time,
@@ -531,16 +529,6 @@ impl<'a> Simulation<'a> {
             estimator: self.perception.accuracy().summary(),
             mismatch: self.scenario.mismatch.clone(),
             randomization: randomized.then(|| self.draws.clone()),
-        });
-        self.planner.finish()?;
-        self.sink.event(
-            self.sim_time,
-            &Event::End {
-                status: summary.status,
-                sim_time: summary.sim_time_s,
-                accumulated_cost: summary.accumulated_running_cost,
-            },
-        );
-        Ok(summary)
+        })
     }
 }

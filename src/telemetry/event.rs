@@ -21,6 +21,8 @@ pub enum Status {
     Diverged,
     /// Stopped on request (Ctrl-C).
     Interrupted,
+    /// Still running: a summary taken before the run ended ([`crate::sim::Simulation::summary`]).
+    Running,
 }
 
 /// Something that happened during a run.

@@ -36,5 +36,6 @@ mod standing_mpc;
 mod standing_pd;
 mod study;
 mod terrain;
+mod torque_control;
 mod turning;
 mod walking;

@@ -1,0 +1,110 @@
+//! The force planner's tick, every δ of a [`Simulation`]: command timeline → reference →
+//! contact schedule and levers → sample → plan → metrics.
+
+use super::simulation::{RunError, Simulation};
+use crate::control::mpc::{MpcInput, Outcome};
+use crate::control::Sample;
+use crate::locomotion::gait::Gait;
+use crate::locomotion::reference::Command;
+use crate::plant::RobotState;
+use crate::telemetry::Event;
+
+impl Simulation<'_> {
+    /// The command timeline at `t`: its command (kept for [`Simulation::command`]), and any
+    /// change reported (and a gait change made).
+    pub(super) fn follow_commands(&mut self, t: f64) -> Result<Command, RunError> {
+        let (target, changed) = self.commands.at(t);
+        if let Some(e) = changed {
+            self.sink.event(t, &e);
+            if let Some(name) = self.commands.gait() {
+                let at = self.legs.change_gait(t, Gait::built_in(name)?);
+                let name = name.to_string();
+                self.sink.event(t, &Event::Gait { name, at });
+            }
+        }
+        self.target = target;
+        Ok(target)
+    }
+
+    /// The force planner's tick: command timeline → reference → contact schedule and
+    /// levers → plan → learn → metrics.
+    pub(super) fn planner_tick(
+        &mut self,
+        t: f64,
+        state: &RobotState,
+        truth: &RobotState,
+    ) -> Result<(), RunError> {
+        let target = self.follow_commands(t)?;
+        let x = state.srb_state();
+        let x_des_now = self.reference.current();
+        // `forces` holds a planned command once a tick has completed.
+        let commanded = self.has_tick;
+        self.has_tick = false;
+        let tick = &mut self.tick;
+        self.reference
+            .horizon_into(self.delta, self.horizon, &mut tick.x_des);
+        tick.legs = self.legs.horizon(
+            state,
+            &x_des_now,
+            &tick.x_des,
+            t,
+            self.delta,
+            &mut self.contacts,
+            &mut self.levers,
+        );
+        // The tick's sample pairs this state with the command that led to it.
+        let sample =
+            commanded.then(|| Sample::new(self.planner.cost(), &x, &x_des_now, &self.forces));
+        if let Some(sample) = &sample {
+            self.planner.observe(sample);
+        }
+        // With a known actuation delay, plan from the state the next command will meet.
+        let com = state.com_position;
+        let x0 = self
+            .delay
+            .predict(&x, &state.feet.each_ref().map(|f| f.position - com));
+        self.planner.plan(
+            &MpcInput {
+                x0: &x0,
+                x_des: &tick.x_des,
+                levers: &self.levers,
+                contacts: &self.contacts,
+            },
+            &mut tick.plan,
+        )?;
+        let plan = &tick.plan;
+        self.forces = plan.forces[0];
+        // The metrics score the exact state with the force applied from it.
+        let x_true = truth.srb_state();
+        let true_cost = self.planner.cost().eval(&x_true, &x_des_now, &self.forces);
+        let fallback = matches!(
+            plan.outcome,
+            Outcome::FallbackShifted | Outcome::FallbackStatic
+        );
+        self.metrics.tick(
+            &x_true,
+            &x_des_now,
+            true_cost,
+            plan.solve_time,
+            plan.qp_iterations,
+        );
+        self.metrics.track(t, &x_true, &target);
+        if fallback {
+            self.sink.event(
+                t,
+                &Event::SolverFallback {
+                    outcome: plan.outcome,
+                    status: plan.status,
+                },
+            );
+        }
+        self.reference.advance(&target, &x, self.delta);
+        let tick = &mut self.tick;
+        tick.time = t;
+        tick.x_des_now = x_des_now;
+        tick.running_cost = true_cost;
+        tick.sample = sample;
+        self.has_tick = true;
+        Ok(())
+    }
+}
