@@ -11,14 +11,18 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use quadlab::control::critic::NZ;
+use quadlab::plant::NJOINTS;
 use quadlab::scenario::Scenario;
 use quadlab::sim::record::RunRecord;
 use quadlab::sim::{SimOptions, Simulation as RustSimulation};
 use quadlab::telemetry::rerun::{RerunOptions, RerunSink, Target};
 use quadlab::telemetry::Sink;
 
+mod convert;
+mod study;
+
 /// Any displayable error as a `ValueError` with its full chain on one line.
-fn value_error(e: impl std::fmt::Display) -> PyErr {
+pub(crate) fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
@@ -192,49 +196,62 @@ impl Simulation {
         Ok(self.sim()?.time())
     }
 
-    /// The robot's state now, as float64 arrays.
+    /// The robot's true state now, as float64 arrays.
     #[getter]
     fn state<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let s = self.sim()?.state().clone();
+        convert::robot_state(py, self.sim()?.state())
+    }
+
+    /// What the controller saw at the latest step (its estimate, completed by its nominal
+    /// model, with any observation noise), as float64 arrays.
+    #[getter]
+    fn estimate<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        convert::robot_state(py, self.sim()?.estimate())
+    }
+
+    /// The command timeline's command as of the latest planner tick (heading frame).
+    #[getter]
+    fn command<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let c = self.sim()?.command();
         let d = PyDict::new(py);
-        d.set_item("time", s.time)?;
-        d.set_item(
-            "com_position",
-            PyArray1::from_slice(py, s.com_position.as_slice()),
-        )?;
-        d.set_item(
-            "com_velocity",
-            PyArray1::from_slice(py, s.com_velocity.as_slice()),
-        )?;
-        d.set_item("euler", PyArray1::from_slice(py, s.euler.as_slice()))?;
-        d.set_item(
-            "omega_body",
-            PyArray1::from_slice(py, s.omega_body.as_slice()),
-        )?;
-        d.set_item(
-            "joint_positions",
-            PyArray1::from_slice(py, &s.joint_positions),
-        )?;
-        d.set_item(
-            "joint_velocities",
-            PyArray1::from_slice(py, &s.joint_velocities),
-        )?;
-        let feet: Vec<Vec<f64>> = s
-            .feet
-            .iter()
-            .map(|f| vec![f.position.x, f.position.y, f.position.z])
-            .collect();
-        d.set_item(
-            "foot_positions",
-            PyArray2::from_vec2(py, &feet).map_err(value_error)?,
-        )?;
-        let contacts: Vec<f64> = s
-            .feet
-            .iter()
-            .map(|f| f64::from(u8::from(f.contact)))
-            .collect();
-        d.set_item("contacts", PyArray1::from_slice(py, &contacts))?;
+        d.set_item("vx", c.vx)?;
+        d.set_item("vy", c.vy)?;
+        d.set_item("yaw_rate", c.yaw_rate)?;
+        d.set_item("height", c.height)?;
         Ok(d)
+    }
+
+    /// Each leg's phase in its gait cycle now (FR, FL, RR, RL), in [0, 1).
+    #[getter]
+    fn gait_phase<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(PyArray1::from_slice(py, &self.sim()?.gait_phase()))
+    }
+
+    /// The motor ranges of the controller's model (12×2: min, max; N·m).
+    #[getter]
+    fn torque_limits<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let rows: Vec<Vec<f64>> = self.sim()?.torque_limits().iter().map(|r| r.to_vec()).collect();
+        PyArray2::from_vec2(py, &rows).map_err(value_error)
+    }
+
+    /// Physics timestep (s).
+    #[getter]
+    fn timestep(&mut self) -> PyResult<f64> {
+        Ok(self.sim()?.timestep())
+    }
+
+    /// One physics step under these 12 joint torques (leg-major FR, FL, RR, RL; hip, thigh,
+    /// calf; N·m) instead of the controller's; returns whether the run goes on.
+    fn step_torques(&mut self, torques: PyReadonlyArray1<'_, f64>) -> PyResult<bool> {
+        let t = torques.as_array();
+        if t.shape() != [NJOINTS] {
+            return Err(PyValueError::new_err(format!(
+                "step_torques: torques must be {NJOINTS} long, got {:?}",
+                t.shape()
+            )));
+        }
+        let tau: [f64; NJOINTS] = std::array::from_fn(|i| t[i]);
+        Ok(self.sim()?.step_torques(&tau).map_err(value_error)?.running())
     }
 
     /// The latest plan: `forces` (N×4×3, world frame), `states` (N×12, predicted),
@@ -325,9 +342,19 @@ impl Simulation {
         Ok(json)
     }
 
-    /// The summary of a finished run as JSON (`None` while it runs).
-    fn summary(&self) -> Option<String> {
-        self.summary.clone()
+    /// The summary as JSON: the finished run's, or the run's so far (status `running`).
+    fn summary(&self) -> PyResult<String> {
+        match (&self.summary, &self.sim) {
+            (Some(s), _) => Ok(s.clone()),
+            (None, Some(sim)) => summary_json(&sim.summary()),
+            (None, None) => Err(PyRuntimeError::new_err("the simulation has finished")),
+        }
+    }
+
+    /// Whether `finish()` has run.
+    #[getter]
+    fn finished(&self) -> bool {
+        self.summary.is_some()
     }
 
     /// The resolved scenario's name.
@@ -341,6 +368,7 @@ impl Simulation {
 fn _quadlab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(study::study, m)?)?;
     m.add_class::<Simulation>()?;
     m.add("MUJOCO_VERSION", quadlab::plant::mujoco::mujoco_version())?;
     Ok(())

@@ -129,6 +129,11 @@ impl LegPlanner {
         Vector3::new(x, y, foothold.z + self.terrain.height(x, y))
     }
 
+    /// The motor ranges the stance torques are clamped to, `[min, max]` per joint (N·m).
+    pub fn torque_limits(&self) -> &[[f64; 2]; NJOINTS] {
+        &self.torque_limits
+    }
+
     /// The gait.
     pub fn gait(&self) -> &Gait {
         &self.gait
@@ -167,6 +172,12 @@ impl LegPlanner {
             touchdown: self.touchdown,
             ..LegPlan::default()
         }
+    }
+
+    /// Each leg's phase in its gait cycle at time `t`, in [0, 1) (stance first, for the
+    /// gait's duty).
+    pub fn phase(&self, t: f64) -> [f64; NLEGS] {
+        std::array::from_fn(|leg| self.gait.phase(leg, t - self.gait_start))
     }
 
     /// Progress of each leg through its swing at time `t` (`None` in stance).

@@ -12,6 +12,7 @@ mod planner_tick;
 pub mod random;
 pub mod record;
 mod report;
+mod view;
 mod run;
 pub mod simulation;
 pub mod stop;

@@ -38,7 +38,7 @@ use super::run::abandon;
 use super::stop::StopToken;
 use super::termination::FallCheck;
 use super::timeline::CommandTimeline;
-use crate::control::critic::{CriticReport, NZ};
+use crate::control::critic::NZ;
 use crate::control::delay::DelayCompensator;
 use crate::control::mpc::{MpcOutput, Terminal};
 use crate::control::{ForcePlanner, Sample};
@@ -250,52 +250,6 @@ impl<'a> Simulation<'a> {
             target: rest,
             wall: Instant::now(),
         }
-    }
-
-    /// The robot's state now.
-    pub fn state(&self) -> &RobotState {
-        self.plant.state()
-    }
-
-    /// What the controller saw at the latest step: its estimate completed by its nominal
-    /// model, with any observation noise (the initial state before the first step).
-    pub fn estimate(&self) -> &RobotState {
-        &self.estimate
-    }
-
-    /// The command timeline's command (heading frame) as of the latest planner tick.
-    pub fn command(&self) -> Command {
-        self.target
-    }
-
-    /// Simulation time (s).
-    pub fn time(&self) -> f64 {
-        self.sim_time
-    }
-
-    /// How the run ended, once it has (`None` while it runs).
-    pub fn status(&self) -> Option<Status> {
-        self.ended.as_ref().map(|(status, _)| *status)
-    }
-
-    /// The contact schedule the latest plan was made with, one entry per horizon step.
-    pub fn contact_schedule(&self) -> &[[bool; 4]] {
-        &self.contacts
-    }
-
-    /// The force planner's latest tick.
-    pub fn plan(&self) -> Option<&PlannerTick> {
-        self.has_tick.then_some(&self.tick)
-    }
-
-    /// The critic's state, for planners that have one.
-    pub fn critic(&self) -> Option<CriticReport> {
-        self.planner.critic()
-    }
-
-    /// The metrics so far.
-    pub fn metrics(&self) -> &Metrics {
-        &self.metrics
     }
 
     fn end(&mut self, status: Status, event: Event) -> Progress {

@@ -1,0 +1,43 @@
+//! `quadlab.study`: a study file run as `quadlab study` runs it.
+
+use std::path::PathBuf;
+
+use pyo3::prelude::*;
+use quadlab::sim::StopToken;
+
+use crate::value_error;
+
+/// Runs the study at `path` (resuming: finished cases are kept), `jobs` at a time (default:
+/// the cores), into `out` (default: the study's own); returns the output folder and the
+/// counts ran / skipped / interrupted / gathered as JSON.
+#[pyfunction]
+#[pyo3(signature = (path, jobs=None, out=None))]
+pub fn study(
+    py: Python<'_>,
+    path: PathBuf,
+    jobs: Option<usize>,
+    out: Option<PathBuf>,
+) -> PyResult<String> {
+    let mut study = quadlab::study::Study::load(&path).map_err(value_error)?;
+    if let Some(out) = out {
+        study.out = out;
+    }
+    let jobs =
+        jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if !(1..=1024).contains(&jobs) {
+        return Err(value_error(format!("jobs must be in 1..=1024, got {jobs}")));
+    }
+    let report = py
+        .detach(|| quadlab::study::run(&study, jobs, None, &StopToken::new(), &|_| {}))
+        .map_err(value_error)?;
+    let json = serde_json::json!({
+        "name": study.name,
+        "out": study.out,
+        "cases": study.cases().len(),
+        "ran": report.ran,
+        "skipped": report.skipped,
+        "interrupted": report.interrupted,
+        "gathered": report.gathered,
+    });
+    Ok(json.to_string())
+}
