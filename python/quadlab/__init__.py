@@ -25,7 +25,12 @@ MUJOCO_VERSION: str = _quadlab.MUJOCO_VERSION
 #: Entries of the critic's coordinates `z = [x − x_des; Σ f − m g]`.
 NZ = 15
 
-__all__ = ["scenarios", "run", "Simulation", "MUJOCO_VERSION", "NZ"]
+#: Joints, leg-major in quadlab's (and the MJCF's) order FR, FL, RR, RL; hip, thigh, calf.
+NJOINTS = 12
+#: quadlab's leg order (`state["foot_positions"]` rows, the torques' legs).
+LEGS = ("FR", "FL", "RR", "RL")
+
+__all__ = ["scenarios", "run", "study", "Simulation", "MUJOCO_VERSION", "NZ", "NJOINTS", "LEGS"]
 
 
 def _literal(value: Any) -> str:
@@ -68,6 +73,17 @@ def run(scenario: str, overrides: Optional[Mapping[str, Any]] = None, out: Optio
     return json.loads(_quadlab.run(scenario, _overrides(overrides, seed), out, mjcf))
 
 
+def study(path: str, jobs: Optional[int] = None, out: Optional[str] = None) -> dict:
+    """Runs the study file at `path` as `quadlab study` does (in parallel, `jobs` at a time,
+    default the cores; resuming: a case whose record exists is not run again) into `out`
+    (default: the study's own folder). Returns the folder (`out`, holding results.csv,
+    results.json and aggregate.csv) and the counts of cases: `cases`, `ran`, `skipped`,
+    `interrupted`, `gathered`."""
+    if jobs is not None and int(jobs) < 1:
+        raise ValueError(f"study: jobs must be >= 1, got {jobs}")
+    return json.loads(_quadlab.study(path, None if jobs is None else int(jobs), out))
+
+
 class Simulation:
     """A scenario run stepped from Python; a context manager that finishes the run.
 
@@ -91,6 +107,54 @@ class Simulation:
         """Physics steps through the next planner tick; `False` once the run has ended."""
         return self._sim.tick()
 
+    def step_torques(self, torques) -> bool:
+        """One physics step under these 12 joint torques (N·m, leg-major FR, FL, RR, RL; hip,
+        thigh, calf; clamped to `torque_limits`) instead of the controller's. Nothing plans;
+        the estimator trusts the feet its contact sensors read in contact. `step()` or
+        `tick()` hands back to the controller at any time. MuJoCo plant only."""
+        t = np.ascontiguousarray(torques, dtype=np.float64)
+        if t.shape != (NJOINTS,):
+            raise ValueError(f"step_torques: torques must be {NJOINTS} long, got shape {t.shape}")
+        if not np.isfinite(t).all():
+            raise ValueError(f"step_torques: torques must be finite, got {t.tolist()}")
+        return self._sim.step_torques(t)
+
+    @property
+    def duration(self) -> float:
+        """The scenario's duration (s)."""
+        return self._sim.duration
+
+    @property
+    def timestep(self) -> float:
+        """Physics timestep (s)."""
+        return self._sim.timestep
+
+    @property
+    def torque_limits(self) -> np.ndarray:
+        """The motor ranges (12×2: min, max; N·m) of the controller's model."""
+        return self._sim.torque_limits
+
+    @property
+    def estimate(self) -> dict:
+        """What the controller saw at the latest step, with the keys of `state`: the
+        estimator's output (the truth under `estimator.kind = "ground_truth"`, the default),
+        completed by the nominal model, with any observation noise. Feed a controller this,
+        not `state`."""
+        return self._sim.estimate
+
+    @property
+    def command(self) -> dict:
+        """The commanded motion as of the latest planner tick: vx, vy (heading frame, m/s),
+        yaw_rate (rad/s), height (m)."""
+        return self._sim.command
+
+    @property
+    def gait_phase(self) -> np.ndarray:
+        """Each leg's phase in its gait cycle (FR, FL, RR, RL), in [0, 1), at the latest
+        step's instant (as `estimate`); a leg is in scheduled stance while its phase is below
+        the gait's duty."""
+        return self._sim.gait_phase
+
     @property
     def time(self) -> float:
         """Simulation time (s)."""
@@ -104,8 +168,11 @@ class Simulation:
 
     @property
     def state(self) -> dict:
-        """The robot's state: time, com_position, com_velocity, euler, omega_body,
-        joint_positions, joint_velocities, foot_positions (4×3), contacts (4, 1 = touching)."""
+        """The robot's true state: time, com_position, com_velocity, trunk_position,
+        trunk_velocity (world), trunk_quaternion (w, x, y, z), rotation (3×3, body to world),
+        euler (roll, pitch, yaw), omega_body, joint_positions, joint_velocities (12), and per
+        foot (rows FR, FL, RR, RL) foot_positions, foot_velocities, foot_forces (world, 4×3)
+        and contacts (4, 1 = touching). For analysis; a controller reads `estimate`."""
         return self._sim.state
 
     @property
@@ -131,16 +198,16 @@ class Simulation:
         """Ends the run, writes its outputs (the recording) and returns the summary."""
         return json.loads(self._sim.finish())
 
-    def summary(self) -> Optional[dict]:
-        """The summary once the run has finished, else `None`."""
-        s = self._sim.summary()
-        return None if s is None else json.loads(s)
+    def summary(self) -> dict:
+        """The summary: the finished run's, or the run's so far (status "running"; nothing
+        is written)."""
+        return json.loads(self._sim.summary())
 
     def __enter__(self) -> "Simulation":
         return self
 
     def __exit__(self, *exc) -> None:
-        if self._sim.summary() is None:
+        if not self._sim.finished:
             try:
                 self._sim.finish()
             except RuntimeError:

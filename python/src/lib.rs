@@ -230,7 +230,12 @@ impl Simulation {
     /// The motor ranges of the controller's model (12×2: min, max; N·m).
     #[getter]
     fn torque_limits<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let rows: Vec<Vec<f64>> = self.sim()?.torque_limits().iter().map(|r| r.to_vec()).collect();
+        let rows: Vec<Vec<f64>> = self
+            .sim()?
+            .torque_limits()
+            .iter()
+            .map(|r| r.to_vec())
+            .collect();
         PyArray2::from_vec2(py, &rows).map_err(value_error)
     }
 
@@ -251,7 +256,11 @@ impl Simulation {
             )));
         }
         let tau: [f64; NJOINTS] = std::array::from_fn(|i| t[i]);
-        Ok(self.sim()?.step_torques(&tau).map_err(value_error)?.running())
+        Ok(self
+            .sim()?
+            .step_torques(&tau)
+            .map_err(value_error)?
+            .running())
     }
 
     /// The latest plan: `forces` (N×4×3, world frame), `states` (N×12, predicted),
@@ -355,6 +364,12 @@ impl Simulation {
     #[getter]
     fn finished(&self) -> bool {
         self.summary.is_some()
+    }
+
+    /// The scenario's duration (s).
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.scenario.duration
     }
 
     /// The resolved scenario's name.

@@ -22,8 +22,7 @@ pub fn study(
     if let Some(out) = out {
         study.out = out;
     }
-    let jobs =
-        jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if !(1..=1024).contains(&jobs) {
         return Err(value_error(format!("jobs must be in 1..=1024, got {jobs}")));
     }

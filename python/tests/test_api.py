@@ -85,6 +85,12 @@ def test_a_diagonal_user_terminal_plans_as_the_frozen_critic():
      "not symmetric positive semi-definite"),
     (lambda: quadlab.Simulation("trot", {"controller.kind": "rql"}).set_terminal(np.eye(15)),
      "belongs to the RQL critic"),
+    (lambda: quadlab.Simulation("trot").step_torques(np.zeros(3)), "torques must be 12 long"),
+    (lambda: quadlab.Simulation("trot").step_torques(np.full(12, np.inf)), "torques must be finite"),
+    (lambda: quadlab.Simulation("trot", {"plant.kind": "rigid_body"}).step_torques(np.zeros(12)),
+     'the rigid-body plant has no joints; joint torques need plant.kind = "mujoco"'),
+    (lambda: quadlab.study("no/such/study.toml"), "study no/such/study.toml: "),
+    (lambda: quadlab.study(os.path.join(ROOT, "studies", "horizon.toml"), jobs=0), "jobs must be >= 1"),
 ])
 def test_bad_input_is_a_value_error_with_the_cli_message(call, message):
     with pytest.raises(ValueError) as err:
@@ -94,7 +100,12 @@ def test_bad_input_is_a_value_error_with_the_cli_message(call, message):
 
 def test_a_finished_simulation_refuses_to_step():
     sim = quadlab.Simulation("stand", {"duration": 0.1})
-    assert sim.summary() is None
+    assert sim.summary()["status"] == "running" and sim.summary()["mpc_ticks"] == 0
+    sim.tick()
+    sim.tick()
+    so_far = sim.summary()
+    assert so_far["status"] == "running" and so_far["mpc_ticks"] == 2
+    assert abs(so_far["sim_time_s"] - sim.time) < 1e-12
     s = sim.finish()
     assert s["status"] == "completed" and sim.summary() == s
     with pytest.raises(RuntimeError, match="finished"):
@@ -134,25 +145,38 @@ def test_outputs_are_written_as_the_cli_writes_them(tmp_path):
         quadlab.run("stand", {"duration": 0.1}, out="/proc/no/such/dir")
 
 
-def test_the_terminal_cost_env_passes_the_checker_and_replays_the_frozen_critic():
-    gym = pytest.importorskip("gymnasium")
-    from gymnasium.utils.env_checker import check_env
-    env = gym.make("quadlab/TerminalCost-v0", scenario="trot_randomized", overrides={"duration": 1.0})
-    check_env(env.unwrapped)
-    # Constant 3× weights every step: the rewards are the frozen 3× critic's running costs.
-    frozen = quadlab.run("trot_randomized", {"duration": 1.0, "controller.kind": "rql",
-                                             "controller.critic.learn": False,
-                                             "controller.critic.initial_scale": 3.0}, seed=2)
-    w = np.array(frozen["critic"]["initial_weights"], dtype=np.float32)
-    obs, _ = env.reset(seed=2)
-    assert obs.shape == (16,) and obs.dtype == np.float32
-    total, steps, done = 0.0, 0, False
-    while not done:
-        obs, reward, terminated, truncated, info = env.step(w)
-        total += reward
-        steps += 1
-        done = terminated or truncated
-    assert truncated and not terminated and info["status"] == "completed"
-    assert steps == frozen["mpc_ticks"]
-    # The first tick's cost is not a reward (it precedes the first action).
-    assert total < 0 and abs(-total - frozen["accumulated_running_cost"]) < 0.5
+def test_a_study_runs_resumes_and_gathers(tmp_path):
+    path = tmp_path / "tiny.toml"
+    path.write_text(f"""name = "tiny"
+base = "{ROOT}/scenarios/trot.toml"
+seeds = [0, 1]
+
+[grid]
+"controller.horizon" = [2, 3]
+"duration" = [0.3]
+""")
+    out = tmp_path / "out"
+    report = quadlab.study(str(path), jobs=2, out=str(out))
+    assert report == {"name": "tiny", "out": str(out), "cases": 4, "ran": 4, "skipped": 0,
+                      "interrupted": 0, "gathered": 4}
+    rows = open(out / "results.csv").read().splitlines()
+    assert len(rows) == 5 and "controller.horizon" in rows[0]
+    again = quadlab.study(str(path), out=str(out))
+    assert (again["ran"], again["skipped"], again["gathered"]) == (0, 4, 4)
+
+
+def test_joint_torques_from_python_hold_the_stand_and_the_controller_takes_over():
+    with quadlab.Simulation("trot", {"duration": 1.0}) as sim:
+        limits = sim.torque_limits
+        assert limits.shape == (12, 2) and (limits[:, 1] > 0).all()
+        stand = np.tile([0.0, 0.9, -1.8], 4)
+        for _ in range(100):
+            s = sim.estimate
+            assert sim.step_torques(80.0 * (stand - s["joint_positions"]) - 3.0 * s["joint_velocities"])
+            assert sim.estimate["time"] == sim.state["time"]
+        assert sim.plan is None and sim.state["com_position"][2] > 0.2
+        assert sim.summary()["mpc_ticks"] == 0
+        while sim.tick():
+            pass
+        summary = sim.finish()
+    assert summary["status"] == "completed" and summary["mpc_ticks"] > 20

@@ -12,12 +12,12 @@ mod planner_tick;
 pub mod random;
 pub mod record;
 mod report;
-mod view;
 mod run;
 pub mod simulation;
 pub mod stop;
 pub mod termination;
 pub mod timeline;
+mod view;
 
 pub use run::{run, run_with_progress};
 pub use simulation::{PlannerTick, Progress, RunError, SimOptions, Simulation};

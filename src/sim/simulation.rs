@@ -141,6 +141,8 @@ pub struct Simulation<'a> {
     pub(super) ended: Option<(Status, Option<String>)>,
     /// What the controller saw at the latest step (estimate, nominal model, noise).
     pub(super) estimate: RobotState,
+    /// The step `estimate` was made at.
+    pub(super) perceived: Option<usize>,
     /// The command timeline's command at the latest tick.
     pub(super) target: Command,
     pub(super) wall: Instant,
@@ -247,6 +249,7 @@ impl<'a> Simulation<'a> {
             next_frame: 0.0,
             ended: None,
             estimate: plant_state,
+            perceived: None,
             target: rest,
             wall: Instant::now(),
         }
@@ -301,9 +304,10 @@ impl<'a> Simulation<'a> {
     /// One physics step under these joint torques (leg-major, N·m, clamped to the motors'
     /// limits) instead of the controller's: nothing plans, and the estimator trusts every
     /// foot its contact sensor reads in contact (there is no gait schedule to follow). The
-    /// estimate, the fall check, the disturbances, the command timeline and the recording's
-    /// frames go on as in [`Simulation::step`]; [`Simulation::step`] hands back to the
-    /// controller at any time. MuJoCo plant only (the rigid-body plant has no joints).
+    /// fall check, the disturbances, the command timeline and the recording's frames go on
+    /// as in [`Simulation::step`]; afterwards [`Simulation::estimate`] is already of the
+    /// state these torques led to, to choose the next ones from. [`Simulation::step`] hands
+    /// back to the controller at any time. MuJoCo plant only (no joints on the rigid body).
     pub fn step_torques(&mut self, torques: &JointTorques) -> Result<Progress, RunError> {
         if self.scenario.plant.kind != PlantKind::Mujoco {
             return Err(RunError::Mode(
@@ -319,9 +323,7 @@ impl<'a> Simulation<'a> {
         }
         let t = self.k as f64 * self.dt;
         self.sim_time = t;
-        let mut truth = self.plant.state().clone();
-        self.yaw = unwrap_near(truth.euler.z, self.yaw);
-        truth.euler.z = self.yaw;
+        let truth = self.truth();
         if self.k >= self.steps {
             // The last state is drawn and judged like every other.
             self.telemetry_frame(t);
@@ -331,22 +333,53 @@ impl<'a> Simulation<'a> {
             self.ended = Some((Status::Completed, None));
             return Ok(Progress::Ended(Status::Completed));
         }
-        // What the controller sees: its estimate completed by its nominal model, with any
-        // observation noise on top.
+        if self.perceived != Some(self.k) {
+            self.perceive(t, &truth, torques.is_some())?;
+        }
+        let view = std::mem::take(&mut self.estimate);
+        let progress = self.act(t, &truth, &view, torques);
+        self.estimate = view;
+        if torques.is_some() && matches!(progress, Ok(Progress::Running)) && self.k < self.steps {
+            // Whoever sent the torques chooses the next ones from the state they led to.
+            let truth = self.truth();
+            self.perceive(self.sim_time, &truth, true)?;
+        }
+        progress
+    }
+
+    /// The plant's state with its yaw unwrapped.
+    fn truth(&mut self) -> RobotState {
+        let mut truth = self.plant.state().clone();
+        self.yaw = unwrap_near(truth.euler.z, self.yaw);
+        truth.euler.z = self.yaw;
+        truth
+    }
+
+    /// What the controller sees at step `k`: its estimate completed by its nominal model,
+    /// with any observation noise on top. Without a gait (`torque_driven`) the estimator
+    /// trusts every foot its sensor reads in contact.
+    fn perceive(
+        &mut self,
+        t: f64,
+        truth: &RobotState,
+        torque_driven: bool,
+    ) -> Result<(), RunError> {
         let noise = &mut self.sensor_noise;
-        let stance = match torques {
-            None => self.legs.stance_progress(t),
-            Some(_) => [Some(0.5); 4],
+        let stance = if torque_driven {
+            [Some(0.5); 4]
+        } else {
+            self.legs.stance_progress(t)
         };
         let view = self
             .perception
-            .perceive(&self.plant, &truth, &stance, &mut || noise.normal())?;
-        let seen = self.observer.noise().map(|n| observed(view, &n));
-        let view = seen.unwrap_or_else(|| view.clone());
-        self.perception.score(&view, &truth);
-        let progress = self.act(t, &truth, &view, torques);
-        self.estimate = view;
-        progress
+            .perceive(&self.plant, truth, &stance, &mut || noise.normal())?;
+        match self.observer.noise() {
+            Some(n) => self.estimate = observed(view, &n),
+            None => self.estimate.clone_from(view),
+        }
+        self.perception.score(&self.estimate, truth);
+        self.perceived = Some(self.k);
+        Ok(())
     }
 
     /// The rest of a step, from what the controller sees: stop and fall checks,

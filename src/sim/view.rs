@@ -24,9 +24,11 @@ impl Simulation<'_> {
         self.target
     }
 
-    /// Each leg's phase in its gait cycle now, in [0, 1) (stance while below the duty).
+    /// Each leg's phase in its gait cycle, in [0, 1) (stance while below the duty), at the
+    /// latest step's instant: the controller's clock, as [`Simulation::estimate`].
     pub fn gait_phase(&self) -> [f64; 4] {
-        self.legs.phase(self.sim_time)
+        let k = self.perceived.unwrap_or(0);
+        self.legs.phase(k as f64 * self.dt)
     }
 
     /// The motor ranges of the controller's model, `[min, max]` per joint (N·m).

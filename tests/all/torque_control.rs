@@ -83,7 +83,8 @@ fn without_torques_the_robot_falls_and_the_run_ends() {
     assert!(err.contains("torque 4 is NaN"), "{err}");
 }
 
-/// 0.3 s of a joint hold, then the controller takes over from wherever that left the robot
+/// 0.3 s of a joint hold, each torque chosen from the state the last one led to, then the
+/// controller takes over from wherever that left the robot
 /// and trots the remaining 1.7 s; its ticks start at the first tick time after the handover.
 #[test]
 fn the_controller_takes_over_after_torque_steps() {
@@ -94,6 +95,10 @@ fn the_controller_takes_over_after_torque_steps() {
     for _ in 0..150 {
         let torques = hold.torques(sim.estimate());
         sim.step_torques(&torques).unwrap();
+        // The estimate (here the truth) is already of the state the torques led to.
+        let (seen, truth) = (sim.estimate(), sim.state());
+        assert_eq!(seen.time, truth.time);
+        assert_eq!(seen.joint_positions, truth.joint_positions);
     }
     assert!(sim.plan().is_none());
     let mut min_height = f64::INFINITY;

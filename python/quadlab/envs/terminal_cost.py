@@ -1,12 +1,13 @@
-"""gymnasium environments (registered on `import quadlab` when gymnasium is installed).
+"""`quadlab/TerminalCost-v0`: learn plain MPC's terminal cost.
 
-`quadlab/TerminalCost-v0`: learn plain MPC's terminal cost. One step is one planner tick:
-the action is the 15 diagonal weights of the terminal `Σ wᵢ zᵢ²` in the critic's
-coordinates `z = [x − x_des; Σ f − m g]` (used from the next plan on), the observation is
-the SRB state error `x − x_des` (12) and the gait phase (the scheduled stance of the four
-feet now), the reward is minus the tick's running cost on the true state; `terminated` when
-the robot falls or the simulation diverges, `truncated` at the scenario's duration.
-`reset(seed=)` is the scenario's seed. Any scenario and overrides:
+One step is one planner tick. The action is the 15 diagonal weights of the terminal
+`Σ wᵢ zᵢ²` in the critic's coordinates `z = [x − x_des; Σ f − m g]` (used from the next
+plan on). The observation is what the controller knows at the tick, float32 of 20: the SRB
+state error `x̂ − x_des` (12; `x̂` the estimate the plan started from) and the gait phase
+(sin and cos of each leg's phase in its cycle, FR, FL, RR, RL). The reward is minus the
+tick's running cost on the true state (what the studies score); `terminated` when the robot
+falls or the simulation diverges, `truncated` at the scenario's duration. `reset(seed=)` is
+the scenario's seed. Any scenario and overrides:
 `gymnasium.make("quadlab/TerminalCost-v0", scenario="trot_randomized", overrides={...})`.
 """
 from typing import Any, Mapping, Optional
@@ -15,10 +16,17 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from . import NZ, Simulation
+from .. import NZ, Simulation
 
 #: Upper bound of each action weight (the running cost's weights are at most 500).
 W_MAX = 1e4
+#: Observation length: the state error and the sin/cos gait phase of the four legs.
+NOBS = 12 + 8
+
+
+def srb_state(s: dict) -> np.ndarray:
+    """The SRB state `x = [p, Θ, v, ω_B]` (12) of a `state` or `estimate` dict."""
+    return np.concatenate([s["com_position"], s["euler"], s["com_velocity"], s["omega_body"]])
 
 
 class TerminalCostEnv(gym.Env):
@@ -31,17 +39,14 @@ class TerminalCostEnv(gym.Env):
         self.scenario = scenario
         self.overrides = {**(overrides or {}), "controller.kind": "mpc"}
         self.action_space = spaces.Box(0.0, w_max, shape=(NZ,), dtype=np.float32)
-        self.observation_space = spaces.Box(-np.inf, np.inf, shape=(12 + 4,), dtype=np.float32)
+        self.observation_space = spaces.Box(-np.inf, np.inf, shape=(NOBS,), dtype=np.float32)
         self._sim: Optional[Simulation] = None
 
     def _observation(self) -> np.ndarray:
-        plan = self._sim.plan
-        state_error = self._x() - plan["reference"]
-        return np.concatenate([state_error, plan["contacts"][0]]).astype(np.float32)
-
-    def _x(self) -> np.ndarray:
-        s = self._sim.state
-        return np.concatenate([s["com_position"], s["euler"], s["com_velocity"], s["omega_body"]])
+        # The estimate is the latest step's view: at a tick, the one the plan started from.
+        state_error = srb_state(self._sim.estimate) - self._sim.plan["reference"]
+        phase = 2.0 * np.pi * self._sim.gait_phase
+        return np.concatenate([state_error, np.sin(phase), np.cos(phase)]).astype(np.float32)
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
         super().reset(seed=seed)
@@ -69,8 +74,3 @@ class TerminalCostEnv(gym.Env):
 
     def close(self):
         self._sim = None
-
-
-def register() -> None:
-    if "quadlab/TerminalCost-v0" not in gym.registry:
-        gym.register(id="quadlab/TerminalCost-v0", entry_point=TerminalCostEnv)
