@@ -4,7 +4,9 @@
 - `rust`: `quadlab.run` — the whole closed loop in Rust (what `quadlab run` does);
 - `tick loop`: a Python `while sim.tick()` loop reading `sim.state` every tick;
 - `TerminalCost env`: `quadlab/TerminalCost-v0` stepped with constant weights (a
-  `set_terminal` and an observation every tick).
+  `set_terminal` and an observation every tick);
+- `Torque env`: `quadlab/Torque-v0` under a joint PD hold computed in numpy, one env step
+  (and one observation dict) per physics step, against the raw MuJoCo step.
 
 Each is the fastest of three 10 s trots at N = 10; the raw MuJoCo step comes from
 `quadlab bench` in the same run. Prints steps/s and the ratio to the Rust loop.
@@ -60,6 +62,18 @@ def env_loop():
         done = terminated or truncated
 
 
+def torque_env(steps=2000):
+    import gymnasium as gym
+    env = gym.make("quadlab/Torque-v0", scenario=SCENARIO, overrides={"duration": steps * 0.002},
+                   state_obs_names=("qpos_js", "qvel_js"))
+    obs, _ = env.reset(seed=0)
+    stand = np.tile([0.0, 0.9, -1.8], 4)
+    start = time.perf_counter()
+    for _ in range(steps):
+        obs, *_ = env.step((80.0 * (stand - obs["qpos_js"]) - 3.0 * obs["qvel_js"]).astype(np.float32))
+    return (time.perf_counter() - start) / steps
+
+
 def main():
     out = subprocess.run([CLI, "bench", "--duration", "2"], capture_output=True, text=True, check=True).stdout
     raw = re.search(r"= ([0-9.]+) µs/step", out).group(1)
@@ -69,6 +83,9 @@ def main():
     for name, f in [("rust", rust), ("tick loop", tick_loop), ("TerminalCost env", env_loop)]:
         t = base if f is rust else fastest(f)
         print(f"{name:<18} {STEPS / t:>9.0f} {base / t:>8.3f}")
+    step = min(torque_env() for _ in range(3))
+    print(f"Torque env: {step * 1e6:.1f} µs per env step = {step * 1e6 / float(raw):.2f}× the raw MuJoCo step "
+          f"({1 / step:.0f} steps/s)")
 
 
 if __name__ == "__main__":
