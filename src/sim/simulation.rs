@@ -143,6 +143,8 @@ pub struct Simulation<'a> {
     pub(super) estimate: RobotState,
     /// The step `estimate` was made at.
     pub(super) perceived: Option<usize>,
+    /// Whether the latest step's torques came from outside ([`Simulation::step_torques`]).
+    pub(super) external: bool,
     /// The command timeline's command at the latest tick.
     pub(super) target: Command,
     pub(super) wall: Instant,
@@ -250,6 +252,7 @@ impl<'a> Simulation<'a> {
             ended: None,
             estimate: plant_state,
             perceived: None,
+            external: false,
             target: rest,
             wall: Instant::now(),
         }
@@ -332,6 +335,11 @@ impl<'a> Simulation<'a> {
             }
             self.ended = Some((Status::Completed, None));
             return Ok(Progress::Ended(Status::Completed));
+        }
+        if torques.is_some() != self.external {
+            self.external = torques.is_some();
+            let external = self.external;
+            self.sink.event(t, &Event::Driver { external });
         }
         if self.perceived != Some(self.k) {
             self.perceive(t, &truth, torques.is_some())?;

@@ -101,6 +101,12 @@ pub enum Event {
         /// Extra information (e.g. MuJoCo's DOF index).
         info: i32,
     },
+    /// Who drives the joints changes: torques from outside the controller
+    /// (`Simulation::step_torques`) from here on, or the controller again.
+    Driver {
+        /// Whether the torques now come from outside.
+        external: bool,
+    },
     /// Stopped on request.
     Interrupted {
         /// When (s).
@@ -182,6 +188,10 @@ impl fmt::Display for Event {
                 warning,
                 info,
             } => write!(f, "diverged at t = {time:.4} s: {warning} (info {info})"),
+            Event::Driver { external: true } => {
+                write!(f, "joint torques from outside the controller (step_torques)")
+            }
+            Event::Driver { external: false } => write!(f, "the controller drives the joints"),
             Event::Interrupted { time } => write!(f, "interrupted at t = {time:.3} s"),
             Event::Error(text) => write!(f, "error: {text}"),
             Event::End {

@@ -5,6 +5,7 @@
 use quadlab::locomotion::joint_hold::JointHold;
 use quadlab::sim::metrics::Status;
 use quadlab::sim::{Progress, SimOptions, Simulation};
+use quadlab::telemetry::Event;
 
 use crate::common::run::load_scenario;
 
@@ -63,6 +64,16 @@ fn without_torques_the_robot_falls_and_the_run_ends() {
     assert!(steps < 1000, "fell only after {steps} steps");
     assert_eq!(sim.summary().status, Status::Fell);
     let summary = sim.finish().unwrap();
+    let driver: Vec<String> = sink
+        .events
+        .iter()
+        .filter(|(_, e)| matches!(e, Event::Driver { .. }))
+        .map(|(t, e)| format!("{t}: {e}"))
+        .collect();
+    assert_eq!(
+        driver,
+        ["0: joint torques from outside the controller (step_torques)"]
+    );
     assert_eq!(summary.status, Status::Fell);
     assert!(summary.reason.unwrap().contains("fell"));
     assert!(sink.finished);
@@ -89,7 +100,7 @@ fn without_torques_the_robot_falls_and_the_run_ends() {
 #[test]
 fn the_controller_takes_over_after_torque_steps() {
     let scenario = load_scenario("trot", &["duration=2.0"]);
-    let mut sink = ();
+    let mut sink = quadlab::telemetry::memory::MemorySink::default();
     let mut sim = Simulation::new(&scenario, &SimOptions::default(), &mut sink).unwrap();
     let hold = JointHold::stand(LIMITS);
     for _ in 0..150 {
@@ -110,6 +121,19 @@ fn the_controller_takes_over_after_torque_steps() {
     assert!(min_height > 0.2, "the trunk dropped to {min_height:.3} m");
     // δ = 0.03 s from t = 0.3 s: ticks at 0.30, 0.33, …, 1.98.
     assert_eq!(summary.mpc_ticks, 57);
+    let driver: Vec<String> = sink
+        .events
+        .iter()
+        .filter(|(_, e)| matches!(e, Event::Driver { .. }))
+        .map(|(t, e)| format!("{t:.3}: {e}"))
+        .collect();
+    assert_eq!(
+        driver,
+        [
+            "0.000: joint torques from outside the controller (step_torques)",
+            "0.300: the controller drives the joints"
+        ]
+    );
     assert!(
         summary.distance_m > 0.3,
         "trotted only {:.3} m",
