@@ -32,6 +32,7 @@ AXIS = {
     "controller.latency_s": "compensated latency (s)",
     "controller.critic.learning_rate": "critic step size",
     "commands[1].vx": "commanded forward speed (m/s)",
+    "controller.qp_tolerance": "interior-point tolerance (relative)",
 }
 METRIC = {
     "mean_running_cost": "mean running cost per tick",
@@ -135,6 +136,9 @@ def main(study_path, out, docdir=None):
             positive = [v for v in values if v > 0]
             if positive and min(positive) > 0 and max(positive) / min(positive) > 10 and all(v > 0 for v in values):
                 ax.set_yscale("log")
+            xs_all = [num(r[x]) for r in members]
+            if min(xs_all) > 0 and max(xs_all) / min(xs_all) > 100:
+                ax.set_xscale("log")
             ax.set_xlabel(AXIS.get(x, words(x)))
             ax.set_ylabel(METRIC.get(metric, words(metric)))
             title = f"{words(name)}: {METRIC.get(metric, words(metric))}"

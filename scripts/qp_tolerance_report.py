@@ -1,0 +1,61 @@
+#!/usr/bin/env python3
+"""The interior-point tolerance against the closed loop (studies/qp_tolerance.toml).
+
+Reads OUT/results.csv and writes OUT/report.md (and prints it): per controller and
+horizon, the mean running cost at the default tolerance 1e-6, then for each looser
+tolerance the paired difference from it over seeds (mean ± 95 % CI, Student t; negative =
+cheaper) and the mean interior-point iterations per tick, with the completed fraction in
+brackets when < 1.
+
+    scripts/qp_tolerance_report.py runs/studies/qp_tolerance
+"""
+import csv
+import os
+import sys
+from collections import defaultdict
+
+from studylib import fmt, spread, write_report
+
+TOL = "controller.qp_tolerance"
+DEFAULT = 1e-6
+
+
+def main(out, doc=None):
+    cost = defaultdict(dict)  # (variant, N, tol) -> seed -> cost
+    iters = defaultdict(dict)
+    done = defaultdict(dict)
+    for r in csv.DictReader(open(os.path.join(out, "results.csv"))):
+        key = (r["variant"], int(r["controller.horizon"]), float(r[TOL]))
+        seed = int(r["seed"])
+        cost[key][seed] = float(r["mean_running_cost"])
+        iters[key][seed] = float(r["qp_iterations_mean"])
+        done[key][seed] = r["status"] == "completed"
+    variants = sorted({k[0] for k in cost})
+    horizons = sorted({k[1] for k in cost})
+    tols = sorted({k[2] for k in cost if k[2] != DEFAULT})
+    seeds = sorted({s for c in cost.values() for s in c})
+    lines = [f"# Mean running cost by interior-point tolerance ({len(seeds)} seeds, "
+             f"{seeds[0]}–{seeds[-1]})", "",
+             "Each looser tolerance: the paired difference from 1e-6 (mean ± 95 % CI), then the "
+             "interior-point iterations per tick.", "",
+             "| controller | N | 1e-6 | " + " | ".join(f"{t:g}" for t in tols) + " |",
+             "|---|---|---|" + "---|" * len(tols)]
+    for v in variants:
+        for n in horizons:
+            base = cost[(v, n, DEFAULT)]
+            m0, h0, _ = spread(list(base.values()))
+            it0 = sum(iters[(v, n, DEFAULT)].values()) / len(base)
+            cells = [f"{fmt(m0, h0)}, {it0:.2f} it"]
+            for t in tols:
+                c = cost[(v, n, t)]
+                m, h, _ = spread([c[s] - base[s] for s in c if s in base])
+                it = sum(iters[(v, n, t)].values()) / len(c)
+                frac = sum(done[(v, n, t)].values()) / max(1, len(c))
+                cells.append(f"{fmt(m, h)}, {it:.2f} it" + (f" [{frac:.1f}]" if frac < 1 else ""))
+            lines.append(f"| {v} | {n} | " + " | ".join(cells) + " |")
+    write_report(out, lines, doc)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "runs/studies/qp_tolerance",
+         sys.argv[2] if len(sys.argv) > 2 else None)
