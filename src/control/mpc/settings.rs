@@ -61,6 +61,11 @@ pub struct MpcSettings {
     pub qp_max_iterations: u32,
     /// QP tolerance.
     pub qp_tolerance: f64,
+    /// Log-barrier weight `τ` on the force constraints (default 0: the exact QP). With
+    /// `τ > 0` the Riccati solver returns the point of its central path where every
+    /// constraint's slack × multiplier is `τ`: the minimiser of the cost `− τ Σ log(slack)`,
+    /// which keeps the forces strictly inside the friction pyramid and the force bound.
+    pub qp_barrier: f64,
     /// QP solver: `auto` (default), `riccati` or `clarabel`.
     pub solver: QpMethod,
     /// The actuation delay the controller compensates (s): it plans from the state its SRB
@@ -87,6 +92,7 @@ impl Default for MpcSettings {
             sqp_tolerance: 1e-4,
             qp_max_iterations: 50,
             qp_tolerance: 1e-6,
+            qp_barrier: 0.0,
             solver: QpMethod::default(),
             latency_s: 0.0,
         }
@@ -157,6 +163,16 @@ impl MpcSettings {
         }
         if !(self.qp_tolerance > 0.0 && self.qp_tolerance < 1.0) {
             return bad("qp_tolerance", "(0, 1)", self.qp_tolerance.to_string());
+        }
+        if !(self.qp_barrier >= 0.0 && self.qp_barrier <= 1.0) {
+            return bad("qp_barrier", "[0, 1]", self.qp_barrier.to_string());
+        }
+        if self.qp_barrier > 0.0 && !self.uses_riccati() {
+            return bad(
+                "qp_barrier",
+                "0 unless the Riccati solver plans (friction = \"pyramid\", solver \"auto\" or \"riccati\")",
+                self.qp_barrier.to_string(),
+            );
         }
         if !(self.latency_s >= 0.0 && self.latency_s <= 1.0) {
             return bad("latency_s", "[0, 1] s", self.latency_s.to_string());

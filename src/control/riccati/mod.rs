@@ -87,6 +87,10 @@ pub struct RiccatiSettings {
     pub max_iterations: u32,
     /// Tolerance on the residuals and the mean complementarity (relative to their scale).
     pub tolerance: f64,
+    /// Log-barrier weight `τ ≥ 0`: with `τ > 0` the solve ends on the central path at `τ`
+    /// (every slack × multiplier within 10 % of `τ`), the minimiser of the cost minus
+    /// `τ Σ log(slack)`; 0 solves the QP itself.
+    pub barrier: f64,
 }
 
 /// How a solve ended.
@@ -238,7 +242,11 @@ impl RiccatiSolver {
             // Clarabel's tests: residuals relative to their scale, and the duality gap
             // `sᵀλ` absolute or relative to the objective.
             let total_gap = gap * m as f64;
-            let gap_ok = total_gap <= tol || total_gap <= tol * objective.abs();
+            let gap_ok = if settings.barrier > 0.0 {
+                self.centred(settings.barrier, 0.1)
+            } else {
+                total_gap <= tol || total_gap <= tol * objective.abs()
+            };
             if rd_max <= tol * (1.0 + grad_scale) && rp_max <= tol * scale_d && gap_ok {
                 status = RiccatiStatus::Solved;
                 break;
@@ -248,27 +256,37 @@ impl RiccatiSolver {
                 status = RiccatiStatus::NumericalError;
                 break;
             }
-            // Predictor: the affine-scaling direction (target complementarity 0).
-            self.direction(mu, None);
-            let alpha_aff = self.step_to_boundary(1.0);
-            let mut mu_aff = 0.0;
-            for i in 0..n {
-                let (r, dr) = (&self.rows[i], &self.drows[i]);
-                for j in 0..ROWS_PER_FOOT * self.compact[i].nu / 3 {
-                    mu_aff +=
-                        (r.s[j] + alpha_aff * dr.s[j]) * (r.lambda[j] + alpha_aff * dr.lambda[j]);
-                }
-            }
-            let sigma = if m > 0 {
-                (mu_aff / m as f64 / gap).clamp(0.0, 1.0).powi(3)
+            let tau = settings.barrier;
+            if tau > 0.0 && gap < 10.0 * tau {
+                // Near the barrier's point of the central path: plain Newton centring on
+                // `s λ = τ` (no predictor), which converges quadratically there.
+                self.affine.iter_mut().for_each(|r| *r = Rows::default());
+                let affine = std::mem::take(&mut self.affine);
+                self.direction(mu, Some((&affine, tau)));
+                self.affine = affine;
             } else {
-                0.0
-            };
-            // Corrector: centring plus the second-order term of the predictor.
-            let mut affine = std::mem::take(&mut self.affine);
-            affine.copy_from_slice(&self.drows);
-            self.direction(mu, Some((&affine, sigma * gap)));
-            self.affine = affine;
+                // Predictor: the affine-scaling direction (target complementarity 0).
+                self.direction(mu, None);
+                let alpha_aff = self.step_to_boundary(1.0);
+                let mut mu_aff = 0.0;
+                for i in 0..n {
+                    let (r, dr) = (&self.rows[i], &self.drows[i]);
+                    for j in 0..ROWS_PER_FOOT * self.compact[i].nu / 3 {
+                        mu_aff += (r.s[j] + alpha_aff * dr.s[j])
+                            * (r.lambda[j] + alpha_aff * dr.lambda[j]);
+                    }
+                }
+                let sigma = if m > 0 {
+                    (mu_aff / m as f64 / gap).clamp(0.0, 1.0).powi(3)
+                } else {
+                    0.0
+                };
+                // Corrector: centring plus the second-order term of the predictor.
+                let mut affine = std::mem::take(&mut self.affine);
+                affine.copy_from_slice(&self.drows);
+                self.direction(mu, Some((&affine, (sigma * gap).max(tau))));
+                self.affine = affine;
+            }
             let alpha = self.step_to_boundary(0.99);
             for i in 0..n {
                 let nu = self.compact[i].nu;
@@ -460,6 +478,13 @@ impl RiccatiSolver {
                 }
             }
         }
+    }
+
+    /// Whether every row's `s λ` is within `band × τ` of `τ`.
+    fn centred(&self, tau: f64, band: f64) -> bool {
+        self.compact.iter().zip(&self.rows).all(|(c, r)| {
+            (0..ROWS_PER_FOOT * c.nu / 3).all(|j| (r.s[j] * r.lambda[j] - tau).abs() <= band * tau)
+        })
     }
 
     /// The largest step in (0, 1] that keeps `s, λ > 0`, times `fraction`.

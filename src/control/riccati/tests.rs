@@ -25,6 +25,7 @@ fn settings() -> RiccatiSettings {
         f_max: 100.0,
         max_iterations: 50,
         tolerance: 1e-9,
+        barrier: 0.0,
     }
 }
 
@@ -66,4 +67,54 @@ fn the_pyramid_and_the_bound_are_active_where_they_should_be() {
     // Pulling target: f_z = 0 and no tangential force.
     let (_, u) = solve([5.0, 0.0, -10.0]);
     assert!(u[2].abs() < 1e-5 && u[0].abs() < 1e-5, "{u:?}");
+}
+
+/// With a barrier weight τ the solve ends on the central path: the forces minimise
+/// `½‖u − t‖² − τ Σ log(d − D u)` (stationary to the 10 % centring band), strictly inside
+/// the pyramid, and approach the QP's answer as τ → 0.
+#[test]
+fn a_barrier_keeps_the_forces_inside_and_vanishes_with_its_weight() {
+    let target = [30.0, 0.0, 20.0];
+    let stages = [one_foot(target)];
+    let (mu, f_max) = (0.5, 100.0);
+    let rows: [[f64; 3]; 5] = [
+        [1.0, 0.0, -mu],
+        [-1.0, 0.0, -mu],
+        [0.0, 1.0, -mu],
+        [0.0, -1.0, -mu],
+        [0.0, 0.0, 1.0],
+    ];
+    let d = [0.0, 0.0, 0.0, 0.0, f_max];
+    for (tau, close) in [(0.5, 3.0), (1e-2, 0.1), (1e-6, 1e-4)] {
+        let mut solver = RiccatiSolver::default();
+        let settings = RiccatiSettings {
+            barrier: tau,
+            ..settings()
+        };
+        let out = solver.solve(&stages, &[Forces::zeros()], &settings);
+        assert_eq!(out.status, RiccatiStatus::Solved, "τ = {tau}");
+        let u = solver.forces()[0];
+        let slack: Vec<f64> = (0..5)
+            .map(|j| d[j] - (0..3).map(|k| rows[j][k] * u[k]).sum::<f64>())
+            .collect();
+        assert!(slack.iter().all(|s| *s > 0.0), "τ = {tau}: {slack:?}");
+        // The barrier's stationarity: u − t + Σ Dⱼᵀ τ / sⱼ = 0 up to the centring band.
+        let (mut g, mut scale) = ([0.0; 3], 0.0);
+        for j in 0..5 {
+            let w = tau / slack[j];
+            for k in 0..3 {
+                g[k] += rows[j][k] * w;
+            }
+            scale += w * (1.0 + mu);
+        }
+        let g: Vec<f64> = (0..3).map(|k| u[k] - target[k] + g[k]).collect();
+        let norm = g.iter().map(|v| v * v).sum::<f64>().sqrt();
+        assert!(norm <= 0.15 * scale + 1e-9, "τ = {tau}: gradient {g:?}, scale {scale}");
+        // The QP's answer is (14, 0, 28).
+        let off = ((u[0] - 14.0).powi(2) + u[1].powi(2) + (u[2] - 28.0).powi(2)).sqrt();
+        assert!(off < close, "τ = {tau}: {u:?} is {off} from the QP's answer");
+        if tau >= 1e-2 {
+            assert!(off > 1e-3, "τ = {tau}: the barrier moved nothing");
+        }
+    }
 }
