@@ -111,6 +111,10 @@ enum Command {
         /// Raw physics steps to time.
         #[arg(long, default_value_t = 50_000)]
         steps: usize,
+        /// Override a value of the closed-loop scenario, e.g. `--set controller.qp_barrier=0.01`
+        /// (repeatable; the horizon is the table's).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        overrides: Vec<String>,
     },
 }
 
@@ -257,7 +261,8 @@ fn run(cli: Cli, stop: StopToken) -> Result<()> {
             scenario,
             duration,
             steps,
-        } => bench(&mjcf, &scenario, duration, steps, &stop),
+            overrides,
+        } => bench(&mjcf, &scenario, duration, steps, &overrides, &stop),
     }
 }
 
@@ -334,13 +339,16 @@ fn bench(
     scenario: &std::path::Path,
     duration: f64,
     steps: usize,
+    overrides: &[String],
     stop: &StopToken,
 ) -> Result<()> {
     anyhow::ensure!(
         (1..=100_000_000).contains(&steps),
         "--steps must be in 1..=100000000, got {steps}"
     );
-    let scenario = Scenario::locate(scenario, &[format!("duration={duration}")])?;
+    let mut overrides = overrides.to_vec();
+    overrides.push(format!("duration={duration}"));
+    let scenario = Scenario::locate(scenario, &overrides)?;
     let report = quadlab::sim::bench::bench(mjcf, steps, &scenario, &[5, 10, 20, 40], stop)?;
     let raw = report.raw_steps_per_s;
     println!("raw MuJoCo step ({}, PD hold, state extraction): {raw:.0} steps/s = {:.1} µs/step = {:.0}x real time",
