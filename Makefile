@@ -56,6 +56,7 @@ $(VENV)/bin/python:
 # docs/results/NAME.md. Every shipped study has a rule; the names below are shorthands.
 STUDIES := $(basename $(notdir $(wildcard studies/*.toml)))
 REPORT_envelope_contact := envelope
+REPORT_qp_barrier := qp_tolerance
 .PHONY: studies $(addprefix study-,$(STUDIES))
 studies: $(addprefix study-,$(STUDIES))
 $(addprefix study-,$(STUDIES)): study-%: build $(VENV)/bin/python

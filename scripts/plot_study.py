@@ -33,6 +33,7 @@ AXIS = {
     "controller.critic.learning_rate": "critic step size",
     "commands[1].vx": "commanded forward speed (m/s)",
     "controller.qp_tolerance": "interior-point tolerance (relative)",
+    "controller.qp_barrier": "log-barrier weight τ (0 = exact QP)",
 }
 METRIC = {
     "mean_running_cost": "mean running cost per tick",
@@ -137,8 +138,14 @@ def main(study_path, out, docdir=None):
             if positive and min(positive) > 0 and max(positive) / min(positive) > 10 and all(v > 0 for v in values):
                 ax.set_yscale("log")
             xs_all = [num(r[x]) for r in members]
-            if min(xs_all) > 0 and max(xs_all) / min(xs_all) > 100:
-                ax.set_xscale("log")
+            xs_pos = [v for v in xs_all if v > 0]
+            if xs_pos and min(xs_all) >= 0 and max(xs_pos) / min(xs_pos) > 50:
+                if min(xs_all) > 0:
+                    ax.set_xscale("log")
+                else:
+                    # 0 beside values over decades: linear below the smallest, log above.
+                    ax.set_xscale("symlog", linthresh=min(xs_pos))
+                    ax.set_xlim(left=-0.1 * min(xs_pos))
             ax.set_xlabel(AXIS.get(x, words(x)))
             ax.set_ylabel(METRIC.get(metric, words(metric)))
             title = f"{words(name)}: {METRIC.get(metric, words(metric))}"

@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
-"""The interior-point tolerance against the closed loop (studies/qp_tolerance.toml).
+"""How exactly each QP is solved, against the closed loop: the interior-point tolerance
+(studies/qp_tolerance.toml) or the log-barrier weight (studies/qp_barrier.toml).
 
 Reads OUT/results.csv and writes OUT/report.md (and prints it): per controller and
-horizon, the mean running cost at the default tolerance 1e-6, then for each looser
-tolerance the paired difference from it over seeds (mean ± 95 % CI, Student t; negative =
-cheaper) and the mean interior-point iterations per tick, with the completed fraction in
+horizon, the mean running cost at the default (tolerance 1e-6, barrier 0), then for each
+other value the paired difference from it over seeds (mean ± 95 % CI, Student t; negative
+= cheaper) and the mean interior-point iterations per tick, with the completed fraction in
 brackets when < 1.
 
     scripts/qp_tolerance_report.py runs/studies/qp_tolerance
+    scripts/qp_tolerance_report.py runs/studies/qp_barrier
 """
 import csv
 import os
@@ -16,11 +18,14 @@ from collections import defaultdict
 
 from studylib import fmt, spread, write_report
 
-TOL = "controller.qp_tolerance"
-DEFAULT = 1e-6
+#: The swept key, its default and what the page calls it.
+KNOBS = [("controller.qp_tolerance", 1e-6, "interior-point tolerance"),
+         ("controller.qp_barrier", 0.0, "log-barrier weight τ")]
 
 
 def main(out, doc=None):
+    header = next(csv.reader(open(os.path.join(out, "results.csv"))))
+    TOL, DEFAULT, what = next(k for k in KNOBS if k[0] in header)
     cost = defaultdict(dict)  # (variant, N, tol) -> seed -> cost
     iters = defaultdict(dict)
     done = defaultdict(dict)
@@ -34,11 +39,11 @@ def main(out, doc=None):
     horizons = sorted({k[1] for k in cost})
     tols = sorted({k[2] for k in cost if k[2] != DEFAULT})
     seeds = sorted({s for c in cost.values() for s in c})
-    lines = [f"# Mean running cost by interior-point tolerance ({len(seeds)} seeds, "
+    lines = [f"# Mean running cost by {what} ({len(seeds)} seeds, "
              f"{seeds[0]}–{seeds[-1]})", "",
-             "Each looser tolerance: the paired difference from 1e-6 (mean ± 95 % CI), then the "
+             f"Each other value: the paired difference from {DEFAULT:g} (mean ± 95 % CI), then the "
              "interior-point iterations per tick.", "",
-             "| controller | N | 1e-6 | " + " | ".join(f"{t:g}" for t in tols) + " |",
+             f"| controller | N | {DEFAULT:g} | " + " | ".join(f"{t:g}" for t in tols) + " |",
              "|---|---|---|" + "---|" * len(tols)]
     for v in variants:
         for n in horizons:

@@ -356,3 +356,83 @@ fn bad_settings_name_the_field() {
         "controller setting `gamma` = 1.5 is out of range (allowed: (0, 1])"
     );
 }
+
+/// With a barrier weight the plan keeps every stance force strictly inside the pyramid and
+/// the force bound (where the exact QP's lie on them), and the barrier needs the Riccati
+/// solver; in closed loop a barrier trot completes without a single fallback.
+#[test]
+fn a_barrier_keeps_the_forces_off_the_constraints() {
+    let x = stand_state();
+    let x_des: Vec<State> = (1..=12)
+        .map(|i| {
+            let t = i as f64 * 0.03;
+            srb::state(
+                Vector3::new(2.0 * t, -1.5 * t, HEIGHT),
+                Vector3::new(0.0, 0.0, 0.5 * t),
+                Vector3::new(2.0, -1.5, 0.0),
+                Vector3::new(0.0, 0.0, 0.5),
+            )
+        })
+        .collect();
+    let contacts = trot_schedule(12, 5);
+    let levers = vec![levers(&x, &stand_feet()); 12];
+    let input = MpcInput {
+        x0: &x,
+        x_des: &x_des,
+        levers: &levers,
+        contacts: &contacts,
+    };
+    let margin = |barrier: f64| {
+        let s = MpcSettings {
+            f_max: 70.0,
+            qp_barrier: barrier,
+            ..settings(12)
+        };
+        let mut mpc = Mpc::new(a1_params(), s.clone()).unwrap();
+        let out = mpc.solve(&input).unwrap();
+        assert_eq!(out.outcome, Outcome::Optimal, "τ = {barrier}");
+        assert_eq!(mpc.riccati_fallbacks(), 0, "τ = {barrier}");
+        check_constraints(&out.forces, &contacts, &s);
+        let mut smallest = f64::INFINITY;
+        for (i, u) in out.forces.iter().enumerate() {
+            for leg in (0..4).filter(|&leg| contacts[i][leg]) {
+                let f = leg_force(u, leg);
+                for slack in [
+                    s.mu * f.z - f.x.abs(),
+                    s.mu * f.z - f.y.abs(),
+                    s.f_max - f.z,
+                ] {
+                    smallest = smallest.min(slack);
+                }
+            }
+        }
+        smallest
+    };
+    let exact = margin(0.0);
+    let barrier = margin(0.01);
+    assert!(exact < 1e-3, "the exact plan has a constraint active: {exact}");
+    assert!(barrier > 1e-3, "the barrier plan keeps off every constraint: {barrier}");
+
+    let err = Mpc::new(
+        a1_params(),
+        MpcSettings {
+            friction: FrictionModel::Cone,
+            qp_barrier: 0.01,
+            ..settings(4)
+        },
+    )
+    .err()
+    .unwrap();
+    assert_eq!(
+        err.to_string(),
+        "controller setting `qp_barrier` = 0.01 is out of range (allowed: 0 unless the Riccati solver plans (friction = \"pyramid\", solver \"auto\" or \"riccati\"))"
+    );
+
+    let (_, summary, _) = crate::common::run::run_scenario(
+        "trot_randomized",
+        &["duration=5.0", "controller.qp_barrier=0.01"],
+    );
+    crate::common::run::assert_completed(&summary, "barrier trot");
+    assert_eq!(summary.riccati_fallbacks, 0);
+    assert!(summary.qp_iterations_mean < 5.0, "{}", summary.qp_iterations_mean);
+}

@@ -109,10 +109,16 @@ fn a_barrier_keeps_the_forces_inside_and_vanishes_with_its_weight() {
         }
         let g: Vec<f64> = (0..3).map(|k| u[k] - target[k] + g[k]).collect();
         let norm = g.iter().map(|v| v * v).sum::<f64>().sqrt();
-        assert!(norm <= 0.15 * scale + 1e-9, "τ = {tau}: gradient {g:?}, scale {scale}");
+        assert!(
+            norm <= 0.15 * scale + 1e-9,
+            "τ = {tau}: gradient {g:?}, scale {scale}"
+        );
         // The QP's answer is (14, 0, 28).
         let off = ((u[0] - 14.0).powi(2) + u[1].powi(2) + (u[2] - 28.0).powi(2)).sqrt();
-        assert!(off < close, "τ = {tau}: {u:?} is {off} from the QP's answer");
+        assert!(
+            off < close,
+            "τ = {tau}: {u:?} is {off} from the QP's answer"
+        );
         if tau >= 1e-2 {
             assert!(off > 1e-3, "τ = {tau}: the barrier moved nothing");
         }
