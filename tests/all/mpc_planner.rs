@@ -410,8 +410,14 @@ fn a_barrier_keeps_the_forces_off_the_constraints() {
     };
     let exact = margin(0.0);
     let barrier = margin(0.01);
-    assert!(exact < 1e-3, "the exact plan has a constraint active: {exact}");
-    assert!(barrier > 1e-3, "the barrier plan keeps off every constraint: {barrier}");
+    assert!(
+        exact < 1e-3,
+        "the exact plan has a constraint active: {exact}"
+    );
+    assert!(
+        barrier > 1e-3,
+        "the barrier plan keeps off every constraint: {barrier}"
+    );
 
     let err = Mpc::new(
         a1_params(),
@@ -434,5 +440,9 @@ fn a_barrier_keeps_the_forces_off_the_constraints() {
     );
     crate::common::run::assert_completed(&summary, "barrier trot");
     assert_eq!(summary.riccati_fallbacks, 0);
-    assert!(summary.qp_iterations_mean < 5.0, "{}", summary.qp_iterations_mean);
+    assert!(
+        summary.qp_iterations_mean < 5.0,
+        "{}",
+        summary.qp_iterations_mean
+    );
 }
