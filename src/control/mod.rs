@@ -86,8 +86,6 @@ impl ForcePlanner for Mpc {
     }
 
     fn set_terminal(&mut self, terminal: Terminal) -> Result<(), MpcError> {
-        terminal.check()?;
-        Mpc::set_terminal(self, terminal);
-        Ok(())
+        self.set_checked_terminal(terminal)
     }
 }

@@ -56,6 +56,9 @@ pub struct Mpc {
     settings: MpcSettings,
     cost: RunningCost,
     terminal: Terminal,
+    /// Whether `terminal` was checked when it was set ([`Mpc::set_checked_terminal`]), so
+    /// the ticks need not check it again.
+    terminal_checked: bool,
     cache: HashMap<CacheKey, Cached>,
     riccati: RiccatiSolver,
     stages: Vec<Stage>,
@@ -91,6 +94,7 @@ impl Mpc {
             settings,
             cost,
             terminal: Terminal::Running,
+            terminal_checked: false,
             cache: HashMap::new(),
             riccati: RiccatiSolver::default(),
             stages: Vec::new(),
@@ -122,9 +126,20 @@ impl Mpc {
         &self.cost
     }
 
-    /// Sets the last step's cost (RQL's Q-function, or back to the running cost).
+    /// Sets the last step's cost (RQL's Q-function, or back to the running cost); it is
+    /// checked at every tick.
     pub fn set_terminal(&mut self, terminal: Terminal) {
         self.terminal = terminal;
+        self.terminal_checked = false;
+    }
+
+    /// Sets the last step's cost after checking it once (finite; a quadratic's `M`
+    /// symmetric positive semi-definite): the ticks then skip the check.
+    pub fn set_checked_terminal(&mut self, terminal: Terminal) -> Result<(), MpcError> {
+        terminal.check()?;
+        self.terminal = terminal;
+        self.terminal_checked = true;
+        Ok(())
     }
 
     /// Forgets the previous plan: the next tick starts from static forces, not from the
@@ -168,7 +183,7 @@ impl Mpc {
                 return non_finite(format!("levers[{i}]"));
             }
         }
-        match (&self.terminal, check_terminal) {
+        match (&self.terminal, check_terminal && !self.terminal_checked) {
             (Terminal::Q(_), _) | (Terminal::Quadratic { .. }, true) => self.terminal.check(),
             _ => Ok(()),
         }
@@ -200,6 +215,10 @@ impl Mpc {
         let start = Instant::now();
         // A model's local quadratics are convex by construction; a fixed one is checked.
         self.check_input(input, model.is_none())?;
+        if model.is_some() {
+            // The model writes the terminal from here on: a user's check no longer holds.
+            self.terminal_checked = false;
+        }
         if model.is_some() && !matches!(self.terminal, Terminal::Quadratic { .. }) {
             self.terminal = Terminal::Quadratic {
                 m: SMatrix::zeros(),
