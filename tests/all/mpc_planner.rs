@@ -122,31 +122,36 @@ fn check_constraints(forces: &[srb::Forces], contacts: &[[bool; 4]], s: &MpcSett
     }
 }
 
+/// A trot of 12 steps (δ = 0.03 s) from the stand towards references that make the
+/// constraints bind: a fast forward and sideways acceleration and a yaw.
+fn demanding_trot() -> (State, Vec<State>, Vec<[bool; 4]>, Vec<srb::Levers>) {
+    let x = stand_state();
+    let x_des = (1..=12)
+        .map(|i| {
+            let t = i as f64 * 0.03;
+            srb::state(
+                Vector3::new(2.0 * t, -1.5 * t, HEIGHT),
+                Vector3::new(0.0, 0.0, 0.5 * t),
+                Vector3::new(2.0, -1.5, 0.0),
+                Vector3::new(0.0, 0.0, 0.5),
+            )
+        })
+        .collect();
+    let levers = vec![levers(&x, &stand_feet()); 12];
+    (x, x_des, trot_schedule(12, 5), levers)
+}
+
 #[test]
 fn forces_respect_friction_bounds_and_the_contact_schedule() {
     for friction in [FrictionModel::Pyramid, FrictionModel::Cone] {
-        // Demanding references make the constraints bind: a fast forward and sideways
-        // acceleration, with a low force limit.
+        // With a low force limit too.
         let s = MpcSettings {
             friction,
             f_max: 70.0,
             ..settings(12)
         };
         let mut mpc = Mpc::new(a1_params(), s.clone()).unwrap();
-        let x = stand_state();
-        let x_des: Vec<State> = (1..=12)
-            .map(|i| {
-                let t = i as f64 * s.delta;
-                srb::state(
-                    Vector3::new(2.0 * t, -1.5 * t, HEIGHT),
-                    Vector3::new(0.0, 0.0, 0.5 * t),
-                    Vector3::new(2.0, -1.5, 0.0),
-                    Vector3::new(0.0, 0.0, 0.5),
-                )
-            })
-            .collect();
-        let contacts = trot_schedule(12, 5);
-        let levers = vec![levers(&x, &stand_feet()); 12];
+        let (x, x_des, contacts, levers) = demanding_trot();
         let out = mpc
             .solve(&MpcInput {
                 x0: &x,
@@ -362,20 +367,7 @@ fn bad_settings_name_the_field() {
 /// solver; in closed loop a barrier trot completes without a single fallback.
 #[test]
 fn a_barrier_keeps_the_forces_off_the_constraints() {
-    let x = stand_state();
-    let x_des: Vec<State> = (1..=12)
-        .map(|i| {
-            let t = i as f64 * 0.03;
-            srb::state(
-                Vector3::new(2.0 * t, -1.5 * t, HEIGHT),
-                Vector3::new(0.0, 0.0, 0.5 * t),
-                Vector3::new(2.0, -1.5, 0.0),
-                Vector3::new(0.0, 0.0, 0.5),
-            )
-        })
-        .collect();
-    let contacts = trot_schedule(12, 5);
-    let levers = vec![levers(&x, &stand_feet()); 12];
+    let (x, x_des, contacts, levers) = demanding_trot();
     let input = MpcInput {
         x0: &x,
         x_des: &x_des,
