@@ -24,8 +24,13 @@ def main(out, doc=None):
     iters = defaultdict(dict)
     done = defaultdict(dict)
     tau = {}
+    scaled = {}  # row name -> the controller whose exact QP it is compared with
     for r in csv.DictReader(open(os.path.join(out, "results.csv"))):
-        c, label, n = re.fullmatch(r"(.+)_(exact|barrier)_N(\d+)", r["variant"]).groups()
+        c, label, n = re.fullmatch(r"(.+)_(exact|barrier|scaled)_N(\d+)", r["variant"]).groups()
+        if label == "scaled":
+            # The horizon-scaled weight: its own row, against the same controller's exact QP.
+            scaled[f"{c}, τ = 5e-4 · N"] = c
+            c, label = f"{c}, τ = 5e-4 · N", "barrier"
         key = (c, int(n), label)
         seed = int(r["seed"])
         cost[key][seed] = float(r["mean_running_cost"])
@@ -34,6 +39,11 @@ def main(out, doc=None):
         if label == "barrier" and (c, int(n)) not in tau:
             record = json.load(open(os.path.join(out, "cases", r["case"], "summary.json")))
             tau[(c, int(n))] = record["scenario"]["controller"]["qp_barrier"]
+    for row, c in scaled.items():
+        for (c2, n, label) in list(cost):
+            if c2 == c and label == "exact":
+                for table in (cost, iters, done):
+                    table[(row, n, "exact")] = table[(c, n, "exact")]
     seeds = sorted({s for v in cost.values() for s in v})
     lines = [f"# Exact QP against the chosen barrier, evaluation seeds ({len(seeds)} seeds, "
              f"{seeds[0]}–{seeds[-1]})", "",
@@ -47,7 +57,7 @@ def main(out, doc=None):
         frac = sum(done[key].values()) / max(1, len(done[key]))
         return fmt(m, h) + (f" [{frac:.2f}]" if frac < 1 else "")
 
-    for c in sorted({k[0] for k in cost}, key=lambda c: (c != "mpc", c)):
+    for c in sorted({k[0] for k in cost}, key=lambda c: (not c.startswith("mpc"), c)):
         for n in sorted({k[1] for k in cost if k[0] == c}):
             ex, ba = cost[(c, n, "exact")], cost[(c, n, "barrier")]
             m, h, _ = spread([ba[s] - ex[s] for s in ba if s in ex])
