@@ -358,18 +358,19 @@ fn bench(
         scenario.name, duration
     );
     println!(
-        "  {:>3}  {:>10}  {:>8}  {:>10}  {:>8}  {:>9}  {:>9}",
-        "N", "steps/s", "vs raw", "x realtime", "MPC ms", "MPC share", "plant µs"
+        "  {:>3}  {:>10}  {:>8}  {:>10}  {:>8}  {:>9}  {:>7}  {:>9}",
+        "N", "steps/s", "vs raw", "x realtime", "MPC ms", "MPC share", "IP it", "plant µs"
     );
     for l in &report.loops {
         println!(
-            "  {:>3}  {:>10.0}  {:>8.3}  {:>10.1}  {:>8.3}  {:>8.0}%  {:>9.1}",
+            "  {:>3}  {:>10.0}  {:>8.3}  {:>10.1}  {:>8.3}  {:>8.0}%  {:>7.2}  {:>9.1}",
             l.horizon,
             l.steps_per_s,
             l.steps_per_s / raw,
             l.real_time_factor,
             l.mpc_ms,
             l.mpc_share * 100.0,
+            l.qp_iterations,
             1e6 / raw
         );
     }

@@ -26,6 +26,8 @@ pub struct LoopRate {
     pub mpc_ms: f64,
     /// Share of the wall time spent in the MPC.
     pub mpc_share: f64,
+    /// Interior-point iterations per tick.
+    pub qp_iterations: f64,
 }
 
 /// Closed loop with the Rerun sink on beside off.
@@ -120,6 +122,7 @@ pub fn bench(
             mpc_ms: summary.mpc_solve_ms_mean,
             mpc_share: summary.mpc_solve_ms_mean * 1e-3 * summary.mpc_ticks as f64
                 / summary.wall_time_s,
+            qp_iterations: summary.qp_iterations_mean,
         });
     }
     let mut s = scenario.clone();
