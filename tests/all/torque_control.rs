@@ -5,12 +5,22 @@
 use quadlab::locomotion::joint_hold::JointHold;
 use quadlab::sim::metrics::Status;
 use quadlab::sim::{Progress, SimOptions, Simulation};
+use quadlab::telemetry::memory::MemorySink;
 use quadlab::telemetry::Event;
 
 use crate::common::run::load_scenario;
 
 /// The A1's motor range, wider than any torque the hold asks for here.
 const LIMITS: [[f64; 2]; 12] = [[-33.5, 33.5]; 12];
+
+/// The sink's `Driver` events as "time: text".
+fn driver_events(sink: &MemorySink) -> Vec<String> {
+    sink.events
+        .iter()
+        .filter(|(_, e)| matches!(e, Event::Driver { .. }))
+        .map(|(t, e)| format!("{t:.3}: {e}"))
+        .collect()
+}
 
 /// A joint PD at the stand pose, stepped from outside the controller, keeps the trunk up
 /// for 1 s; the Kalman filter, with no gait to follow, tracks it from the contact sensors;
@@ -51,7 +61,7 @@ fn a_joint_hold_through_step_torques_keeps_the_robot_standing() {
 #[test]
 fn without_torques_the_robot_falls_and_the_run_ends() {
     let scenario = load_scenario("trot", &["duration=3.0"]);
-    let mut sink = quadlab::telemetry::memory::MemorySink::default();
+    let mut sink = MemorySink::default();
     let mut sim = Simulation::new(&scenario, &SimOptions::default(), &mut sink).unwrap();
     let mut steps = 0;
     let end = loop {
@@ -64,15 +74,9 @@ fn without_torques_the_robot_falls_and_the_run_ends() {
     assert!(steps < 1000, "fell only after {steps} steps");
     assert_eq!(sim.summary().status, Status::Fell);
     let summary = sim.finish().unwrap();
-    let driver: Vec<String> = sink
-        .events
-        .iter()
-        .filter(|(_, e)| matches!(e, Event::Driver { .. }))
-        .map(|(t, e)| format!("{t}: {e}"))
-        .collect();
     assert_eq!(
-        driver,
-        ["0: joint torques from outside the controller (step_torques)"]
+        driver_events(&sink),
+        ["0.000: joint torques from outside the controller (step_torques)"]
     );
     assert_eq!(summary.status, Status::Fell);
     assert!(summary.reason.unwrap().contains("fell"));
@@ -100,7 +104,7 @@ fn without_torques_the_robot_falls_and_the_run_ends() {
 #[test]
 fn the_controller_takes_over_after_torque_steps() {
     let scenario = load_scenario("trot", &["duration=2.0"]);
-    let mut sink = quadlab::telemetry::memory::MemorySink::default();
+    let mut sink = MemorySink::default();
     let mut sim = Simulation::new(&scenario, &SimOptions::default(), &mut sink).unwrap();
     let hold = JointHold::stand(LIMITS);
     for _ in 0..150 {
@@ -121,14 +125,8 @@ fn the_controller_takes_over_after_torque_steps() {
     assert!(min_height > 0.2, "the trunk dropped to {min_height:.3} m");
     // δ = 0.03 s from t = 0.3 s: ticks at 0.30, 0.33, …, 1.98.
     assert_eq!(summary.mpc_ticks, 57);
-    let driver: Vec<String> = sink
-        .events
-        .iter()
-        .filter(|(_, e)| matches!(e, Event::Driver { .. }))
-        .map(|(t, e)| format!("{t:.3}: {e}"))
-        .collect();
     assert_eq!(
-        driver,
+        driver_events(&sink),
         [
             "0.000: joint torques from outside the controller (step_torques)",
             "0.300: the controller drives the joints"
