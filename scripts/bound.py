@@ -31,7 +31,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from studylib import fmt, spread, write_report
+from studylib import fmt, paired as studylib_paired, spread, write_report
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 BIN = os.path.join(os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")), "release", "quadlab")
@@ -265,8 +265,7 @@ def main(out, doc=None):
         return fmt(m, h) + (f" [{frac:.2f}]" if frac < 1 else "")
 
     def paired(a, b):
-        sa, sb = cost[a], cost[b]
-        return spread([sa[s] - sb[s] for s in sa if s in sb])
+        return studylib_paired(cost[a], cost[b])
 
     lines = ["# The bound: terminal costs fitted offline to long-horizon returns, and pre-trained critics",
              "",

@@ -13,7 +13,7 @@ import os
 import sys
 from collections import defaultdict
 
-from studylib import fmt, spread, write_report
+from studylib import fmt, paired, write_report
 
 LR = "controller.critic.learning_rate"
 
@@ -36,7 +36,7 @@ def main(out, doc=None):
                 cells = []
                 for n in horizons:
                     a, b = cost[(f"{cond}_{model}", n, lr)], cost[(f"{cond}_fixed1", n, lr)]
-                    m, h, _ = spread([a[s] - b[s] for s in a if s in b])
+                    m, h, _ = paired(a, b)
                     d = done[(f"{cond}_{model}", n, lr)]
                     frac = sum(d.values()) / max(1, len(d))
                     cells.append(fmt(m, h) + (f" [{frac:.1f}]" if frac < 1 else ""))

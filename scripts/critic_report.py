@@ -18,7 +18,7 @@ import os
 import sys
 from collections import defaultdict
 
-from studylib import aggregate, fmt, interval, spread, write_report
+from studylib import aggregate, fmt, interval, paired as studylib_paired, write_report
 
 CONDITIONS = ["nominal", "payload4", "latency20ms", "latency20ms_comp", "floor_mu04", "rough3cm",
               "exact", "kf"]
@@ -55,8 +55,7 @@ def main(out, doc=None):
         return fmt(m, h) + (f" [{frac:.2f}]" if frac < 1 else "")
 
     def paired(a, b, n):
-        sa, sb = cost[(a, n)], cost[(b, n)]
-        return spread([sa[s] - sb[s] for s in sa if s in sb])
+        return studylib_paired(cost[(a, n)], cost[(b, n)])
 
     for c in CONDITIONS:
         lines += [f"## {LABEL[c]}", "", "| controller | " + " | ".join(f"N = {n}" for n in horizons) + " |",

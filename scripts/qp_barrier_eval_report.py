@@ -16,7 +16,7 @@ import re
 import sys
 from collections import defaultdict
 
-from studylib import fmt, spread, write_report
+from studylib import fmt, paired, spread, write_report
 
 
 def main(out, doc=None):
@@ -60,7 +60,7 @@ def main(out, doc=None):
     for c in sorted({k[0] for k in cost}, key=lambda c: (not c.startswith("mpc"), c)):
         for n in sorted({k[1] for k in cost if k[0] == c}):
             ex, ba = cost[(c, n, "exact")], cost[(c, n, "barrier")]
-            m, h, _ = spread([ba[s] - ex[s] for s in ba if s in ex])
+            m, h, _ = paired(ba, ex)
             it = [sum(iters[(c, n, l)].values()) / len(iters[(c, n, l)]) for l in ("exact", "barrier")]
             t = tau.get((c, n))
             lines.append(f"| {c} | {n} | {t:g} | {cell((c, n, 'exact'))} | "

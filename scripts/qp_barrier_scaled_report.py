@@ -13,7 +13,7 @@ import re
 import sys
 from collections import defaultdict
 
-from studylib import fmt, spread, write_report
+from studylib import fmt, paired, spread, write_report
 
 
 def main(out, doc=None):
@@ -37,7 +37,7 @@ def main(out, doc=None):
             if c == 0.0:
                 m, h, _ = spread(list(base.values()))
             else:
-                m, h, _ = spread([got[s] - base[s] for s in got if s in base])
+                m, h, _ = paired(got, base)
             frac = sum(done[(c, n)].values()) / max(1, len(done[(c, n)]))
             cells.append(fmt(m, h) + (f" [{frac:.2f}]" if frac < 1 else ""))
         lines.append(f"| {c:g} | " + " | ".join(cells) + " |")

@@ -16,7 +16,7 @@ import os
 import sys
 from collections import defaultdict
 
-from studylib import fmt, spread, write_report
+from studylib import fmt, paired, spread, write_report
 
 #: The swept key, its default and what the page calls it.
 KNOBS = [("controller.qp_tolerance", 1e-6, "interior-point tolerance"),
@@ -53,7 +53,7 @@ def main(out, doc=None):
             cells = [f"{fmt(m0, h0)}, {it0:.2f} it"]
             for t in tols:
                 c = cost[(v, n, t)]
-                m, h, _ = spread([c[s] - base[s] for s in c if s in base])
+                m, h, _ = paired(c, base)
                 it = sum(iters[(v, n, t)].values()) / len(c)
                 frac = sum(done[(v, n, t)].values()) / max(1, len(c))
                 cells.append(f"{fmt(m, h)}, {it:.2f} it" + (f" [{frac:.1f}]" if frac < 1 else ""))

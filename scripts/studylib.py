@@ -26,6 +26,11 @@ def spread(xs):
     return m, t * s / math.sqrt(n), n
 
 
+def paired(a, b):
+    """`spread` of `a[s] − b[s]` over the seeds `s` both dicts hold."""
+    return spread([a[s] - b[s] for s in a if s in b])
+
+
 def fmt(m, h, digits=3):
     if not math.isfinite(m):
         return "—"
