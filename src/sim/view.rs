@@ -5,7 +5,8 @@ use super::metrics::{Metrics, Status};
 use super::simulation::{PlannerTick, Simulation};
 use crate::control::critic::CriticReport;
 use crate::locomotion::reference::Command;
-use crate::plant::{Plant, RobotState};
+use crate::model::srb::NLEGS;
+use crate::plant::{Plant, RobotState, NJOINTS};
 
 impl Simulation<'_> {
     /// The robot's state now.
@@ -26,13 +27,13 @@ impl Simulation<'_> {
 
     /// Each leg's phase in its gait cycle, in [0, 1) (stance while below the duty), at the
     /// latest step's instant: the controller's clock, as [`Simulation::estimate`].
-    pub fn gait_phase(&self) -> [f64; 4] {
+    pub fn gait_phase(&self) -> [f64; NLEGS] {
         let k = self.perceived.unwrap_or(0);
         self.legs.phase(k as f64 * self.dt)
     }
 
     /// The motor ranges of the controller's model, `[min, max]` per joint (N·m).
-    pub fn torque_limits(&self) -> &[[f64; 2]; 12] {
+    pub fn torque_limits(&self) -> &[[f64; 2]; NJOINTS] {
         self.legs.torque_limits()
     }
 

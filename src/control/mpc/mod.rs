@@ -218,12 +218,12 @@ impl Mpc {
         if model.is_some() {
             // The model writes the terminal from here on: a user's check no longer holds.
             self.terminal_checked = false;
-        }
-        if model.is_some() && !matches!(self.terminal, Terminal::Quadratic { .. }) {
-            self.terminal = Terminal::Quadratic {
-                m: SMatrix::zeros(),
-                g: SVector::zeros(),
-            };
+            if !matches!(self.terminal, Terminal::Quadratic { .. }) {
+                self.terminal = Terminal::Quadratic {
+                    m: SMatrix::zeros(),
+                    g: SVector::zeros(),
+                };
+            }
         }
         let n = self.settings.horizon;
         out.step_norms.clear();
