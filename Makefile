@@ -57,7 +57,7 @@ $(VENV)/bin/python:
 STUDIES := $(basename $(notdir $(wildcard studies/*.toml)))
 REPORT_envelope_contact := envelope
 REPORT_qp_barrier := qp_tolerance
-REPORT_envelope_barrier := envelope
+REPORT_envelope_exact := envelope
 .PHONY: studies $(addprefix study-,$(STUDIES))
 studies: $(addprefix study-,$(STUDIES))
 $(addprefix study-,$(STUDIES)): study-%: build $(VENV)/bin/python

@@ -19,6 +19,9 @@ fn a_two_second_horizon_plans_a_level_stand_with_an_off_centre_com() {
             MpcSettings {
                 horizon: n,
                 solver,
+                // The exact QP: a barrier biases the plan by O(τ) (it pushes slightly harder
+                // than the weight, away from the friction rows).
+                qp_barrier: Some(0.0),
                 ..MpcSettings::default()
             },
         )

@@ -25,6 +25,8 @@ fn standing_on_the_reference_gives_a_quarter_of_the_weight_per_foot() {
             a1_params(),
             MpcSettings {
                 friction,
+                // The exact QP (a barrier lifts the plan by O(τ)).
+                qp_barrier: Some(0.0),
                 ..settings(10)
             },
         )
@@ -377,7 +379,7 @@ fn a_barrier_keeps_the_forces_off_the_constraints() {
     let margin = |barrier: f64| {
         let s = MpcSettings {
             f_max: 70.0,
-            qp_barrier: barrier,
+            qp_barrier: Some(barrier),
             ..settings(12)
         };
         let mut mpc = Mpc::new(a1_params(), s.clone()).unwrap();
@@ -415,7 +417,7 @@ fn a_barrier_keeps_the_forces_off_the_constraints() {
         a1_params(),
         MpcSettings {
             friction: FrictionModel::Cone,
-            qp_barrier: 0.01,
+            qp_barrier: Some(0.01),
             ..settings(4)
         },
     )
@@ -437,4 +439,22 @@ fn a_barrier_keeps_the_forces_off_the_constraints() {
         "{}",
         summary.qp_iterations_mean
     );
+}
+
+/// The default barrier is `5e-4 · N` where the Riccati solver plans and 0 (the exact QP)
+/// where Clarabel does; an explicit `qp_barrier` wins.
+#[test]
+fn the_default_barrier_scales_with_the_horizon() {
+    assert!((settings(10).barrier() - 5e-3).abs() < 1e-15);
+    assert!((settings(2).barrier() - 1e-3).abs() < 1e-15);
+    let cone = MpcSettings {
+        friction: FrictionModel::Cone,
+        ..settings(10)
+    };
+    assert_eq!(cone.barrier(), 0.0);
+    let exact = MpcSettings {
+        qp_barrier: Some(0.0),
+        ..settings(10)
+    };
+    assert_eq!(exact.barrier(), 0.0);
 }

@@ -48,6 +48,8 @@ fn solve_to(
     p: &Problem,
 ) -> (MpcOutput, usize) {
     let settings = MpcSettings {
+        // Both solvers solve the exact QP (Clarabel has no barrier).
+        qp_barrier: Some(0.0),
         horizon: n,
         solver,
         force_weights: [force_weight; 3],
@@ -224,6 +226,8 @@ fn a_terminal_that_is_not_convex_is_refused() {
     m[(3, 3)] = -2.0;
     let p = problem(5, 0.5, 0.0);
     let settings = MpcSettings {
+        // Both solvers solve the exact QP (Clarabel has no barrier).
+        qp_barrier: Some(0.0),
         horizon: 5,
         ..MpcSettings::default()
     };

@@ -63,6 +63,8 @@ fn zero_weights_make_rql_the_mpc_one_step_shorter() {
                 horizon: n,
                 qp_tolerance: 1e-10,
                 qp_max_iterations: 200,
+                // One τ for both (the default scales with the horizon): the exact QP.
+                qp_barrier: Some(0.0),
                 ..MpcSettings::default()
             },
             critic,
@@ -75,6 +77,8 @@ fn zero_weights_make_rql_the_mpc_one_step_shorter() {
                 horizon: n - 1,
                 qp_tolerance: 1e-10,
                 qp_max_iterations: 200,
+                // One τ for both (the default scales with the horizon): the exact QP.
+                qp_barrier: Some(0.0),
                 ..MpcSettings::default()
             },
         )

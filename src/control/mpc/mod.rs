@@ -355,7 +355,7 @@ impl Mpc {
                 f_max: self.settings.f_max,
                 max_iterations: self.settings.qp_max_iterations,
                 tolerance: self.settings.qp_tolerance,
-                barrier: self.settings.qp_barrier,
+                barrier: self.settings.barrier(),
             };
             let out = self.riccati.solve(&self.stages, forces, &settings);
             iterations = out.iterations;

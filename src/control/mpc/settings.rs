@@ -61,11 +61,19 @@ pub struct MpcSettings {
     pub qp_max_iterations: u32,
     /// QP tolerance.
     pub qp_tolerance: f64,
-    /// Log-barrier weight `τ` on the force constraints (default 0: the exact QP). With
-    /// `τ > 0` the Riccati solver returns the point of its central path where every
-    /// constraint's slack × multiplier is `τ`: the minimiser of the cost `− τ Σ log(slack)`,
-    /// which keeps the forces strictly inside the friction pyramid and the force bound.
-    pub qp_barrier: f64,
+    /// Log-barrier weight `τ` on the force constraints. With `τ > 0` the Riccati solver
+    /// returns the point of its central path where every constraint's slack × multiplier is
+    /// `τ`: the minimiser of the cost `− τ Σ log(slack)`, which keeps the forces strictly
+    /// inside the friction pyramid and the force bound. `Some(0)` solves the QP exactly.
+    /// Unset (the default): `qp_barrier_per_step × horizon` when the Riccati solver plans,
+    /// else 0 ([`MpcSettings::barrier`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub qp_barrier: Option<f64>,
+    /// The default barrier's weight per horizon step, `c` in `τ = c N` (default 5e-4: chosen
+    /// on the design seeds by `studies/qp_barrier_scaled.toml`). Without a barrier the QP's
+    /// solution is not unique to its tolerance: the force weights (1e-6) leave the feet's
+    /// internal forces almost free, and the interior point's path picks them.
+    pub qp_barrier_per_step: f64,
     /// QP solver: `auto` (default), `riccati` or `clarabel`.
     pub solver: QpMethod,
     /// The actuation delay the controller compensates (s): it plans from the state its SRB
@@ -92,7 +100,8 @@ impl Default for MpcSettings {
             sqp_tolerance: 1e-4,
             qp_max_iterations: 50,
             qp_tolerance: 1e-6,
-            qp_barrier: 0.0,
+            qp_barrier: None,
+            qp_barrier_per_step: 5e-4,
             solver: QpMethod::default(),
             latency_s: 0.0,
         }
@@ -164,14 +173,23 @@ impl MpcSettings {
         if !(self.qp_tolerance > 0.0 && self.qp_tolerance < 1.0) {
             return bad("qp_tolerance", "(0, 1)", self.qp_tolerance.to_string());
         }
-        if !(self.qp_barrier >= 0.0 && self.qp_barrier <= 1.0) {
-            return bad("qp_barrier", "[0, 1]", self.qp_barrier.to_string());
+        if let Some(tau) = self.qp_barrier {
+            if !(0.0..=1.0).contains(&tau) {
+                return bad("qp_barrier", "[0, 1]", tau.to_string());
+            }
+            if tau > 0.0 && !self.uses_riccati() {
+                return bad(
+                    "qp_barrier",
+                    "0 unless the Riccati solver plans (friction = \"pyramid\", solver \"auto\" or \"riccati\")",
+                    tau.to_string(),
+                );
+            }
         }
-        if self.qp_barrier > 0.0 && !self.uses_riccati() {
+        if !(0.0..=0.01).contains(&self.qp_barrier_per_step) {
             return bad(
-                "qp_barrier",
-                "0 unless the Riccati solver plans (friction = \"pyramid\", solver \"auto\" or \"riccati\")",
-                self.qp_barrier.to_string(),
+                "qp_barrier_per_step",
+                "[0, 0.01]",
+                self.qp_barrier_per_step.to_string(),
             );
         }
         if !(self.latency_s >= 0.0 && self.latency_s <= 1.0) {
@@ -185,6 +203,17 @@ impl MpcSettings {
             );
         }
         Ok(())
+    }
+
+    /// The barrier weight `τ` each QP is solved with: `qp_barrier` when set, else
+    /// `qp_barrier_per_step × horizon` when the Riccati solver plans, else 0 (Clarabel solves
+    /// the exact QP).
+    pub fn barrier(&self) -> f64 {
+        match self.qp_barrier {
+            Some(tau) => tau,
+            None if self.uses_riccati() => self.qp_barrier_per_step * self.horizon as f64,
+            None => 0.0,
+        }
     }
 
     /// Whether the Riccati solver is used (else Clarabel).

@@ -124,3 +124,78 @@ fn a_barrier_keeps_the_forces_inside_and_vanishes_with_its_weight() {
         }
     }
 }
+
+/// Two diagonal stance feet under one body: the stage's state is the net force and moment
+/// (`B` sums the forces and their moments), weighted 1 about the weight `(0, 0, 120)` N and
+/// no moment, and the forces 1e-6 (the MPC's). Squeezing the feet together along the line
+/// between them changes neither, so only the 1e-6 weight and the constraints fix it.
+fn two_feet() -> Stage {
+    let mut st = Stage::default();
+    st.stance[0] = true;
+    st.stance[3] = true;
+    let feet = [(0, [0.2, 0.1, -0.3]), (3, [-0.2, -0.1, -0.3])];
+    for (leg, r) in feet {
+        let o = 3 * leg;
+        for k in 0..3 {
+            st.b[(k, o + k)] = 1.0;
+        }
+        // The moment r × f as rows 3..6.
+        st.b[(3, o + 1)] = -r[2];
+        st.b[(3, o + 2)] = r[1];
+        st.b[(4, o)] = r[2];
+        st.b[(4, o + 2)] = -r[0];
+        st.b[(5, o)] = -r[1];
+        st.b[(5, o + 1)] = r[0];
+    }
+    for k in 0..6 {
+        st.q[(k, k)] = 1.0;
+    }
+    st.q_lin[2] = -120.0;
+    st.r = MatUU::identity() * 1e-6;
+    st
+}
+
+/// The component of the two feet's forces along the squeeze `f₀ = −f₃ ∥ r₀ − r₃`.
+fn squeeze(u: &Forces) -> f64 {
+    let axis = [0.4, 0.2, 0.0];
+    let norm = (0.16f64 + 0.04).sqrt();
+    (0..3).map(|k| (u[k] - u[9 + k]) * axis[k]).sum::<f64>() / (2.0 * norm)
+}
+
+/// Without a barrier the answer is not unique to the tolerance: from a start that squeezes
+/// the feet the two solves end almost 5 N of squeeze apart (measured: −4.84 from zero, 0.08 from
+/// the squeeze). With the barrier τ = 5e-3 both end within 0.2 N of no squeeze.
+#[test]
+fn without_a_barrier_the_start_picks_the_free_internal_force() {
+    let stages = [two_feet()];
+    let mut squeezed = Forces::zeros();
+    for k in 0..3 {
+        squeezed[k] = [12.0, 6.0, 60.0][k];
+        squeezed[9 + k] = [-12.0, -6.0, 60.0][k];
+    }
+    let settings = |barrier: f64| RiccatiSettings {
+        mu: 0.3,
+        f_max: 150.0,
+        tolerance: 1e-6,
+        barrier,
+        ..settings()
+    };
+    let ends = |barrier: f64| {
+        [Forces::zeros(), squeezed].map(|start| {
+            let mut solver = RiccatiSolver::default();
+            let out = solver.solve(&stages, &[start], &settings(barrier));
+            assert_eq!(out.status, RiccatiStatus::Solved, "τ = {barrier}");
+            squeeze(&solver.forces()[0])
+        })
+    };
+    let exact = ends(0.0);
+    let barrier = ends(5e-3);
+    let (gap_exact, gap_barrier) = ((exact[0] - exact[1]).abs(), (barrier[0] - barrier[1]).abs());
+    assert!(gap_exact > 1.0, "exact: {exact:?}");
+    assert!(
+        gap_barrier < 0.5 && gap_barrier < 0.1 * gap_exact,
+        "barrier: {barrier:?}, exact: {exact:?}"
+    );
+    // The barrier's point is the symmetric one: no squeeze.
+    assert!(barrier.iter().all(|v| v.abs() < 0.5), "{barrier:?}");
+}
