@@ -3,12 +3,12 @@
 
     scripts/envelope_study.py > studies/envelope.toml
     scripts/envelope_study.py --contact > studies/envelope_contact.toml
-    scripts/envelope_study.py --barrier > studies/envelope_barrier.toml
+    scripts/envelope_study.py --exact > studies/envelope_exact.toml
 
 `--contact` writes the same envelope with measured contact, the swing feed-forward and the
 swing lead (`gait.contact = "measured"`, `leg_dynamics.swing = true`, `swing.lead = 0.027`).
-`--barrier` writes it with every controller's QP solved to the log barrier τ = 0.01
-(`controller.qp_barrier`, the weight studies/qp_barrier.toml chose for MPC at N = 10).
+`--exact` writes it with every controller's QP solved exactly (`controller.qp_barrier = 0`,
+the default before the horizon-scaled barrier τ = 5e-4 · N).
 """
 import sys
 
@@ -83,11 +83,12 @@ def main():
                   .replace("# The locomotion envelope on the MuJoCo plant",
                            "# The locomotion envelope with measured contact, the swing feed-forward and the\n"
                            "# swing lead, on the MuJoCo plant") + CONTACT)
-    if "--barrier" in sys.argv[1:]:
-        header = (header.replace('name = "envelope"', 'name = "envelope_barrier"')
+    if "--exact" in sys.argv[1:]:
+        header = (header.replace('name = "envelope"', 'name = "envelope_exact"')
                   .replace("# The locomotion envelope on the MuJoCo plant",
-                           "# The locomotion envelope with the log barrier τ = 0.01 on every QP, on the MuJoCo plant")
-                  + '"controller.qp_barrier" = 0.01\n')
+                           "# The locomotion envelope with the exact QP (`controller.qp_barrier = 0`, the default until\n"
+                           "# the horizon-scaled barrier replaced it), on the MuJoCo plant")
+                  + '"controller.qp_barrier" = 0.0\n')
     out = [header]
     for ctrl, kind, extra in CONTROLLERS:
         for axis, value, sets in CELLS:
