@@ -281,13 +281,14 @@ pub(super) fn forward_stage<const NU: usize>(
 
 /// One backward Riccati step for a stage with `NU` stance-force entries: factors
 /// `H_uu = R + Dᵀ W D + Bᵀ P B` into `f.l`, forms `Y = L⁻¹ H_ux` with `H_ux = (PB)ᵀ A`, and
-/// replaces `p` by `Q_{i−1} + Aᵀ P A − Yᵀ Y` (unless this is the first stage).
+/// replaces `p` by `Q_{i−1} + Aᵀ P A − Yᵀ Y` (unless this is the first stage; `q_prev` is
+/// `Q_{i−1}` with its diagonal when it is diagonal).
 pub(super) fn factor_stage<const NU: usize>(
     p: &mut Mat12,
     c: &Compact,
     rows: &Rows,
     f: &mut Factor,
-    q_prev: Option<&Mat>,
+    q_prev: Option<(&Mat, Option<&Vec12>)>,
     mu: f64,
 ) -> bool {
     debug_assert_eq!(c.nu, NU);
@@ -316,14 +317,18 @@ pub(super) fn factor_stage<const NU: usize>(
     let br = &c.brows[..c.nbrows];
     // PB (12 × NU) over the nonzero rows of B; with a cross term xᵀ S u it becomes PB + S,
     // since H_uu = R + Bᵀ P B + Bᵀ S + Sᵀ B and H_ux = (PB + S)ᵀ A.
+    // (Each row is summed in a local accumulator, which stays in registers; every sum
+    // keeps its order, so the results are those of the plain loops to the bit.)
     let mut pb = [[0.0; NU]; NX];
     for r in 0..NX {
+        let mut acc = [0.0; NU];
         for &t in br {
-            let prt = p[r][t];
+            let (prt, bt) = (p[r][t], &c.b[t]);
             for j in 0..NU {
-                pb[r][j] += prt * c.b[t][j];
+                acc[j] += prt * bt[j];
             }
         }
+        pb[r] = acc;
     }
     if let Some(s) = &c.s {
         for r in 0..NX {
@@ -339,13 +344,15 @@ pub(super) fn factor_stage<const NU: usize>(
             }
         }
     }
-    for &t in br {
-        for j in 0..NU {
-            let b = c.b[t][j];
+    for (j, row) in huu.iter_mut().enumerate() {
+        let mut acc = *row;
+        for &t in br {
+            let (b, pbt) = (c.b[t][j], &pb[t]);
             for k in 0..NU {
-                huu[j][k] += b * pb[t][k];
+                acc[k] += b * pbt[k];
             }
         }
+        *row = acc;
     }
     // A failed factorisation is retried once with a small diagonal shift (round-off on a
     // nearly singular H_uu), as Clarabel regularises its KKT system.
@@ -365,14 +372,21 @@ pub(super) fn factor_stage<const NU: usize>(
             return false;
         }
     }
-    let Some(q) = q_prev else { return true };
-    // H_ux = (PB)ᵀ A = (PB)ᵀ + (PB)ᵀ E;  Y = L⁻¹ H_ux (rows of Y in order).
+    let Some((q, q_diag)) = q_prev else {
+        return true;
+    };
+    // H_ux = (PB)ᵀ A = (PB)ᵀ + (PB)ᵀ E, kept transposed (`hux[col][j]`, so each nonzero of
+    // E adds one contiguous row); then Y = L⁻¹ H_ux (rows of Y in order).
+    let mut hux = pb;
+    for &(t, col, e) in &c.e {
+        let (src, dst) = (pb[t], &mut hux[col]);
+        for j in 0..NU {
+            dst[j] += e * src[j];
+        }
+    }
     let y = &mut f.y;
     for j in 0..NU {
-        let mut row: Vec12 = std::array::from_fn(|col| pb[col][j]);
-        for &(t, col, e) in &c.e {
-            row[col] += e * pb[t][j];
-        }
+        let mut row: Vec12 = std::array::from_fn(|col| hux[col][j]);
         for k in 0..j {
             let l = f.l[j][k];
             for col in 0..NX {
@@ -400,18 +414,25 @@ pub(super) fn factor_stage<const NU: usize>(
         }
     }
     // P ← Q_{i−1} + Aᵀ P A − Yᵀ Y (a rank-NU update, row by row).
-    for r in 0..NX {
-        for c2 in 0..NX {
-            next[r][c2] += q[(r, c2)];
-        }
-    }
-    for yj in &y[..NU] {
-        for r in 0..NX {
-            let yr = yj[r];
-            for c2 in 0..NX {
-                next[r][c2] -= yr * yj[c2];
+    match q_diag {
+        Some(d) => (0..NX).for_each(|r| next[r][r] += d[r]),
+        None => {
+            for r in 0..NX {
+                for c2 in 0..NX {
+                    next[r][c2] += q[(r, c2)];
+                }
             }
         }
+    }
+    for (r, row) in next.iter_mut().enumerate() {
+        let mut acc = *row;
+        for yj in &y[..NU] {
+            let yr = yj[r];
+            for c2 in 0..NX {
+                acc[c2] -= yr * yj[c2];
+            }
+        }
+        *row = acc;
     }
     for r in 0..NX {
         for c2 in r..NX {

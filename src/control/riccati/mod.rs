@@ -423,7 +423,7 @@ impl RiccatiSolver {
         }
         for i in (0..n).rev() {
             let c = &self.compact[i];
-            let q_prev = (i > 0).then(|| &stages[i - 1].q);
+            let q_prev = (i > 0).then(|| (&stages[i - 1].q, self.compact[i - 1].q_diag.as_ref()));
             let (rows, f) = (&self.rows[i], &mut self.factors[i]);
             // The stage's size is a compile-time constant in each arm, so its loops unroll.
             let ok = by_nu!(c.nu, factor_stage(&mut p, c, rows, f, q_prev, mu));
