@@ -9,7 +9,8 @@ critic with the settings studies/critic_design.toml chose (`design1`) (mean ± 9
 seeds, Student t; completed fraction in brackets when < 1), then the paired differences
 (same seeds, same perturbations; negative = the first is better): learning − frozen for each
 model, and the nonlinear models against the diagonal one; last, how much each mismatch
-costs the frozen and the learning critics against the nominal robot.
+costs the frozen and the learning critics against the nominal robot; and the paper's claims
+on the nominal robot (MPC/RQL is the mean over seeds of each seed's ratio).
 
     scripts/critic_report.py runs/studies/critic
 """
@@ -18,7 +19,7 @@ import os
 import sys
 from collections import defaultdict
 
-from studylib import aggregate, fmt, interval, paired as studylib_paired, write_report
+from studylib import aggregate, fmt, interval, paired as studylib_paired, spread, write_report
 
 CONDITIONS = ["nominal", "payload4", "latency20ms", "latency20ms_comp", "floor_mu04", "rough3cm",
               "exact", "kf"]
@@ -41,9 +42,11 @@ LABEL = {"nominal": "nominal", "payload4": "4 kg payload", "latency20ms": "20 ms
 
 def main(out, doc=None):
     cost = defaultdict(dict)  # (variant, N) -> seed -> mean running cost
+    roll = defaultdict(dict)  # (variant, N) -> seed -> RMS roll (degrees)
     for r in csv.DictReader(open(os.path.join(out, "results.csv"))):
         key = (r["variant"], int(r["controller.horizon"]))
         cost[key][int(r["seed"])] = float(r["mean_running_cost"])
+        roll[key][int(r["seed"])] = float(r["rms_roll_deg"])
     horizons = sorted({n for (_, n) in cost})
     lines = ["# Live learning vs a frozen critic under mismatch (mean ± 95 % CI over seeds)", ""]
 
@@ -82,7 +85,33 @@ def main(out, doc=None):
         for k in ["mpc", "fixed10", "rql10", "full10", "mlp10", "fixed3", "design1"]:
             lines.append(f"| {LABEL[c]} | {base} | {k} | " + " | ".join(
                 fmt(*paired(f"{c}_{k}", f"{base}_{k}", n)[:2]) for n in horizons) + " |")
+    lines += claims(cost, roll)
     write_report(out, lines, doc)
+
+
+def claims(cost, roll):
+    """The paper's claims on the nominal robot, for its RQL (`rql10`) and the best learner
+    (`design1`): ratios are the mean of each seed's MPC/RQL, differences are paired."""
+    def ratio(a, b):
+        return spread([a[s] / b[s] for s in a if s in b and b[s] > 0])
+
+    rows = [("cost ~3× lower than MPC at N = 2", "MPC/RQL",
+             lambda k: ratio(cost[("nominal_mpc", 2)], cost[(f"nominal_{k}", 2)])),
+            ("roll ~10× lower than MPC at N = 2", "MPC/RQL",
+             lambda k: ratio(roll[("nominal_mpc", 2)], roll[(f"nominal_{k}", 2)])),
+            ("RQL at N = 2 beats MPC at N = 10", "RQL − MPC",
+             lambda k: studylib_paired(cost[(f"nominal_{k}", 2)], cost[("nominal_mpc", 10)])),
+            ("RQL at N = 3 beats MPC at N = 10", "RQL − MPC",
+             lambda k: studylib_paired(cost[(f"nominal_{k}", 3)], cost[("nominal_mpc", 10)])),
+            ("alike at N = 10", "MPC/RQL",
+             lambda k: ratio(cost[("nominal_mpc", 10)], cost[(f"nominal_{k}", 10)]))]
+    lines = ["", "## The paper's claims (nominal robot; MPC/RQL: mean of the seeds' ratios; "
+             "RQL − MPC: paired by seed)", "",
+             "| claim (paper) | measure | paper's RQL (rql10) | RQL γ_c 0.5 from 1× (design1) |",
+             "|---|---|---|---|"]
+    for claim, measure, f in rows:
+        lines.append(f"| {claim} | {measure} | {fmt(*f('rql10')[:2])} | {fmt(*f('design1')[:2])} |")
+    return lines
 
 
 if __name__ == "__main__":
