@@ -58,11 +58,13 @@ pub(super) fn fill_stages(
         } else {
             l.f - l.dfdx * states[i - 1] - l.dfdu * forces[i]
         };
-        st.q.fill(0.0);
-        st.s.fill(0.0);
+        // Zeroed through their slices (a memset; nalgebra's `fill` walks them element by
+        // element, which was most of this function's time).
+        st.q.as_mut_slice().fill(0.0);
+        st.s.as_mut_slice().fill(0.0);
         st.q_lin = State::from_fn(|r, _| q[layout.x_col(i) + r]);
-        st.r.fill(0.0);
-        st.r_lin.fill(0.0);
+        st.r.as_mut_slice().fill(0.0);
+        st.r_lin.as_mut_slice().fill(0.0);
         st.stance = layout.force_col[i].map(|c| c.is_some());
         for (leg, col) in layout.force_col[i].iter().enumerate() {
             if let Some(col) = *col {

@@ -311,7 +311,7 @@ impl RiccatiSolver {
         }
         for i in 0..n {
             let c = &self.compact[i];
-            self.forces[i].fill(0.0);
+            self.forces[i].as_mut_slice().fill(0.0);
             for j in 0..c.nu {
                 self.forces[i][c.cols[j]] = self.u[i][j];
             }
