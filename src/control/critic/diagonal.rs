@@ -175,13 +175,21 @@ impl Diagonal {
         (2.0 * self.td_loss(w, w_target) / self.transitions() as f64).sqrt()
     }
 
-    /// `½ Σ e_k(w)²` with the target built from `w_target`.
+    /// `½ Σ e_k(w)²` with the target built from `w_target`: one pass over the samples, each
+    /// sample's features and its two products formed once (a transition's `φ′ᵀ w_target`
+    /// is the next sample's), the same arithmetic as summing over the pairs.
     pub fn td_loss(&self, w: &[f64; NZ], w_target: &[f64; NZ]) -> f64 {
-        let g = self.settings.gamma;
-        0.5 * self
-            .pairs()
-            .map(|(p, r, pn)| (dot(&p, w) - r - g * dot(&pn, w_target)).powi(2))
-            .sum::<f64>()
+        let (g, set) = (self.settings.gamma, self.settings.features);
+        let mut previous: Option<(f64, f64)> = None; // (φᵀ w, r) of the sample before
+        let mut sum = -0.0;
+        for (z, r, continues) in self.replay.samples() {
+            let p = features(z, set);
+            if let (true, Some((pw, pr))) = (continues, previous) {
+                sum += (pw - pr - g * dot(&p, w_target)).powi(2);
+            }
+            previous = Some((dot(&p, w), r));
+        }
+        0.5 * sum
     }
 
     /// One critic update (a no-op during warm-up, and always when `learn` is off). Returns

@@ -100,6 +100,12 @@ impl Replay {
             .map(|(s, next)| (&s.z, s.cost, &next.z))
     }
 
+    /// Every buffered sample in order: `(z, cost, continues)`; sample `k` forms a transition
+    /// with sample `k − 1` when it continues (what [`Replay::pairs`] pairs).
+    pub fn samples(&self) -> impl Iterator<Item = (&[f64; NZ], f64, bool)> {
+        self.samples.iter().map(|s| (&s.z, s.cost, s.continues))
+    }
+
     /// The transition starting at sample `i`, if sample `i + 1` continues it.
     pub fn pair(&self, i: usize) -> Option<(&[f64; NZ], f64, &[f64; NZ])> {
         let next = self.samples.get(i + 1)?;
