@@ -23,6 +23,8 @@
 //! telescopes to zero while the right side grows without bound: no fixed point exists and
 //! the weights run to their upper bound. γ < 1 makes the TD operator a contraction.
 
+use std::collections::VecDeque;
+
 use nalgebra::{SMatrix, SVector};
 
 use super::box_qp::bounded_quadratic_min;
@@ -41,6 +43,7 @@ pub struct Diagonal {
     running: [f64; NZ],
     replay: Replay,
     sums: TdSums,
+    products: Products,
     updates: usize,
     td_residual: f64,
     w_initial: [f64; NZ],
@@ -75,6 +78,7 @@ impl Diagonal {
         Self {
             replay: Replay::new(settings.buffer),
             sums: TdSums::default(),
+            products: Products::new(settings.buffer),
             settings,
             w,
             lower,
@@ -145,6 +149,7 @@ impl Diagonal {
                 let sign = if entered { 1.0 } else { -1.0 };
                 sums.add(&features(z, set), r, &features(zn, set), sign);
             });
+        self.products.push(features(z, set), self.replay.len());
         // Afresh every M changes: the subtractions' round-off cannot build up.
         if self.sums.changes() >= self.settings.buffer {
             self.resum();
@@ -243,11 +248,100 @@ impl Diagonal {
             self.w[i] = (ws[i] / s[i]).clamp(self.lower[i], self.upper[i]);
         }
         self.updates += 1;
-        self.td_residual = self.td_rms(&self.w, &w_prev);
+        self.td_residual = self.td_rms_after_update(&w_prev);
         true
+    }
+
+    /// [`Diagonal::td_rms`]`(w, w_prev)` at the new weights, with each sample's features and
+    /// its product with `w_prev` from the last pass (the same numbers, recomputed where
+    /// they are not cached), keeping the products with `w` for the next.
+    fn td_rms_after_update(&mut self, w_prev: &[f64; NZ]) -> f64 {
+        let (g, w) = (self.settings.gamma, self.w);
+        if self.products.rows.len() != self.replay.len() {
+            // (Never, as the two are pushed together; the plain pass is the same number.)
+            return self.td_rms(&w, w_prev);
+        }
+        let (replay, products) = (&self.replay, &mut self.products);
+        let reuse = products.w_last == Some(*w_prev);
+        let mut previous: Option<(f64, f64)> = None; // (φᵀ w, r) of the sample before
+        let mut sum = -0.0;
+        for ((_, r, continues), row) in replay.samples().zip(products.rows.iter_mut()) {
+            if let (true, Some((pw, pr))) = (continues, previous) {
+                let target = match row.1 {
+                    Some(v) if reuse => v,
+                    _ => dot(&row.0, w_prev),
+                };
+                sum += (pw - pr - g * target).powi(2);
+            }
+            let a = dot(&row.0, &w);
+            row.1 = Some(a);
+            previous = Some((a, r));
+        }
+        products.w_last = Some(w);
+        (2.0 * (0.5 * sum) / self.transitions() as f64).sqrt()
+    }
+}
+
+/// Each buffered sample's features `φ` and, once a TD pass has run, `φᵀ w` at the weights
+/// `w_last` of that pass (aligned with the replay's samples): the next pass needs
+/// `φᵀ w_prev` with `w_prev = w_last`, and takes it from here.
+#[derive(Clone, Debug)]
+struct Products {
+    rows: VecDeque<([f64; NZ], Option<f64>)>,
+    w_last: Option<[f64; NZ]>,
+}
+
+impl Products {
+    fn new(buffer: usize) -> Self {
+        Self {
+            rows: VecDeque::with_capacity(buffer + 2),
+            w_last: None,
+        }
+    }
+
+    /// Adds a sample's features; keeps the last `len` (the replay's sample count).
+    fn push(&mut self, phi: [f64; NZ], len: usize) {
+        self.rows.push_back((phi, None));
+        while self.rows.len() > len {
+            self.rows.pop_front();
+        }
     }
 }
 
 fn dot(a: &[f64; NZ], b: &[f64; NZ]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The TD residual from the cached products is the plain pass's, to the bit, tick after
+    /// tick while the buffer fills and wraps.
+    #[test]
+    fn the_cached_residual_is_the_plain_one() {
+        let settings = CriticSettings {
+            buffer: 40,
+            warmup: 10,
+            gamma: 0.5,
+            ..CriticSettings::default()
+        };
+        let running = [1.0; NZ];
+        let mut c = Diagonal::new(settings, [2.0; NZ], running);
+        let mut updates = 0;
+        for k in 0..200 {
+            let z: [f64; NZ] = std::array::from_fn(|i| ((k * (i + 2)) as f64 * 0.37).sin());
+            c.push(&z, 0.5 + (k as f64 * 0.1).cos().abs(), k % 57 != 0);
+            let w_prev = c.w;
+            if c.update() {
+                updates += 1;
+                assert_eq!(
+                    c.td_residual.to_bits(),
+                    c.td_rms(&c.w, &w_prev).to_bits(),
+                    "tick {k}"
+                );
+            }
+        }
+        assert!(updates > 150, "{updates} updates");
+    }
 }
