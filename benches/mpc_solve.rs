@@ -174,11 +174,22 @@ fn bench(c: &mut Criterion) {
                             rql.observe(&sample(k % 600, &rql));
                             rql.forget_plan();
                             rql.plan(&input, &mut out).unwrap();
-                            TOTAL.with(|t| { let (a, b) = t.get(); t.set((a + out.qp_iterations as u64, b + 1)) });
+                            TOTAL.with(|t| {
+                                let (a, b) = t.get();
+                                t.set((a + out.qp_iterations as u64, b + 1))
+                            });
                         })
                     },
                 );
-                TOTAL.with(|t| { let (a, b) = t.get(); eprintln!("DBG {} {name} {n} it {:.2}", model.name(), a as f64 / b as f64); t.set((0, 0)) });
+                TOTAL.with(|t| {
+                    let (a, b) = t.get();
+                    eprintln!(
+                        "DBG {} {name} {n} it {:.2}",
+                        model.name(),
+                        a as f64 / b as f64
+                    );
+                    t.set((0, 0))
+                });
             }
         }
     }
