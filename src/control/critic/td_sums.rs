@@ -62,11 +62,21 @@ impl TdSums {
     pub fn add(&mut self, p: &[f64; NZ], r: f64, pn: &[f64; NZ], sign: f64) {
         for i in 0..NZ {
             let ps = p[i] * sign;
-            for j in 0..NZ {
+            // `H` is symmetric to the bit (`(pᵢ s) pⱼ = (pⱼ s) pᵢ` exactly for s = ±1): sum
+            // its upper triangle, mirror it below.
+            for j in i..NZ {
                 neumaier(&mut self.h[(i, j)], &mut self.h_err[(i, j)], ps * p[j]);
+            }
+            for j in 0..NZ {
                 neumaier(&mut self.c[(i, j)], &mut self.c_err[(i, j)], ps * pn[j]);
             }
             neumaier(&mut self.b_r[i], &mut self.b_err[i], ps * r);
+        }
+        for i in 0..NZ {
+            for j in 0..i {
+                self.h[(i, j)] = self.h[(j, i)];
+                self.h_err[(i, j)] = self.h_err[(j, i)];
+            }
         }
         self.changes += 1;
     }
