@@ -67,7 +67,6 @@ fn problem(n: usize, delta: f64) -> (State, Vec<State>, Vec<Levers>, Vec<[bool; 
     (x0, x_des, levers, contacts)
 }
 
-thread_local! { static TOTAL: std::cell::Cell<(u64, u64)> = const { std::cell::Cell::new((0, 0)) }; }
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("mpc_tick");
     let cases = [
@@ -173,23 +172,10 @@ fn bench(c: &mut Criterion) {
                             k += 1;
                             rql.observe(&sample(k % 600, &rql));
                             rql.forget_plan();
-                            rql.plan(&input, &mut out).unwrap();
-                            TOTAL.with(|t| {
-                                let (a, b) = t.get();
-                                t.set((a + out.qp_iterations as u64, b + 1))
-                            });
+                            rql.plan(&input, &mut out).unwrap()
                         })
                     },
                 );
-                TOTAL.with(|t| {
-                    let (a, b) = t.get();
-                    eprintln!(
-                        "DBG {} {name} {n} it {:.2}",
-                        model.name(),
-                        a as f64 / b as f64
-                    );
-                    t.set((0, 0))
-                });
             }
         }
     }
