@@ -184,17 +184,12 @@ impl Diagonal {
     /// sample's features and its two products formed once (a transition's `φ′ᵀ w_target`
     /// is the next sample's), the same arithmetic as summing over the pairs.
     pub fn td_loss(&self, w: &[f64; NZ], w_target: &[f64; NZ]) -> f64 {
-        let (g, set) = (self.settings.gamma, self.settings.features);
-        let mut previous: Option<(f64, f64)> = None; // (φᵀ w, r) of the sample before
-        let mut sum = -0.0;
-        for (z, r, continues) in self.replay.samples() {
+        let set = self.settings.features;
+        let samples = self.replay.samples().map(|(z, r, continues)| {
             let p = features(z, set);
-            if let (true, Some((pw, pr))) = (continues, previous) {
-                sum += (pw - pr - g * dot(&p, w_target)).powi(2);
-            }
-            previous = Some((dot(&p, w), r));
-        }
-        0.5 * sum
+            (r, continues, dot(&p, w), dot(&p, w_target))
+        });
+        0.5 * td_square_sum(self.settings.gamma, samples)
     }
 
     /// One critic update (a no-op during warm-up, and always when `learn` is off). Returns
@@ -263,23 +258,38 @@ impl Diagonal {
         }
         let (replay, products) = (&self.replay, &mut self.products);
         let reuse = products.w_last == Some(*w_prev);
-        let mut previous: Option<(f64, f64)> = None; // (φᵀ w, r) of the sample before
-        let mut sum = -0.0;
-        for ((_, r, continues), row) in replay.samples().zip(products.rows.iter_mut()) {
-            if let (true, Some((pw, pr))) = (continues, previous) {
-                let target = match row.1 {
-                    Some(v) if reuse => v,
-                    _ => dot(&row.0, w_prev),
-                };
-                sum += (pw - pr - g * target).powi(2);
-            }
-            let a = dot(&row.0, &w);
-            row.1 = Some(a);
-            previous = Some((a, r));
-        }
+        let samples =
+            replay
+                .samples()
+                .zip(products.rows.iter_mut())
+                .map(|((_, r, continues), row)| {
+                    let target = match row.1 {
+                        Some(v) if reuse => v,
+                        _ => dot(&row.0, w_prev),
+                    };
+                    let a = dot(&row.0, &w);
+                    row.1 = Some(a);
+                    (r, continues, a, target)
+                });
+        let sum = td_square_sum(g, samples);
         products.w_last = Some(w);
         (2.0 * (0.5 * sum) / self.transitions() as f64).sqrt()
     }
+}
+
+/// `Σ e_k²` over the buffered transitions, from each sample's `(r, continues, φᵀ w,
+/// φᵀ w_target)` in buffer order: `e_k = φ_kᵀ w − r_k − γ φ_{k+1}ᵀ w_target` for each sample
+/// `k + 1` that continues sample `k`.
+fn td_square_sum(gamma: f64, samples: impl Iterator<Item = (f64, bool, f64, f64)>) -> f64 {
+    let mut previous: Option<(f64, f64)> = None; // (φᵀ w, r) of the sample before
+    let mut sum = -0.0;
+    for (r, continues, pw_now, target) in samples {
+        if let (true, Some((pw, pr))) = (continues, previous) {
+            sum += (pw - pr - gamma * target).powi(2);
+        }
+        previous = Some((pw_now, r));
+    }
+    sum
 }
 
 /// Each buffered sample's features `φ` and, once a TD pass has run, `φᵀ w` at the weights
