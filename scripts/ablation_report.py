@@ -12,7 +12,7 @@ import csv
 import sys
 from collections import defaultdict
 
-from studylib import aggregate, fmt, interval, spread, write_report
+from studylib import aggregate, fmt, interval, spread, with_fraction, write_report
 
 def main(out, doc=None):
     rows = list(csv.DictReader(open(f"{out}/results.csv")))
@@ -50,7 +50,7 @@ def main(out, doc=None):
             cells = []
             for n in horizons:
                 m, h, frac = cell(plant, v, n, "mean_running_cost")
-                cells.append(fmt(m, h) + (f" [{frac:.1f}]" if frac < 1 else ""))
+                cells.append(with_fraction(fmt(m, h), frac, 1))
             lines.append(f"| {v} | " + " | ".join(cells) + " |")
         lines += ["", "RMS roll (°):", "",
                   "| variant | " + " | ".join(f"N = {n}" for n in horizons) + " |",

@@ -31,7 +31,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from studylib import fmt, paired as studylib_paired, spread, write_report
+from studylib import fmt, paired as studylib_paired, spread, with_fraction, write_report
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 BIN = os.path.join(os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")), "release", "quadlab")
@@ -262,7 +262,7 @@ def main(out, doc=None):
     def cell(v):
         m, h, n = spread(list(cost[v].values()))
         frac = sum(done[v]) / len(done[v])
-        return fmt(m, h) + (f" [{frac:.2f}]" if frac < 1 else "")
+        return with_fraction(fmt(m, h), frac)
 
     def paired(a, b):
         return studylib_paired(cost[a], cost[b])

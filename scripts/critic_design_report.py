@@ -17,7 +17,7 @@ import os
 import sys
 from collections import defaultdict
 
-from studylib import fmt, spread, write_report
+from studylib import fmt, spread, with_fraction, write_report
 
 KNOBS = [("γ_c", 1), ("floor", 2), ("bound", 3), ("buffer", 4)]
 LABEL = {"floor": "Q ≥ r floor on", "nofloor": "no floor", "blind": "w_max = 1e6 (unit-blind)",
@@ -51,7 +51,7 @@ def main(out, doc=None):
     def cell(v, n):
         m, h, _ = spread(list(cost[(v, n)].values()))
         frac = sum(done[(v, n)]) / len(done[(v, n)])
-        return fmt(m, h) + (f" [{frac:.2f}]" if frac < 1 else "")
+        return with_fraction(fmt(m, h), frac)
 
     def paired(a, b, n):
         sa, sb = cost[(a, n)], cost[(b, n)]

@@ -13,7 +13,7 @@ import os
 import sys
 from collections import defaultdict
 
-from studylib import fmt, paired, write_report
+from studylib import completed, fmt, paired, with_fraction, write_report
 
 LR = "controller.critic.learning_rate"
 
@@ -38,8 +38,7 @@ def main(out, doc=None):
                     a, b = cost[(f"{cond}_{model}", n, lr)], cost[(f"{cond}_fixed1", n, lr)]
                     m, h, _ = paired(a, b)
                     d = done[(f"{cond}_{model}", n, lr)]
-                    frac = sum(d.values()) / max(1, len(d))
-                    cells.append(fmt(m, h) + (f" [{frac:.1f}]" if frac < 1 else ""))
+                    cells.append(with_fraction(fmt(m, h), completed(d), 1))
                 lines.append(f"| {cond} | {model} | {lr:g} | " + " | ".join(cells) + " |")
     write_report(out, lines, doc)
 

@@ -19,7 +19,8 @@ import os
 import sys
 from collections import defaultdict
 
-from studylib import aggregate, fmt, interval, paired as studylib_paired, spread, write_report
+from studylib import (aggregate, fmt, interval, paired as studylib_paired, spread,
+                      with_fraction, write_report)
 
 CONDITIONS = ["nominal", "payload4", "latency20ms", "latency20ms_comp", "floor_mu04", "rough3cm",
               "exact", "kf"]
@@ -55,7 +56,7 @@ def main(out, doc=None):
     def cell(v, n):
         # The cell's mean and interval as the study computed them (aggregate.csv).
         m, h, frac = interval(agg.get((v, str(n))), "mean_running_cost")
-        return fmt(m, h) + (f" [{frac:.2f}]" if frac < 1 else "")
+        return with_fraction(fmt(m, h), frac)
 
     def paired(a, b, n):
         return studylib_paired(cost[(a, n)], cost[(b, n)])

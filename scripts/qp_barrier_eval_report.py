@@ -16,7 +16,7 @@ import re
 import sys
 from collections import defaultdict
 
-from studylib import fmt, paired, spread, write_report
+from studylib import completed, fmt, paired, spread, with_fraction, write_report
 
 
 def main(out, doc=None):
@@ -54,8 +54,7 @@ def main(out, doc=None):
 
     def cell(key):
         m, h, _ = spread(list(cost[key].values()))
-        frac = sum(done[key].values()) / max(1, len(done[key]))
-        return fmt(m, h) + (f" [{frac:.2f}]" if frac < 1 else "")
+        return with_fraction(fmt(m, h), completed(done[key]))
 
     for c in sorted({k[0] for k in cost}, key=lambda c: (not c.startswith("mpc"), c)):
         for n in sorted({k[1] for k in cost if k[0] == c}):

@@ -13,7 +13,7 @@ import re
 import sys
 from collections import defaultdict
 
-from studylib import fmt, paired, spread, write_report
+from studylib import completed, fmt, paired, spread, with_fraction, write_report
 
 
 def main(out, doc=None):
@@ -38,8 +38,7 @@ def main(out, doc=None):
                 m, h, _ = spread(list(base.values()))
             else:
                 m, h, _ = paired(got, base)
-            frac = sum(done[(c, n)].values()) / max(1, len(done[(c, n)]))
-            cells.append(fmt(m, h) + (f" [{frac:.2f}]" if frac < 1 else ""))
+            cells.append(with_fraction(fmt(m, h), completed(done[(c, n)])))
         lines.append(f"| {c:g} | " + " | ".join(cells) + " |")
     write_report(out, lines, doc)
 

@@ -16,7 +16,7 @@ import os
 import sys
 from collections import defaultdict
 
-from studylib import fmt, paired, spread, write_report
+from studylib import fmt, paired, spread, with_fraction, write_report
 
 #: The swept key, its default and what the page calls it.
 KNOBS = [("controller.qp_tolerance", 1e-6, "interior-point tolerance"),
@@ -56,7 +56,7 @@ def main(out, doc=None):
                 m, h, _ = paired(c, base)
                 it = sum(iters[(v, n, t)].values()) / len(c)
                 frac = sum(done[(v, n, t)].values()) / max(1, len(c))
-                cells.append(f"{fmt(m, h)}, {it:.2f} it" + (f" [{frac:.1f}]" if frac < 1 else ""))
+                cells.append(with_fraction(f"{fmt(m, h)}, {it:.2f} it", frac, 1))
             lines.append(f"| {v} | {n} | " + " | ".join(cells) + " |")
     write_report(out, lines, doc)
 

@@ -37,6 +37,16 @@ def fmt(m, h, digits=3):
     return f"{m:.{digits}g} ± {h:.2g}"
 
 
+def completed(done):
+    """The completed fraction of a `{seed: completed}` dict (0 when empty)."""
+    return sum(done.values()) / max(1, len(done))
+
+
+def with_fraction(text, frac, digits=2):
+    """`text` with the completed fraction in brackets when it is below 1."""
+    return text + (f" [{frac:.{digits}f}]" if frac < 1 else "")
+
+
 def write_report(out, lines, doc=None):
     """Writes `lines` to OUT/report.md (and to `doc`, a results page, if given) and prints them."""
     text = "\n".join(lines) + "\n"
