@@ -23,8 +23,6 @@
 //! telescopes to zero while the right side grows without bound: no fixed point exists and
 //! the weights run to their upper bound. γ < 1 makes the TD operator a contraction.
 
-use std::collections::VecDeque;
-
 use nalgebra::{SMatrix, SVector};
 
 use super::box_qp::bounded_quadratic_min;
@@ -43,9 +41,10 @@ pub struct Diagonal {
     running: [f64; NZ],
     replay: Replay,
     sums: TdSums,
-    products: Products,
     updates: usize,
-    td_residual: f64,
+    /// `w_prev` of the last update: the TD residual it reports is `td_rms(w, w_prev)`,
+    /// computed when a report is asked for (telemetry only; the weights never read it).
+    residual_target: Option<[f64; NZ]>,
     w_initial: [f64; NZ],
     td_residual_first: f64,
 }
@@ -78,14 +77,13 @@ impl Diagonal {
         Self {
             replay: Replay::new(settings.buffer),
             sums: TdSums::default(),
-            products: Products::new(settings.buffer),
             settings,
             w,
             lower,
             upper,
             running,
             updates: 0,
-            td_residual: 0.0,
+            residual_target: None,
             w_initial: w,
             td_residual_first: f64::NAN,
         }
@@ -110,7 +108,9 @@ impl Diagonal {
     pub fn report(&self) -> CriticReport {
         CriticReport {
             weights: self.w,
-            td_residual: self.td_residual,
+            td_residual: self
+                .residual_target
+                .map_or(0.0, |w_prev| self.td_rms(&self.w, &w_prev)),
             buffer_fill: self.transitions(),
             updates: self.updates,
             initial_weights: self.w_initial,
@@ -149,7 +149,6 @@ impl Diagonal {
                 let sign = if entered { 1.0 } else { -1.0 };
                 sums.add(&features(z, set), r, &features(zn, set), sign);
             });
-        self.products.push(features(z, set), self.replay.len());
         // Afresh every M changes: the subtractions' round-off cannot build up.
         if self.sums.changes() >= self.settings.buffer {
             self.resum();
@@ -184,12 +183,17 @@ impl Diagonal {
     /// sample's features and its two products formed once (a transition's `φ′ᵀ w_target`
     /// is the next sample's), the same arithmetic as summing over the pairs.
     pub fn td_loss(&self, w: &[f64; NZ], w_target: &[f64; NZ]) -> f64 {
-        let set = self.settings.features;
-        let samples = self.replay.samples().map(|(z, r, continues)| {
+        let (g, set) = (self.settings.gamma, self.settings.features);
+        let mut previous: Option<(f64, f64)> = None; // (φᵀ w, r) of the sample before
+        let mut sum = -0.0;
+        for (z, r, continues) in self.replay.samples() {
             let p = features(z, set);
-            (r, continues, dot(&p, w), dot(&p, w_target))
-        });
-        0.5 * td_square_sum(self.settings.gamma, samples)
+            if let (true, Some((pw, pr))) = (continues, previous) {
+                sum += (pw - pr - g * dot(&p, w_target)).powi(2);
+            }
+            previous = Some((dot(&p, w), r));
+        }
+        0.5 * sum
     }
 
     /// One critic update (a no-op during warm-up, and always when `learn` is off). Returns
@@ -243,78 +247,8 @@ impl Diagonal {
             self.w[i] = (ws[i] / s[i]).clamp(self.lower[i], self.upper[i]);
         }
         self.updates += 1;
-        self.td_residual = self.td_rms_after_update(&w_prev);
+        self.residual_target = Some(w_prev);
         true
-    }
-
-    /// [`Diagonal::td_rms`]`(w, w_prev)` at the new weights, with each sample's features and
-    /// its product with `w_prev` from the last pass (the same numbers, recomputed where
-    /// they are not cached), keeping the products with `w` for the next.
-    fn td_rms_after_update(&mut self, w_prev: &[f64; NZ]) -> f64 {
-        let (g, w) = (self.settings.gamma, self.w);
-        if self.products.rows.len() != self.replay.len() {
-            // (Never, as the two are pushed together; the plain pass is the same number.)
-            return self.td_rms(&w, w_prev);
-        }
-        let (replay, products) = (&self.replay, &mut self.products);
-        let reuse = products.w_last == Some(*w_prev);
-        let samples =
-            replay
-                .samples()
-                .zip(products.rows.iter_mut())
-                .map(|((_, r, continues), row)| {
-                    let target = match row.1 {
-                        Some(v) if reuse => v,
-                        _ => dot(&row.0, w_prev),
-                    };
-                    let a = dot(&row.0, &w);
-                    row.1 = Some(a);
-                    (r, continues, a, target)
-                });
-        let sum = td_square_sum(g, samples);
-        products.w_last = Some(w);
-        (2.0 * (0.5 * sum) / self.transitions() as f64).sqrt()
-    }
-}
-
-/// `Σ e_k²` over the buffered transitions, from each sample's `(r, continues, φᵀ w,
-/// φᵀ w_target)` in buffer order: `e_k = φ_kᵀ w − r_k − γ φ_{k+1}ᵀ w_target` for each sample
-/// `k + 1` that continues sample `k`.
-fn td_square_sum(gamma: f64, samples: impl Iterator<Item = (f64, bool, f64, f64)>) -> f64 {
-    let mut previous: Option<(f64, f64)> = None; // (φᵀ w, r) of the sample before
-    let mut sum = -0.0;
-    for (r, continues, pw_now, target) in samples {
-        if let (true, Some((pw, pr))) = (continues, previous) {
-            sum += (pw - pr - gamma * target).powi(2);
-        }
-        previous = Some((pw_now, r));
-    }
-    sum
-}
-
-/// Each buffered sample's features `φ` and, once a TD pass has run, `φᵀ w` at the weights
-/// `w_last` of that pass (aligned with the replay's samples): the next pass needs
-/// `φᵀ w_prev` with `w_prev = w_last`, and takes it from here.
-#[derive(Clone, Debug)]
-struct Products {
-    rows: VecDeque<([f64; NZ], Option<f64>)>,
-    w_last: Option<[f64; NZ]>,
-}
-
-impl Products {
-    fn new(buffer: usize) -> Self {
-        Self {
-            rows: VecDeque::with_capacity(buffer + 2),
-            w_last: None,
-        }
-    }
-
-    /// Adds a sample's features; keeps the last `len` (the replay's sample count).
-    fn push(&mut self, phi: [f64; NZ], len: usize) {
-        self.rows.push_back((phi, None));
-        while self.rows.len() > len {
-            self.rows.pop_front();
-        }
     }
 }
 
@@ -326,10 +260,11 @@ fn dot(a: &[f64; NZ], b: &[f64; NZ]) -> f64 {
 mod tests {
     use super::*;
 
-    /// The TD residual from the cached products is the plain pass's, to the bit, tick after
-    /// tick while the buffer fills and wraps.
+    /// The reported TD residual is the pass over the buffer at the last update's weights
+    /// against the weights before it, to the bit, tick after tick while the buffer fills
+    /// and wraps (it is computed when the report is asked for, not in the update).
     #[test]
-    fn the_cached_residual_is_the_plain_one() {
+    fn the_reported_residual_is_that_of_the_last_update() {
         let settings = CriticSettings {
             buffer: 40,
             warmup: 10,
@@ -338,6 +273,7 @@ mod tests {
         };
         let running = [1.0; NZ];
         let mut c = Diagonal::new(settings, [2.0; NZ], running);
+        assert_eq!(c.report().td_residual, 0.0, "no update yet");
         let mut updates = 0;
         for k in 0..200 {
             let z: [f64; NZ] = std::array::from_fn(|i| ((k * (i + 2)) as f64 * 0.37).sin());
@@ -345,9 +281,11 @@ mod tests {
             let w_prev = c.w;
             if c.update() {
                 updates += 1;
+                let plain = c.td_rms(&c.w, &w_prev);
+                assert!(plain > 0.0, "tick {k}");
                 assert_eq!(
-                    c.td_residual.to_bits(),
-                    c.td_rms(&c.w, &w_prev).to_bits(),
+                    c.report().td_residual.to_bits(),
+                    plain.to_bits(),
                     "tick {k}"
                 );
             }
