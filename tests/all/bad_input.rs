@@ -26,6 +26,8 @@ fn out_of_range_and_non_finite_values_name_their_key() {
         ("plant.contact_threshold=0", "`plant.contact_threshold` = 0 is out of range (allowed: (0, 1000] N)"),
         ("plant.contact_threshold=inf", "`plant.contact_threshold` = inf is out of range (allowed: (0, 1000] N)"),
         ("controller.qp_barrier=-1", "`controller.qp_barrier` = -1 is out of range (allowed: [0, 1])"),
+        ("controller.qp_barrier_per_step=0.02", "`controller.qp_barrier_per_step` = 0.02 is out of range (allowed: [0, 0.01])"),
+        ("controller.qp_barrier_per_step=nan", "`controller.qp_barrier_per_step` = NaN is out of range (allowed: [0, 0.01])"),
         ("controller.latency_s=-0.01", "`controller.latency_s` = -0.01 is out of range (allowed: [0, 1] s)"),
         ("commands=[{t = 0.0, gait = \"gallop\"}]", "`commands[0].gait` = \"gallop\" is out of range (allowed: one of stand, trot, pace, bound, walk, pronk)"),
         ("swing.lead=0.5", "`swing.lead` = 0.5 is out of range (allowed: [0, 0.1] s)"),
