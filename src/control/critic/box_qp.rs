@@ -19,23 +19,30 @@ pub fn bounded_quadratic_min<const D: usize>(
     for _ in 0..(10 * D + 10) {
         // Newton point on the free set with the fixed ones held: the free block of H with
         // an identity on the fixed rows (block diagonal, so the free part is exact).
-        let hff = SMatrix::<f64, D, D>::from_fn(|r, c| match (fixed[r], fixed[c]) {
-            (false, false) => h[(r, c)],
-            (true, true) if r == c => 1.0,
-            _ => 0.0,
+        let mut factor: [[f64; D]; D] = std::array::from_fn(|c| {
+            std::array::from_fn(|r| match (fixed[r], fixed[c]) {
+                (false, false) => h[(r, c)],
+                (true, true) if r == c => 1.0,
+                _ => 0.0,
+            })
         });
         let rhs = SVector::<f64, D>::from_fn(|i, _| {
             if fixed[i] {
-                w[i]
-            } else {
-                b[i] - (0..D)
-                    .filter(|&j| fixed[j])
-                    .map(|j| h[(i, j)] * w[j])
-                    .sum::<f64>()
+                return w[i];
             }
+            // Σ over the fixed j of h_ij w_j, in order from −0 (as `Iterator::sum` does).
+            let mut held = -0.0;
+            for j in 0..D {
+                if fixed[j] {
+                    held += h[(i, j)] * w[j];
+                }
+            }
+            b[i] - held
         });
-        let Some(chol) = hff.cholesky() else { return w };
-        let target = chol.solve(&rhs);
+        if !cholesky(&mut factor) {
+            return w;
+        }
+        let target = SVector::<f64, D>::from(cholesky_solve(&factor, rhs.into()));
         // Step toward the Newton point, stopping at the first bound.
         let mut alpha: f64 = 1.0;
         let mut blocking = None;
@@ -79,9 +86,119 @@ pub fn bounded_quadratic_min<const D: usize>(
     w
 }
 
+/// Overwrites the lower triangle of `a` (columns: `a[c][r]` is row r, column c) with its
+/// Cholesky factor L, `a = L Lᵀ`; false if a pivot is not positive. The arithmetic is
+/// nalgebra's `Cholesky::new`, operation for operation (its column updates `y ← y + (−l)·x`
+/// and its divisions by the pivot), on fixed arrays instead of its generic column views:
+/// the same factor to the bit, without their per-column overhead.
+fn cholesky<const D: usize>(a: &mut [[f64; D]; D]) -> bool {
+    for j in 0..D {
+        let (done, rest) = a.split_at_mut(j);
+        let col_j = &mut rest[0];
+        for col_k in done.iter() {
+            let factor = -col_k[j];
+            for i in j..D {
+                col_j[i] += factor * col_k[i];
+            }
+        }
+        let pivot = col_j[j];
+        // nalgebra refuses a zero pivot and one whose square root is not real.
+        if pivot.is_nan() || pivot <= 0.0 {
+            return false;
+        }
+        let denom = pivot.sqrt();
+        col_j[j] = denom;
+        for v in &mut col_j[j + 1..] {
+            *v /= denom;
+        }
+    }
+    true
+}
+
+/// `x` with `L Lᵀ x = b` for the factor of [`cholesky`]: nalgebra's `Cholesky::solve`,
+/// operation for operation (forward substitution by column updates; back substitution by
+/// its dot product, eight interleaved partial sums and then the tail in order).
+fn cholesky_solve<const D: usize>(l: &[[f64; D]; D], mut b: [f64; D]) -> [f64; D] {
+    for i in 0..D {
+        let coeff = b[i] / l[i][i];
+        b[i] = coeff;
+        for k in i + 1..D {
+            b[k] += -coeff * l[i][k];
+        }
+    }
+    for i in (0..D).rev() {
+        let (x, y) = (&l[i][i + 1..], &b[i + 1..]);
+        let mut acc = [0.0; 8];
+        let mut k = 0;
+        while x.len() - k >= 8 {
+            for (m, a) in acc.iter_mut().enumerate() {
+                *a += x[k + m] * y[k + m];
+            }
+            k += 8;
+        }
+        let mut dot = 0.0;
+        for m in 0..4 {
+            dot += acc[m] + acc[m + 4];
+        }
+        for m in k..x.len() {
+            dot += x[m] * y[m];
+        }
+        b[i] = (b[i] - dot) / l[i][i];
+    }
+    b
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_cholesky_and_its_solve_are_nalgebras_to_the_bit() {
+        // Symmetric positive definite 15 × 15 problems spanning the critic's scales, with
+        // and without rows pinned to the identity (the active set's fixed variables).
+        let mut seed = 7u64;
+        let mut uniform = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for case in 0..200 {
+            let g = SMatrix::<f64, 15, 15>::from_fn(|_, _| uniform());
+            let scale =
+                SVector::<f64, 15>::from_fn(|i, _| 10f64.powi((i as i32 * 7 + case) % 9 - 4));
+            let spd = g * g.transpose() + SMatrix::<f64, 15, 15>::identity() * 0.01;
+            let fixed: [bool; 15] =
+                std::array::from_fn(|i| case % 3 == 0 && (i * 5 + case as usize).is_multiple_of(4));
+            let m = SMatrix::<f64, 15, 15>::from_fn(|r, c| match (fixed[r], fixed[c]) {
+                (false, false) => spd[(r, c)] * scale[r] * scale[c],
+                (true, true) if r == c => 1.0,
+                _ => 0.0,
+            });
+            let b = SVector::<f64, 15>::from_fn(|_, _| uniform() * 100.0);
+            let theirs = m.cholesky().expect("positive definite");
+            let mut ours = m.data.0;
+            assert!(cholesky(&mut ours));
+            for c in 0..15 {
+                for r in c..15 {
+                    assert_eq!(
+                        ours[c][r].to_bits(),
+                        theirs.l_dirty()[(r, c)].to_bits(),
+                        "{case}: L[{r},{c}]"
+                    );
+                }
+            }
+            let x = cholesky_solve(&ours, b.into());
+            let x_theirs = theirs.solve(&b);
+            for i in 0..15 {
+                assert_eq!(x[i].to_bits(), x_theirs[i].to_bits(), "{case}: x[{i}]");
+            }
+        }
+        let mut singular = [[0.0; 2]; 2];
+        assert!(!cholesky(&mut singular));
+        let mut indefinite = [[1.0, 2.0], [2.0, 1.0]];
+        assert!(!cholesky(&mut indefinite));
+    }
 
     #[test]
     fn box_qp_matches_brute_force_on_a_small_problem() {

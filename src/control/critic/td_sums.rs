@@ -60,23 +60,26 @@ impl TdSums {
 
     /// Adds (`sign` = 1) or subtracts (`sign` = −1) one transition.
     pub fn add(&mut self, p: &[f64; NZ], r: f64, pn: &[f64; NZ], sign: f64) {
-        for i in 0..NZ {
-            let ps = p[i] * sign;
-            // `H` is symmetric to the bit (`(pᵢ s) pⱼ = (pⱼ s) pᵢ` exactly for s = ±1): sum
-            // its upper triangle, mirror it below.
-            for j in i..NZ {
-                neumaier(&mut self.h[(i, j)], &mut self.h_err[(i, j)], ps * p[j]);
+        let ps: [f64; NZ] = std::array::from_fn(|i| p[i] * sign);
+        // Column by column (nalgebra stores columns contiguously): entry (i, j) gets
+        // `(pᵢ s) pⱼ` for H and `(pᵢ s) p′ⱼ` for C. H is symmetric to the bit
+        // (`(pᵢ s) pⱼ = (pⱼ s) pᵢ` exactly for s = ±1): only its upper triangle is summed,
+        // and `h()` mirrors it.
+        let (h, h_err) = (self.h.as_mut_slice(), self.h_err.as_mut_slice());
+        let (c, c_err) = (self.c.as_mut_slice(), self.c_err.as_mut_slice());
+        for j in 0..NZ {
+            let col = j * NZ;
+            let (hc, hc_err) = (&mut h[col..=col + j], &mut h_err[col..=col + j]);
+            for ((s, e), x) in hc.iter_mut().zip(hc_err.iter_mut()).zip(&ps) {
+                compensated_add(s, e, x * p[j]);
             }
-            for j in 0..NZ {
-                neumaier(&mut self.c[(i, j)], &mut self.c_err[(i, j)], ps * pn[j]);
+            let (cc, cc_err) = (&mut c[col..col + NZ], &mut c_err[col..col + NZ]);
+            for ((s, e), x) in cc.iter_mut().zip(cc_err.iter_mut()).zip(&ps) {
+                compensated_add(s, e, x * pn[j]);
             }
-            neumaier(&mut self.b_r[i], &mut self.b_err[i], ps * r);
         }
         for i in 0..NZ {
-            for j in 0..i {
-                self.h[(i, j)] = self.h[(j, i)];
-                self.h_err[(i, j)] = self.h_err[(j, i)];
-            }
+            compensated_add(&mut self.b_r[i], &mut self.b_err[i], ps[i] * r);
         }
         self.changes += 1;
     }
@@ -88,7 +91,8 @@ impl TdSums {
 
     /// `Σ φ φᵀ`.
     pub fn h(&self) -> Mat {
-        self.h + self.h_err
+        let upper = self.h + self.h_err;
+        Mat::from_fn(|i, j| upper[(i.min(j), i.max(j))])
     }
 
     /// `Σ φ (r + γ φ′ᵀ w_target)`: the right-hand side of the normal equations.
@@ -97,15 +101,15 @@ impl TdSums {
     }
 }
 
-/// Adds `x` to the sum `s` with its running compensation `e` (Neumaier's variant of Kahan
-/// summation: the true sum is `s + e`).
-fn neumaier(s: &mut f64, e: &mut f64, x: f64) {
+/// Adds `x` to the sum `s` with its running compensation `e` (compensated summation: the
+/// true sum is `s + e`). The rounding error of `s + x` is taken exactly by Knuth's
+/// branch-free two-sum; it is the same number Neumaier's branch on `|s| ≥ |x|` takes (both
+/// are exact for finite values), so the sums are Neumaier's to the bit.
+#[inline(always)]
+fn compensated_add(s: &mut f64, e: &mut f64, x: f64) {
     let t = *s + x;
-    *e += if s.abs() >= x.abs() {
-        (*s - t) + x
-    } else {
-        (x - t) + *s
-    };
+    let x_part = t - *s;
+    *e += (*s - (t - x_part)) + (x - x_part);
     *s = t;
 }
 
@@ -119,6 +123,33 @@ mod tests {
             let scale = 10f64.powi(i as i32 % 9 - 4);
             scale * (1.0 + ((k * 7 + i * 13) as f64 * 0.61).sin())
         })
+    }
+
+    #[test]
+    fn the_two_sum_takes_neumaiers_compensation_to_the_bit() {
+        // Neumaier's variant: Fast2Sum with the larger term first.
+        let neumaier = |s: &mut f64, e: &mut f64, x: f64| {
+            let t = *s + x;
+            *e += if s.abs() >= x.abs() {
+                (*s - t) + x
+            } else {
+                (x - t) + *s
+            };
+            *s = t;
+        };
+        let (mut a, mut b) = ((0.0, 0.0), (0.0, 0.0));
+        for k in 0..20_000i32 {
+            // Terms of both signs over 16 decades, so each branch is taken and cancels.
+            let x = (k as f64 * 0.37).sin() * 10f64.powi(k % 17 - 8);
+            neumaier(&mut a.0, &mut a.1, x);
+            compensated_add(&mut b.0, &mut b.1, x);
+            assert_eq!(
+                (a.0.to_bits(), a.1.to_bits()),
+                (b.0.to_bits(), b.1.to_bits()),
+                "{k}"
+            );
+        }
+        assert!(a.1 != 0.0);
     }
 
     #[test]
