@@ -19,13 +19,18 @@ pub fn bounded_quadratic_min<const D: usize>(
     for _ in 0..(10 * D + 10) {
         // Newton point on the free set with the fixed ones held: the free block of H with
         // an identity on the fixed rows (block diagonal, so the free part is exact).
-        let mut factor: [[f64; D]; D] = std::array::from_fn(|c| {
-            std::array::from_fn(|r| match (fixed[r], fixed[c]) {
-                (false, false) => h[(r, c)],
-                (true, true) if r == c => 1.0,
-                _ => 0.0,
-            })
-        });
+        let mut factor = [[0.0; D]; D];
+        for (c, col) in factor.iter_mut().enumerate() {
+            if fixed[c] {
+                col[c] = 1.0;
+                continue;
+            }
+            for (r, v) in col.iter_mut().enumerate() {
+                if !fixed[r] {
+                    *v = h[(r, c)];
+                }
+            }
+        }
         let rhs = SVector::<f64, D>::from_fn(|i, _| {
             if fixed[i] {
                 return w[i];
@@ -46,7 +51,10 @@ pub fn bounded_quadratic_min<const D: usize>(
         // Step toward the Newton point, stopping at the first bound.
         let mut alpha: f64 = 1.0;
         let mut blocking = None;
-        for i in (0..D).filter(|&i| !fixed[i]) {
+        for i in 0..D {
+            if fixed[i] {
+                continue;
+            }
             let d = target[i] - w[i];
             let limit = if d < 0.0 {
                 (lo[i] - w[i]) / d
@@ -60,8 +68,10 @@ pub fn bounded_quadratic_min<const D: usize>(
                 blocking = Some(i);
             }
         }
-        for i in (0..D).filter(|&i| !fixed[i]) {
-            w[i] += alpha * (target[i] - w[i]);
+        for i in 0..D {
+            if !fixed[i] {
+                w[i] += alpha * (target[i] - w[i]);
+            }
         }
         if let Some(i) = blocking {
             w[i] = if (w[i] - lo[i]).abs() <= (hi[i] - w[i]).abs() {
@@ -74,10 +84,17 @@ pub fn bounded_quadratic_min<const D: usize>(
         }
         // At the free-set optimum: release a bound whose gradient points inside.
         let grad = h * w - b;
-        let release = (0..D)
-            .filter(|&i| fixed[i])
-            .filter(|&i| (w[i] <= lo[i] && grad[i] < 0.0) || (w[i] >= hi[i] && grad[i] > 0.0))
-            .max_by(|&i, &j| grad[i].abs().total_cmp(&grad[j].abs()));
+        // The largest such gradient; the last of equal ones.
+        let mut release: Option<usize> = None;
+        for i in 0..D {
+            let inward = (w[i] <= lo[i] && grad[i] < 0.0) || (w[i] >= hi[i] && grad[i] > 0.0);
+            if fixed[i]
+                && inward
+                && release.is_none_or(|r| grad[i].abs().total_cmp(&grad[r].abs()).is_ge())
+            {
+                release = Some(i);
+            }
+        }
         match release {
             Some(i) => fixed[i] = false,
             None => return w,
@@ -95,11 +112,28 @@ fn cholesky<const D: usize>(a: &mut [[f64; D]; D]) -> bool {
     for j in 0..D {
         let (done, rest) = a.split_at_mut(j);
         let col_j = &mut rest[0];
-        for col_k in done.iter() {
-            let factor = -col_k[j];
-            for i in j..D {
-                col_j[i] += factor * col_k[i];
+        // Entry i of column j takes `+= (−l_jk) l_ik` for k = 0, 1, …, j − 1 in order, as in
+        // nalgebra's column-by-column updates; here four rows at a time are carried in
+        // registers through the k loop (the same operations on each entry, in the same
+        // order, without a pass over the column per k).
+        let mut i = j;
+        while i + 4 <= D {
+            let mut acc = [col_j[i], col_j[i + 1], col_j[i + 2], col_j[i + 3]];
+            for col_k in done.iter() {
+                let factor = -col_k[j];
+                for (m, a) in acc.iter_mut().enumerate() {
+                    *a += factor * col_k[i + m];
+                }
             }
+            col_j[i..i + 4].copy_from_slice(&acc);
+            i += 4;
+        }
+        for r in i..D {
+            let mut acc = col_j[r];
+            for col_k in done.iter() {
+                acc += -col_k[j] * col_k[r];
+            }
+            col_j[r] = acc;
         }
         let pivot = col_j[j];
         // nalgebra refuses a zero pivot and one whose square root is not real.

@@ -19,29 +19,28 @@ use super::NZ;
 type Mat = SMatrix<f64, NZ, NZ>;
 type Vec15 = SVector<f64, NZ>;
 
-/// The sums (see the module docs).
+/// Entries of H's upper triangle, of C, of `b_r`, and of all three.
+const NH: usize = NZ * (NZ + 1) / 2;
+const NC: usize = NZ * NZ;
+const NS: usize = NH + NC + NZ;
+
+/// The sums (see the module docs), flat: H's upper triangle column by column (entry
+/// (i, j), i ≤ j, at `j (j + 1) / 2 + i`), then C column by column (at `NH + j NZ + i`),
+/// then `b_r`, so that a change is one pass over one array.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TdSums {
-    h: Mat,
-    c: Mat,
-    b_r: Vec15,
-    // Neumaier compensations of each sum: an entry's subtractions leave no round-off
+    sum: [f64; NS],
+    // Neumaier compensations of each entry: an entry's subtractions leave no round-off
     // larger than its own last bit.
-    h_err: Mat,
-    c_err: Mat,
-    b_err: Vec15,
+    err: [f64; NS],
     changes: usize,
 }
 
 impl Default for TdSums {
     fn default() -> Self {
         Self {
-            h: Mat::zeros(),
-            c: Mat::zeros(),
-            b_r: Vec15::zeros(),
-            h_err: Mat::zeros(),
-            c_err: Mat::zeros(),
-            b_err: Vec15::zeros(),
+            sum: [0.0; NS],
+            err: [0.0; NS],
             changes: 0,
         }
     }
@@ -58,28 +57,32 @@ impl TdSums {
         s
     }
 
-    /// Adds (`sign` = 1) or subtracts (`sign` = −1) one transition.
+    /// Adds (`sign` = 1) or subtracts (`sign` = −1) one transition: entry (i, j) of H gets
+    /// `(pᵢ s) pⱼ`, of C `(pᵢ s) p′ⱼ`, and `b_r`'s entry i `(pᵢ s) r`. H is symmetric to the
+    /// bit (`(pᵢ s) pⱼ = (pⱼ s) pᵢ` exactly for s = ±1): only its upper triangle is summed,
+    /// and `h()` mirrors it.
     pub fn add(&mut self, p: &[f64; NZ], r: f64, pn: &[f64; NZ], sign: f64) {
         let ps: [f64; NZ] = std::array::from_fn(|i| p[i] * sign);
-        // Column by column (nalgebra stores columns contiguously): entry (i, j) gets
-        // `(pᵢ s) pⱼ` for H and `(pᵢ s) p′ⱼ` for C. H is symmetric to the bit
-        // (`(pᵢ s) pⱼ = (pⱼ s) pᵢ` exactly for s = ±1): only its upper triangle is summed,
-        // and `h()` mirrors it.
-        let (h, h_err) = (self.h.as_mut_slice(), self.h_err.as_mut_slice());
-        let (c, c_err) = (self.c.as_mut_slice(), self.c_err.as_mut_slice());
+        let mut x = [0.0; NS];
+        let (xh, rest) = x.split_at_mut(NH);
+        let (xc, xb) = rest.split_at_mut(NC);
+        let mut k = 0;
         for j in 0..NZ {
-            let col = j * NZ;
-            let (hc, hc_err) = (&mut h[col..=col + j], &mut h_err[col..=col + j]);
-            for ((s, e), x) in hc.iter_mut().zip(hc_err.iter_mut()).zip(&ps) {
-                compensated_add(s, e, x * p[j]);
+            for (v, q) in xh[k..=k + j].iter_mut().zip(&ps) {
+                *v = q * p[j];
             }
-            let (cc, cc_err) = (&mut c[col..col + NZ], &mut c_err[col..col + NZ]);
-            for ((s, e), x) in cc.iter_mut().zip(cc_err.iter_mut()).zip(&ps) {
-                compensated_add(s, e, x * pn[j]);
+            k += j + 1;
+        }
+        for (col, pnj) in xc.chunks_exact_mut(NZ).zip(pn) {
+            for (v, q) in col.iter_mut().zip(&ps) {
+                *v = q * pnj;
             }
         }
-        for i in 0..NZ {
-            compensated_add(&mut self.b_r[i], &mut self.b_err[i], ps[i] * r);
+        for (v, q) in xb.iter_mut().zip(&ps) {
+            *v = q * r;
+        }
+        for ((s, e), x) in self.sum.iter_mut().zip(self.err.iter_mut()).zip(&x) {
+            compensated_add(s, e, *x);
         }
         self.changes += 1;
     }
@@ -91,13 +94,26 @@ impl TdSums {
 
     /// `Σ φ φᵀ`.
     pub fn h(&self) -> Mat {
-        let upper = self.h + self.h_err;
-        Mat::from_fn(|i, j| upper[(i.min(j), i.max(j))])
+        Mat::from_fn(|i, j| {
+            let (i, j) = (i.min(j), i.max(j));
+            let k = j * (j + 1) / 2 + i;
+            self.sum[k] + self.err[k]
+        })
+    }
+
+    /// `Σ φ φ′ᵀ`.
+    fn c(&self) -> Mat {
+        Mat::from_fn(|i, j| self.sum[NH + j * NZ + i] + self.err[NH + j * NZ + i])
+    }
+
+    /// `Σ φ r`.
+    fn b_r(&self) -> Vec15 {
+        Vec15::from_fn(|i, _| self.sum[NH + NC + i] + self.err[NH + NC + i])
     }
 
     /// `Σ φ (r + γ φ′ᵀ w_target)`: the right-hand side of the normal equations.
     pub fn rhs(&self, gamma: f64, w_target: &[f64; NZ]) -> Vec15 {
-        (self.b_r + self.b_err) + (self.c + self.c_err) * Vec15::from(*w_target) * gamma
+        self.b_r() + self.c() * Vec15::from(*w_target) * gamma
     }
 }
 
@@ -169,9 +185,9 @@ mod tests {
                 .all(|(x, y)| (x - y).abs() <= 1e-9 * y.abs().max(1e-12))
         };
         assert!(close(&s.h(), &fresh.h()));
-        assert!(close(&(s.c + s.c_err), &(fresh.c + fresh.c_err)));
+        assert!(close(&s.c(), &fresh.c()));
         let d = |a: &Vec15, b: &Vec15| (a - b).amax() <= 1e-9 * b.amax();
-        assert!(d(&(s.b_r + s.b_err), &(fresh.b_r + fresh.b_err)));
+        assert!(d(&s.b_r(), &fresh.b_r()));
         let w: [f64; NZ] = std::array::from_fn(|i| 0.3 + i as f64);
         assert!(d(&s.rhs(0.9, &w), &fresh.rhs(0.9, &w)));
     }
