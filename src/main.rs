@@ -350,41 +350,8 @@ fn bench(
     overrides.push(format!("duration={duration}"));
     let scenario = Scenario::locate(scenario, &overrides)?;
     let report = quadlab::sim::bench::bench(mjcf, steps, &scenario, &[5, 10, 20, 40], stop)?;
-    let raw = report.raw_steps_per_s;
-    println!("raw MuJoCo step ({}, PD hold, state extraction): {raw:.0} steps/s = {:.1} µs/step = {:.0}x real time",
-        mjcf.display(), 1e6 / raw, raw * report.timestep);
-    println!(
-        "closed loop, scenario `{}` ({} s simulated each):",
-        scenario.name, duration
-    );
-    println!(
-        "  {:>3}  {:>10}  {:>8}  {:>10}  {:>8}  {:>9}  {:>7}  {:>9}",
-        "N", "steps/s", "vs raw", "x realtime", "MPC ms", "MPC share", "IP it", "plant µs"
-    );
-    for l in &report.loops {
-        println!(
-            "  {:>3}  {:>10.0}  {:>8.3}  {:>10.1}  {:>8.3}  {:>8.1}%  {:>7.2}  {:>9.1}",
-            l.horizon,
-            l.steps_per_s,
-            l.steps_per_s / raw,
-            l.real_time_factor,
-            l.mpc_ms,
-            l.mpc_share * 100.0,
-            l.qp_iterations,
-            1e6 / raw
-        );
-    }
-    if let Some(r) = &report.recording {
-        println!(
-            "recording (N = {}, {} s): telemetry off {:.3} s wall, Rerun sink on {:.3} s wall ({:+.0} %), {:.1} MB .rrd",
-            r.horizon,
-            duration,
-            r.off_s,
-            r.on_s,
-            (r.on_s / r.off_s - 1.0) * 100.0,
-            r.bytes as f64 / 1e6
-        );
-    }
+    let table = quadlab::sim::bench_table::table(&report, mjcf, &scenario.name, duration);
+    print!("{table}");
     Ok(())
 }
 

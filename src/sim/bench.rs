@@ -1,9 +1,11 @@
 //! `quadlab bench`: the raw MuJoCo step rate beside the closed-loop rate with the MPC at
-//! several horizons, measured in one process so the ratios are comparable.
+//! several horizons, and RQL's learning tick beside its frozen one, measured in one
+//! process so the ratios are comparable.
 
 use std::path::Path;
 use std::time::Instant;
 
+use super::critic_bench::{time_critic_ticks, CriticTickTime};
 use super::run::run;
 use super::simulation::{RunError, SimOptions};
 use super::stop::StopToken;
@@ -54,6 +56,9 @@ pub struct BenchReport {
     pub loops: Vec<LoopRate>,
     /// Recording overhead at N = 10.
     pub recording: Option<RecordingCost>,
+    /// RQL's tick outside the loop, each critic model learning against frozen, at N = 5
+    /// and 10.
+    pub critic_ticks: Vec<CriticTickTime>,
 }
 
 /// Times `raw_steps` raw steps of `mjcf`, then `scenario` for each horizon.
@@ -148,6 +153,15 @@ pub fn bench(
     }
     let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
     let _ = std::fs::remove_file(&path);
+    let mut critic_ticks = Vec::new();
+    for n in [5, 10] {
+        critic_ticks.extend(time_critic_ticks(
+            n,
+            CRITIC_BLOCKS,
+            CRITIC_BLOCK_TICKS,
+            stop,
+        )?);
+    }
     Ok(BenchReport {
         raw_steps_per_s,
         timestep,
@@ -158,5 +172,10 @@ pub fn bench(
             on_s,
             bytes,
         }),
+        critic_ticks,
     })
 }
+
+/// Pairs of blocks (frozen, learning) per critic model and horizon, and ticks per block.
+const CRITIC_BLOCKS: usize = 301;
+const CRITIC_BLOCK_TICKS: usize = 20;

@@ -2,7 +2,9 @@
 //! disturbances, termination check), its metrics and the record a run writes.
 
 pub mod bench;
+pub mod bench_table;
 mod build;
+pub mod critic_bench;
 pub mod disturbance;
 mod error;
 pub mod histogram;
