@@ -57,11 +57,7 @@ fn bench(c: &mut Criterion) {
     // beside plain MPC at the same N: the ratios to it are the per-tick cost of each model.
     let mut group = c.benchmark_group("rql_tick");
     for n in [5usize, 10] {
-        let settings = MpcSettings {
-            horizon: n,
-            ..MpcSettings::default()
-        };
-        let problem = Problem::trot(n, settings.delta);
+        let (settings, problem) = Problem::default_trot(n);
         let input = problem.input();
         let mut out = MpcOutput::default();
         let mut mpc = Mpc::new(a1_params(), settings.clone()).unwrap();

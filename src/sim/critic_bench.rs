@@ -96,6 +96,16 @@ impl Problem {
         }
     }
 
+    /// The default MPC settings at horizon `n` and [`Problem::trot`] at their δ.
+    pub fn default_trot(n: usize) -> (MpcSettings, Self) {
+        let settings = MpcSettings {
+            horizon: n,
+            ..MpcSettings::default()
+        };
+        let problem = Self::trot(n, settings.delta);
+        (settings, problem)
+    }
+
     /// The planner's input.
     pub fn input(&self) -> MpcInput<'_> {
         MpcInput {
@@ -200,11 +210,7 @@ pub fn time_critic_ticks(
     ticks: usize,
     stop: &StopToken,
 ) -> Result<Vec<CriticTickTime>, RunError> {
-    let settings = MpcSettings {
-        horizon: n,
-        ..MpcSettings::default()
-    };
-    let problem = Problem::trot(n, settings.delta);
+    let (settings, problem) = Problem::default_trot(n);
     let input = problem.input();
     let mut out = MpcOutput::default();
     let mut rows = Vec::new();
@@ -272,11 +278,7 @@ mod tests {
 
     #[test]
     fn the_learning_tick_learns_and_the_frozen_one_does_not() {
-        let settings = MpcSettings {
-            horizon: 5,
-            ..MpcSettings::default()
-        };
-        let problem = Problem::trot(5, settings.delta);
+        let (settings, problem) = Problem::default_trot(5);
         let mut out = MpcOutput::default();
         for model in [CriticModel::Diagonal, CriticModel::Full, CriticModel::Mlp] {
             let mut frozen = filled_rql(&settings, model, false, &problem).unwrap();
