@@ -20,7 +20,8 @@
 
     scripts/bound.py OUT [DOC]       (e.g. runs/bound docs/results/bound.md)
 
-Writes OUT/report.md (and DOC). Every step resumes: finished runs are kept.
+Writes OUT/report.md (and DOC). Every step resumes: finished runs are kept unless their scenario
+changed since (`quadlab run --resume`; saved weight files are compared by path, not content).
 """
 import csv
 import json
@@ -58,14 +59,14 @@ def quadlab(*args):
 
 
 def run(out, sets):
-    """`quadlab run` into `out` unless its summary exists; returns the summary."""
-    summary = os.path.join(out, "summary.json")
-    if not os.path.exists(summary):
-        args = ["run", SCENARIO, "--out", out]
-        for s in sets:
-            args += ["--set", s]
-        quadlab(*args)
-    return json.load(open(summary))
+    """`quadlab run` into `out` unless its summary was written for the same resolved
+    scenario (`--resume`: a default or a setting changed since runs it again); returns the
+    summary."""
+    args = ["run", SCENARIO, "--out", out, "--resume"]
+    for s in sets:
+        args += ["--set", s]
+    quadlab(*args)
+    return json.load(open(os.path.join(out, "summary.json")))
 
 
 def rollouts(out):

@@ -56,6 +56,11 @@ enum Command {
         /// Exit with an error when the robot falls or the simulation diverges.
         #[arg(long)]
         require_stable: bool,
+        /// Keep DIR/summary.json instead of running when it was written for this very
+        /// scenario (defaults, base file and overrides resolved); run when it is missing or
+        /// was written for other settings.
+        #[arg(long, requires = "out")]
+        resume: bool,
         /// Write a Rerun recording to this file.
         #[arg(long, value_name = "FILE")]
         rrd: Option<PathBuf>,
@@ -153,6 +158,7 @@ fn run(cli: Cli, stop: StopToken) -> Result<()> {
             mjcf,
             overrides,
             require_stable,
+            resume,
             rrd,
             spawn,
             connect,
@@ -164,6 +170,9 @@ fn run(cli: Cli, stop: StopToken) -> Result<()> {
             } else {
                 rrd.map(Target::File)
             };
+            if resume && kept(&scenario, out.as_deref(), &overrides, require_stable)? {
+                return Ok(());
+            }
             run_scenario(
                 &scenario,
                 out.as_deref(),
@@ -242,8 +251,9 @@ fn run(cli: Cli, stop: StopToken) -> Result<()> {
             }
             let report = report?;
             println!(
-                "ran {}, skipped {} (done before); results of {} cases in {}/results.csv and results.json",
+                "ran {} ({} replacing records of other settings), skipped {} (done before with the same settings); results of {} cases in {}/results.csv and results.json",
                 report.ran,
+                report.stale,
                 report.skipped,
                 report.gathered,
                 study.out.display()
@@ -353,6 +363,42 @@ fn bench(
     let table = quadlab::sim::bench_table::table(&report, mjcf, &scenario.name, duration);
     print!("{table}");
     Ok(())
+}
+
+/// `quadlab run --resume`: whether `out`'s record was written for the scenario at `path`
+/// with `overrides` (then it is kept, and checked against `require_stable`).
+fn kept(
+    path: &std::path::Path,
+    out: Option<&std::path::Path>,
+    overrides: &[String],
+    require_stable: bool,
+) -> Result<bool> {
+    let scenario = Scenario::locate(path, overrides)?;
+    let file = out.context("--resume needs --out")?.join("summary.json");
+    match RunRecord::changes(&file, &scenario) {
+        None => return Ok(false),
+        Some(keys) if !keys.is_empty() => {
+            println!(
+                "{} was written for other settings ({}): running again",
+                file.display(),
+                keys.join(", ")
+            );
+            return Ok(false);
+        }
+        Some(_) => {}
+    }
+    let record = RunRecord::read(&file)?;
+    println!(
+        "{} was written for this scenario: kept, not run again",
+        file.display()
+    );
+    if require_stable && record.summary.status != Status::Completed {
+        anyhow::bail!(
+            "the kept run did not complete: {}",
+            record.summary.reason.as_deref().unwrap_or("unstable")
+        );
+    }
+    Ok(true)
 }
 
 fn run_scenario(

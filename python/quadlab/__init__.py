@@ -75,10 +75,11 @@ def run(scenario: str, overrides: Optional[Mapping[str, Any]] = None, out: Optio
 
 def study(path: str, jobs: Optional[int] = None, out: Optional[str] = None) -> dict:
     """Runs the study file at `path` as `quadlab study` does (in parallel, `jobs` at a time,
-    default the cores; resuming: a case whose record exists is not run again) into `out`
-    (default: the study's own folder). Returns the folder (`out`, holding results.csv,
+    default the cores; resuming: a case whose record was written for the same resolved
+    scenario is not run again, one whose record was written for other settings is) into
+    `out` (default: the study's own folder). Returns the folder (`out`, holding results.csv,
     results.json and aggregate.csv) and the counts of cases: `cases`, `ran`, `skipped`,
-    `interrupted`, `gathered`."""
+    `stale` (run again: their record was for other settings), `interrupted`, `gathered`."""
     if jobs is not None and int(jobs) < 1:
         raise ValueError(f"study: jobs must be >= 1, got {jobs}")
     return json.loads(_quadlab.study(path, None if jobs is None else int(jobs), out))

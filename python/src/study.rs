@@ -9,7 +9,7 @@ use crate::value_error;
 
 /// Runs the study at `path` (resuming: finished cases are kept), `jobs` at a time (default:
 /// the cores), into `out` (default: the study's own); returns the output folder and the
-/// counts ran / skipped / interrupted / gathered as JSON.
+/// counts ran / skipped / stale / interrupted / gathered as JSON.
 #[pyfunction]
 #[pyo3(signature = (path, jobs=None, out=None))]
 pub fn study(
@@ -35,6 +35,7 @@ pub fn study(
         "cases": study.cases().len(),
         "ran": report.ran,
         "skipped": report.skipped,
+        "stale": report.stale,
         "interrupted": report.interrupted,
         "gathered": report.gathered,
     });

@@ -158,11 +158,15 @@ seeds = [0, 1]
     out = tmp_path / "out"
     report = quadlab.study(str(path), jobs=2, out=str(out))
     assert report == {"name": "tiny", "out": str(out), "cases": 4, "ran": 4, "skipped": 0,
-                      "interrupted": 0, "gathered": 4}
+                      "stale": 0, "interrupted": 0, "gathered": 4}
     rows = open(out / "results.csv").read().splitlines()
     assert len(rows) == 5 and "controller.horizon" in rows[0]
     again = quadlab.study(str(path), out=str(out))
     assert (again["ran"], again["skipped"], again["gathered"]) == (0, 4, 4)
+    # A setting of every case changed: each stored record is stale, and all four run again.
+    path.write_text(path.read_text().replace("[grid]", '[set]\n"controller.qp_tolerance" = 1e-5\n\n[grid]'))
+    changed = quadlab.study(str(path), out=str(out))
+    assert (changed["ran"], changed["stale"], changed["skipped"]) == (4, 4, 0)
 
 
 def test_joint_torques_from_python_hold_the_stand_and_the_controller_takes_over():

@@ -46,6 +46,10 @@ pub struct RunRecord {
     /// The study case's `key → value`, absent for a plain run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub case: Option<BTreeMap<String, String>>,
+    /// Digests of the files the run read besides its scenario (the critic it loaded), by
+    /// the key naming them: a resumed run whose file changed runs again.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub inputs: BTreeMap<String, String>,
 }
 
 /// Errors reading or writing a record.
@@ -77,6 +81,7 @@ impl RunRecord {
             scenario: scenario.clone(),
             versions: Versions::current(),
             case: None,
+            inputs: input_digests(scenario),
         }
     }
 
@@ -95,6 +100,46 @@ impl RunRecord {
         std::fs::rename(&tmp, path).map_err(|e| err(path, e.to_string()))
     }
 
+    /// Whether the record at `path` was written for `scenario`: `None` when there is no
+    /// record; else the dotted keys whose values differ between the scenario it stores (as
+    /// written, not as this build would read it, so a setting added since counts as
+    /// changed) and `scenario`, and the files it read whose contents changed since (the
+    /// critic it loaded) — empty when the record is current. The scenario's source path is
+    /// not compared; an unreadable record is reported as such, so it is rerun rather than
+    /// trusted. The code that ran is not compared: a change to quadlab itself (or to an
+    /// MJCF file) needs the output folder cleared.
+    pub fn changes(path: &Path, scenario: &Scenario) -> Option<Vec<String>> {
+        let text = std::fs::read_to_string(path).ok()?;
+        let mut record: serde_json::Value = match serde_json::from_str(&text) {
+            Ok(v) => v,
+            Err(e) => return Some(vec![format!("(unreadable record: {e})")]),
+        };
+        let Some(mut stored) = record.get_mut("scenario").map(serde_json::Value::take) else {
+            return Some(vec!["(no scenario in the record)".into()]);
+        };
+        let mut current = serde_json::to_value(scenario).unwrap_or_default();
+        for v in [&mut stored, &mut current] {
+            if let Some(map) = v.as_object_mut() {
+                map.remove("source");
+            }
+        }
+        let mut keys = Vec::new();
+        differing_keys("", &stored, &current, &mut keys);
+        let stored_inputs: BTreeMap<String, String> = record
+            .get_mut("inputs")
+            .and_then(|v| serde_json::from_value(v.take()).ok())
+            .unwrap_or_default();
+        let current_inputs = input_digests(scenario);
+        let names: std::collections::BTreeSet<&String> =
+            stored_inputs.keys().chain(current_inputs.keys()).collect();
+        for name in names {
+            if stored_inputs.get(name) != current_inputs.get(name) {
+                keys.push(format!("{name} (the file's contents)"));
+            }
+        }
+        Some(keys)
+    }
+
     /// Reads a record written by [`RunRecord::write`].
     pub fn read(path: &Path) -> Result<Self, RecordError> {
         let err = |message: String| RecordError::Read {
@@ -103,5 +148,60 @@ impl RunRecord {
         };
         let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
         serde_json::from_str(&text).map_err(|e| err(e.to_string()))
+    }
+}
+
+/// Appends to `keys` the dotted paths below `prefix` where `a` and `b` differ (a key that
+/// one of them lacks counts; arrays and other values compare whole).
+fn differing_keys(
+    prefix: &str,
+    a: &serde_json::Value,
+    b: &serde_json::Value,
+    keys: &mut Vec<String>,
+) {
+    match (a.as_object(), b.as_object()) {
+        (Some(x), Some(y)) => {
+            let names: std::collections::BTreeSet<&String> = x.keys().chain(y.keys()).collect();
+            for name in names {
+                let path = if prefix.is_empty() {
+                    name.clone()
+                } else {
+                    format!("{prefix}.{name}")
+                };
+                match (x.get(name), y.get(name)) {
+                    (Some(u), Some(v)) => differing_keys(&path, u, v, keys),
+                    _ => keys.push(path),
+                }
+            }
+        }
+        _ if a != b => keys.push(if prefix.is_empty() {
+            "(scenario)".into()
+        } else {
+            prefix.into()
+        }),
+        _ => {}
+    }
+}
+
+/// `key → digest` of the files `scenario` makes a run read besides the scenario itself.
+fn input_digests(scenario: &Scenario) -> BTreeMap<String, String> {
+    let mut inputs = BTreeMap::new();
+    if let Some(path) = &scenario.controller.critic.load {
+        inputs.insert("controller.critic.load".to_string(), digest(path));
+    }
+    inputs
+}
+
+/// A 64-bit FNV-1a digest of the file at `path` in hex (for change detection, not
+/// security), or `unreadable` when it cannot be read.
+fn digest(path: &Path) -> String {
+    match std::fs::read(path) {
+        Ok(bytes) => {
+            let h = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+                (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+            });
+            format!("fnv1a64:{h:016x}")
+        }
+        Err(_) => "unreadable".into(),
     }
 }

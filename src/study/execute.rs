@@ -1,6 +1,7 @@
-//! Running a study's cases: in parallel, resumable (a case with a record is skipped), one
-//! shard at a time if asked, and stoppable (an interrupted case writes no record, so it runs
-//! again on resume).
+//! Running a study's cases: in parallel, resumable (a case whose record was written for the
+//! same resolved scenario is skipped; one written for another — a default, a base file or
+//! a variant changed since — is run again), one shard at a time if asked, and stoppable (an
+//! interrupted case writes no record, so it runs again on resume).
 
 use std::path::Path;
 use std::sync::Mutex;
@@ -17,8 +18,10 @@ use crate::sim::{SimOptions, StopToken};
 pub struct StudyReport {
     /// Cases run now.
     pub ran: usize,
-    /// Cases skipped because their record existed.
+    /// Cases skipped because their record existed and was written for the same scenario.
     pub skipped: usize,
+    /// Of the cases run now, those whose record was written for another scenario.
+    pub stale: usize,
     /// Cases stopped (or never started) because a stop was requested; they have no record.
     pub interrupted: usize,
     /// Finished cases gathered into the results (all shards).
@@ -61,7 +64,8 @@ pub fn run(
         let case = &todo[i];
         let dir = study.out.join("cases").join(&case.id);
         let file = dir.join("summary.json");
-        let line = if file.is_file() {
+        let changes = RunRecord::changes(&file, &scenarios[i]);
+        let line = if changes.as_ref().is_some_and(Vec::is_empty) {
             report.lock().expect("report").skipped += 1;
             "skipped (done)".to_string()
         } else if stop.requested() {
@@ -70,8 +74,15 @@ pub fn run(
         } else {
             match run_case(&scenarios[i], &dir, &file, case, stop)? {
                 Some(line) => {
-                    report.lock().expect("report").ran += 1;
-                    line
+                    let mut r = report.lock().expect("report");
+                    r.ran += 1;
+                    match changes {
+                        Some(keys) => {
+                            r.stale += 1;
+                            format!("{line} (rerun: its old record differs in {})", list(&keys))
+                        }
+                        None => line,
+                    }
                 }
                 None => {
                     report.lock().expect("report").interrupted += 1;
@@ -95,6 +106,16 @@ pub fn run(
     let mut report = report.into_inner().expect("report");
     report.gathered = gather(study, &all)?;
     Ok(report)
+}
+
+/// The first few of `keys`, for a progress line.
+fn list(keys: &[String]) -> String {
+    const SHOWN: usize = 3;
+    let head = keys[..keys.len().min(SHOWN)].join(", ");
+    match keys.len() {
+        n if n > SHOWN => format!("{head} and {} more", n - SHOWN),
+        _ => head,
+    }
 }
 
 /// A case's expected cost, for scheduling: simulated time × (horizon + 2), the rigid-body

@@ -248,3 +248,70 @@ fn ctrl_c_ends_a_run_with_its_summary_and_a_complete_recording() {
         rec.events.last()
     );
 }
+
+#[test]
+fn run_resume_keeps_a_record_of_the_same_scenario_and_reruns_another() {
+    let dir = temp("resume");
+    let weights = temp("resume-weights").with_extension("json");
+    let out = dir.to_str().unwrap();
+    let save = format!("controller.critic.save={}", weights.display());
+    let load = format!("controller.critic.load={}", weights.display());
+    let base = [
+        "run",
+        "stand",
+        "--out",
+        out,
+        "--resume",
+        "--set",
+        "duration=0.1",
+        "--set",
+        "controller.kind=rql",
+        "--set",
+        "output.record=false",
+    ];
+    let with = |extra: &[&str]| {
+        let mut args = base.to_vec();
+        for e in extra {
+            args.extend(["--set", e]);
+        }
+        let o = quadlab(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    let kept = format!(
+        "{}/summary.json was written for this scenario: kept, not run again\n",
+        dir.display()
+    );
+    let first = with(&[&save]);
+    assert!(first.contains("summary written to"), "{first}");
+    assert_eq!(with(&[&save]), kept);
+    // Another setting runs again, saying why.
+    let other = with(&[&save, "controller.horizon=4"]);
+    assert!(
+        other.starts_with(&format!(
+            "{}/summary.json was written for other settings (controller.horizon): running again\n",
+            dir.display()
+        )) && other.contains("summary written to"),
+        "{other}"
+    );
+    // A loaded critic is compared by its contents: the same file is kept, a changed one
+    // runs again.
+    assert!(with(&[&load]).contains("summary written to"));
+    assert_eq!(with(&[&load]), kept);
+    let text = std::fs::read_to_string(&weights).unwrap();
+    std::fs::write(&weights, text.replacen('1', "2", 1)).unwrap();
+    let changed = with(&[&load]);
+    assert!(
+        changed.contains("(controller.critic.load (the file's contents)): running again"),
+        "{changed}"
+    );
+    assert_eq!(with(&[&load]), kept);
+    // --resume needs --out.
+    let o = quadlab(&["run", "stand", "--resume"]);
+    assert!(!o.status.success());
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("--out <DIR>"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}

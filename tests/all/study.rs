@@ -1,5 +1,6 @@
 //! Studies: grid expansion in a stable order, a two-case study end to end with its tables,
-//! resuming skips finished cases, and shards cover the grid exactly once.
+//! resuming skips finished cases and reruns those recorded for other settings, and shards
+//! cover the grid exactly once.
 
 use std::path::PathBuf;
 
@@ -148,6 +149,60 @@ fn a_two_case_study_runs_writes_its_tables_and_resumes() {
     );
 }
 
+#[test]
+fn a_record_written_for_other_settings_is_run_again() {
+    let path = study_file("stale", "\"duration\" = [0.3]\n");
+    let mut s = Study::load(&path).unwrap();
+    s.seeds = vec![0, 1];
+    let _ = std::fs::remove_dir_all(&s.out);
+    let first = run(&s, 2, None, &StopToken::new(), &|_| {}).unwrap();
+    assert_eq!((first.ran, first.stale, first.skipped), (2, 0, 0));
+    // Every case's settings change (as when a default or the base file changes): both
+    // records are stale, both cases run again, and the progress line says why.
+    s.set.push("controller.qp_tolerance=1e-5".into());
+    let lines = std::sync::Mutex::new(Vec::new());
+    let changed = run(&s, 2, None, &StopToken::new(), &|l: &str| {
+        lines.lock().unwrap().push(l.to_string())
+    })
+    .unwrap();
+    assert_eq!((changed.ran, changed.stale, changed.skipped), (2, 2, 0));
+    for line in lines.lock().unwrap().iter() {
+        assert!(
+            line.ends_with("(rerun: its old record differs in controller.qp_tolerance)"),
+            "{line}"
+        );
+    }
+    let case = s.out.join("cases/0000_duration=0.3_seed=0/summary.json");
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&case).unwrap()).unwrap();
+    assert_eq!(record["scenario"]["controller"]["qp_tolerance"], 1e-5);
+    // A setting the stored record lacks (written before the setting existed) counts as
+    // changed, and so does an unreadable record; the untouched case is skipped.
+    let mut old = record.clone();
+    old["scenario"]["controller"]
+        .as_object_mut()
+        .unwrap()
+        .remove("qp_barrier_per_step");
+    std::fs::write(&case, old.to_string()).unwrap();
+    let other = s.out.join("cases/0001_duration=0.3_seed=1/summary.json");
+    let lines = std::sync::Mutex::new(Vec::new());
+    let again = run(&s, 1, None, &StopToken::new(), &|l: &str| {
+        lines.lock().unwrap().push(l.to_string())
+    })
+    .unwrap();
+    assert_eq!((again.ran, again.stale, again.skipped), (1, 1, 1));
+    let lines = lines.lock().unwrap().join("\n");
+    assert!(
+        lines.contains("(rerun: its old record differs in controller.qp_barrier_per_step)"),
+        "{lines}"
+    );
+    std::fs::write(&other, "{ not json").unwrap();
+    let unreadable = run(&s, 1, None, &StopToken::new(), &|_| {}).unwrap();
+    assert_eq!(
+        (unreadable.ran, unreadable.stale, unreadable.skipped),
+        (1, 1, 1)
+    );
+}
 #[test]
 fn array_valued_grid_keys_and_seeds_give_well_formed_tables() {
     let path = study_file(
