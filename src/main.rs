@@ -258,6 +258,13 @@ fn run(cli: Cli, stop: StopToken) -> Result<()> {
                 report.gathered,
                 study.out.display()
             );
+            if report.other_build > 0 {
+                println!(
+                    "note: {} of the skipped cases were run by a build of quadlab from other sources (src/, mjcf/ or Cargo.lock changed since); if the change can alter results, clear {} and run again",
+                    report.other_build,
+                    study.out.display()
+                );
+            }
             anyhow::ensure!(
                 report.interrupted == 0,
                 "interrupted: {} cases not run (run the same command again to resume)",
@@ -392,6 +399,9 @@ fn kept(
         "{} was written for this scenario: kept, not run again",
         file.display()
     );
+    if RunRecord::from_other_build(&file) {
+        println!("note: it was run by a build of quadlab from other sources (src/, mjcf/ or Cargo.lock changed since)");
+    }
     if require_stable && record.summary.status != Status::Completed {
         anyhow::bail!(
             "the kept run did not complete: {}",

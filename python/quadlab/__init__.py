@@ -79,7 +79,8 @@ def study(path: str, jobs: Optional[int] = None, out: Optional[str] = None) -> d
     scenario is not run again, one whose record was written for other settings is) into
     `out` (default: the study's own folder). Returns the folder (`out`, holding results.csv,
     results.json and aggregate.csv) and the counts of cases: `cases`, `ran`, `skipped`,
-    `stale` (run again: their record was for other settings), `interrupted`, `gathered`."""
+    `stale` (run again: their record was for other settings), `other_build` (skipped, but
+    run by a build from other sources), `interrupted`, `gathered`."""
     if jobs is not None and int(jobs) < 1:
         raise ValueError(f"study: jobs must be >= 1, got {jobs}")
     return json.loads(_quadlab.study(path, None if jobs is None else int(jobs), out))

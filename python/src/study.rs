@@ -9,7 +9,7 @@ use crate::value_error;
 
 /// Runs the study at `path` (resuming: finished cases are kept), `jobs` at a time (default:
 /// the cores), into `out` (default: the study's own); returns the output folder and the
-/// counts ran / skipped / stale / interrupted / gathered as JSON.
+/// counts ran / skipped / stale / other_build / interrupted / gathered as JSON.
 #[pyfunction]
 #[pyo3(signature = (path, jobs=None, out=None))]
 pub fn study(
@@ -36,6 +36,7 @@ pub fn study(
         "ran": report.ran,
         "skipped": report.skipped,
         "stale": report.stale,
+        "other_build": report.other_build,
         "interrupted": report.interrupted,
         "gathered": report.gathered,
     });

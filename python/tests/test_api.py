@@ -158,7 +158,7 @@ seeds = [0, 1]
     out = tmp_path / "out"
     report = quadlab.study(str(path), jobs=2, out=str(out))
     assert report == {"name": "tiny", "out": str(out), "cases": 4, "ran": 4, "skipped": 0,
-                      "stale": 0, "interrupted": 0, "gathered": 4}
+                      "stale": 0, "other_build": 0, "interrupted": 0, "gathered": 4}
     rows = open(out / "results.csv").read().splitlines()
     assert len(rows) == 5 and "controller.horizon" in rows[0]
     again = quadlab.study(str(path), out=str(out))

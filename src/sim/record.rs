@@ -19,6 +19,10 @@ pub struct Versions {
     pub mujoco: String,
     /// The Rerun SDK recordings are written with.
     pub rerun: String,
+    /// Digest of quadlab's sources and robot files (`src/`, `mjcf/`, `Cargo.lock`) this
+    /// build was made from; empty in records older than it.
+    #[serde(default)]
+    pub source: String,
 }
 
 impl Versions {
@@ -28,6 +32,7 @@ impl Versions {
             quadlab: env!("CARGO_PKG_VERSION").into(),
             mujoco: crate::plant::mujoco::mujoco_version(),
             rerun: crate::telemetry::rerun::RERUN_VERSION.into(),
+            source: env!("QUADLAB_SOURCE_DIGEST").into(),
         }
     }
 }
@@ -106,8 +111,8 @@ impl RunRecord {
     /// changed) and `scenario`, and the files it read whose contents changed since (the
     /// critic it loaded) — empty when the record is current. The scenario's source path is
     /// not compared; an unreadable record is reported as such, so it is rerun rather than
-    /// trusted. The code that ran is not compared: a change to quadlab itself (or to an
-    /// MJCF file) needs the output folder cleared.
+    /// trusted. The code that ran is not compared here (see
+    /// [`RunRecord::from_other_build`]).
     pub fn changes(path: &Path, scenario: &Scenario) -> Option<Vec<String>> {
         let text = std::fs::read_to_string(path).ok()?;
         let mut record: serde_json::Value = match serde_json::from_str(&text) {
@@ -138,6 +143,12 @@ impl RunRecord {
             }
         }
         Some(keys)
+    }
+
+    /// Whether the record at `path` was written by a build made from other sources (see
+    /// [`Versions::source`]; false when it cannot be read).
+    pub fn from_other_build(path: &Path) -> bool {
+        Self::read(path).is_ok_and(|r| r.versions.source != Versions::current().source)
     }
 
     /// Reads a record written by [`RunRecord::write`].

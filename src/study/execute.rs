@@ -22,6 +22,9 @@ pub struct StudyReport {
     pub skipped: usize,
     /// Of the cases run now, those whose record was written for another scenario.
     pub stale: usize,
+    /// Of the skipped cases, those an earlier build made from other sources ran: their
+    /// results are kept, but a code change may have changed them.
+    pub other_build: usize,
     /// Cases stopped (or never started) because a stop was requested; they have no record.
     pub interrupted: usize,
     /// Finished cases gathered into the results (all shards).
@@ -66,8 +69,15 @@ pub fn run(
         let file = dir.join("summary.json");
         let changes = RunRecord::changes(&file, &scenarios[i]);
         let line = if changes.as_ref().is_some_and(Vec::is_empty) {
-            report.lock().expect("report").skipped += 1;
-            "skipped (done)".to_string()
+            let other = RunRecord::from_other_build(&file);
+            let mut r = report.lock().expect("report");
+            r.skipped += 1;
+            r.other_build += usize::from(other);
+            if other {
+                "skipped (done, by a build from other sources)".to_string()
+            } else {
+                "skipped (done)".to_string()
+            }
         } else if stop.requested() {
             report.lock().expect("report").interrupted += 1;
             return Ok(());

@@ -306,6 +306,16 @@ fn run_resume_keeps_a_record_of_the_same_scenario_and_reruns_another() {
         "{changed}"
     );
     assert_eq!(with(&[&load]), kept);
+    // Kept, with a note, when a build from other sources wrote it.
+    let file = dir.join("summary.json");
+    let mut record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    record["versions"]["source"] = "fnv1a64:0000000000000000".into();
+    std::fs::write(&file, record.to_string()).unwrap();
+    assert_eq!(
+        with(&[&load]),
+        format!("{kept}note: it was run by a build of quadlab from other sources (src/, mjcf/ or Cargo.lock changed since)\n")
+    );
     // --resume needs --out.
     let o = quadlab(&["run", "stand", "--resume"]);
     assert!(!o.status.success());

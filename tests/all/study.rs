@@ -202,6 +202,27 @@ fn a_record_written_for_other_settings_is_run_again() {
         (unreadable.ran, unreadable.stale, unreadable.skipped),
         (1, 1, 1)
     );
+    // A record of the same scenario by a build from other sources is kept, and counted.
+    let mut elsewhere: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&case).unwrap()).unwrap();
+    assert!(elsewhere["versions"]["source"]
+        .as_str()
+        .unwrap()
+        .starts_with("fnv1a64:"));
+    elsewhere["versions"]["source"] = "fnv1a64:0000000000000000".into();
+    std::fs::write(&case, elsewhere.to_string()).unwrap();
+    let lines = std::sync::Mutex::new(Vec::new());
+    let kept = run(&s, 1, None, &StopToken::new(), &|l: &str| {
+        lines.lock().unwrap().push(l.to_string())
+    })
+    .unwrap();
+    assert_eq!((kept.ran, kept.skipped, kept.other_build), (0, 2, 1));
+    let lines = lines.lock().unwrap().join("\n");
+    assert!(
+        lines.contains("0000_duration=0.3_seed=0: skipped (done, by a build from other sources)")
+            && lines.contains("0001_duration=0.3_seed=1: skipped (done)"),
+        "{lines}"
+    );
 }
 #[test]
 fn array_valued_grid_keys_and_seeds_give_well_formed_tables() {
