@@ -146,9 +146,17 @@ impl RunRecord {
     }
 
     /// Whether the record at `path` was written by a build made from other sources (see
-    /// [`Versions::source`]; false when it cannot be read).
+    /// [`Versions::source`]; a record without the digest is older than it, so it counts;
+    /// false when there is no readable record).
     pub fn from_other_build(path: &Path) -> bool {
-        Self::read(path).is_ok_and(|r| r.versions.source != Versions::current().source)
+        let Ok(text) = std::fs::read_to_string(path) else {
+            return false;
+        };
+        let Ok(record) = serde_json::from_str::<serde_json::Value>(&text) else {
+            return false;
+        };
+        let source = record["versions"]["source"].as_str().unwrap_or_default();
+        source != Versions::current().source
     }
 
     /// Reads a record written by [`RunRecord::write`].

@@ -211,16 +211,23 @@ fn a_record_written_for_other_settings_is_run_again() {
         .starts_with("fnv1a64:"));
     elsewhere["versions"]["source"] = "fnv1a64:0000000000000000".into();
     std::fs::write(&case, elsewhere.to_string()).unwrap();
+    // … and so is one older than the digest (none stored).
+    let mut older: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&other).unwrap()).unwrap();
+    older["versions"].as_object_mut().unwrap().remove("source");
+    std::fs::write(&other, older.to_string()).unwrap();
     let lines = std::sync::Mutex::new(Vec::new());
     let kept = run(&s, 1, None, &StopToken::new(), &|l: &str| {
         lines.lock().unwrap().push(l.to_string())
     })
     .unwrap();
-    assert_eq!((kept.ran, kept.skipped, kept.other_build), (0, 2, 1));
+    assert_eq!((kept.ran, kept.skipped, kept.other_build), (0, 2, 2));
     let lines = lines.lock().unwrap().join("\n");
     assert!(
         lines.contains("0000_duration=0.3_seed=0: skipped (done, by a build from other sources)")
-            && lines.contains("0001_duration=0.3_seed=1: skipped (done)"),
+            && lines.contains(
+                "0001_duration=0.3_seed=1: skipped (done, by a build from other sources)"
+            ),
         "{lines}"
     );
 }
