@@ -3,6 +3,9 @@
 //! benches run without `LD_LIBRARY_PATH`. The folder comes from `MUJOCO_DYNAMIC_LINK_DIR`, which
 //! `.cargo/config.toml` points at `.mujoco/lib` (filled by `scripts/fetch-mujoco.sh`).
 
+#[path = "src/sim/fnv.rs"]
+mod fnv;
+
 fn main() {
     println!("cargo::rerun-if-env-changed=MUJOCO_DYNAMIC_LINK_DIR");
     println!("cargo::rerun-if-changed=build.rs");
@@ -38,19 +41,18 @@ fn source_digest() {
     }
     println!("cargo::rerun-if-changed=Cargo.lock");
     files.sort();
-    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    let mut h = fnv::START;
     for file in &files {
         let name = file
             .strip_prefix(&root)
             .unwrap_or(file)
             .to_string_lossy()
             .into_owned();
-        let bytes = std::fs::read(file).unwrap_or_default();
-        for &b in name.as_bytes().iter().chain([0u8].iter()).chain(&bytes) {
-            h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
-        }
+        h = fnv::extend(h, name.as_bytes());
+        h = fnv::extend(h, &[0]);
+        h = fnv::extend(h, &std::fs::read(file).unwrap_or_default());
     }
-    println!("cargo::rustc-env=QUADLAB_SOURCE_DIGEST=fnv1a64:{h:016x}");
+    println!("cargo::rustc-env=QUADLAB_SOURCE_DIGEST={}", fnv::text(h));
 }
 
 fn collect(dir: &std::path::Path, files: &mut Vec<std::path::PathBuf>) {

@@ -382,24 +382,23 @@ fn kept(
 ) -> Result<bool> {
     let scenario = Scenario::locate(path, overrides)?;
     let file = out.context("--resume needs --out")?.join("summary.json");
-    match RunRecord::changes(&file, &scenario) {
-        None => return Ok(false),
-        Some(keys) if !keys.is_empty() => {
-            println!(
-                "{} was written for other settings ({}): running again",
-                file.display(),
-                keys.join(", ")
-            );
-            return Ok(false);
-        }
-        Some(_) => {}
+    let Some(fresh) = RunRecord::freshness(&file, &scenario) else {
+        return Ok(false);
+    };
+    if !fresh.current() {
+        println!(
+            "{} was written for other settings ({}): running again",
+            file.display(),
+            fresh.changed.join(", ")
+        );
+        return Ok(false);
     }
     let record = RunRecord::read(&file)?;
     println!(
         "{} was written for this scenario: kept, not run again",
         file.display()
     );
-    if RunRecord::from_other_build(&file) {
+    if fresh.other_build {
         println!("note: it was run by a build of quadlab from other sources (src/, mjcf/ or Cargo.lock changed since)");
     }
     if require_stable && record.summary.status != Status::Completed {

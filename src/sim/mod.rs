@@ -7,6 +7,7 @@ mod build;
 pub mod critic_bench;
 pub mod disturbance;
 mod error;
+mod fnv;
 pub mod histogram;
 pub mod metrics;
 pub mod parallel;

@@ -57,6 +57,30 @@ pub struct RunRecord {
     pub inputs: BTreeMap<String, String>,
 }
 
+/// How a stored record compares with a scenario about to run ([`RunRecord::freshness`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Freshness {
+    /// The keys (and input files) that differ; empty when the record is current.
+    pub changed: Vec<String>,
+    /// Whether a build made from other sources wrote it.
+    pub other_build: bool,
+}
+
+impl Freshness {
+    /// A record that cannot be compared, for `reason`.
+    fn stale(reason: String) -> Self {
+        Self {
+            changed: vec![reason],
+            other_build: true,
+        }
+    }
+
+    /// Whether the record was written for the same scenario and inputs.
+    pub fn current(&self) -> bool {
+        self.changed.is_empty()
+    }
+}
+
 /// Errors reading or writing a record.
 #[derive(Debug, thiserror::Error)]
 pub enum RecordError {
@@ -105,22 +129,23 @@ impl RunRecord {
         std::fs::rename(&tmp, path).map_err(|e| err(path, e.to_string()))
     }
 
-    /// Whether the record at `path` was written for `scenario`: `None` when there is no
-    /// record; else the dotted keys whose values differ between the scenario it stores (as
-    /// written, not as this build would read it, so a setting added since counts as
-    /// changed) and `scenario`, and the files it read whose contents changed since (the
-    /// critic it loaded) — empty when the record is current. The scenario's source path is
-    /// not compared; an unreadable record is reported as such, so it is rerun rather than
-    /// trusted. The code that ran is not compared here (see
-    /// [`RunRecord::from_other_build`]).
-    pub fn changes(path: &Path, scenario: &Scenario) -> Option<Vec<String>> {
+    /// How the record at `path` compares with `scenario` about to run: `None` when there is
+    /// no record. `changed` lists the dotted keys whose values differ between the scenario
+    /// it stores (as written, not as this build would read it, so a setting added since
+    /// counts as changed) and `scenario`, and the files it read whose contents changed
+    /// since (the critic it loaded); it is empty when the record is current. The scenario's
+    /// source path is not compared; an unreadable record is reported as such, so it is
+    /// rerun rather than trusted. `other_build` says whether a build made from other
+    /// sources wrote it ([`Versions::source`]; a record without the digest is older than
+    /// it, so it counts).
+    pub fn freshness(path: &Path, scenario: &Scenario) -> Option<Freshness> {
         let text = std::fs::read_to_string(path).ok()?;
         let mut record: serde_json::Value = match serde_json::from_str(&text) {
             Ok(v) => v,
-            Err(e) => return Some(vec![format!("(unreadable record: {e})")]),
+            Err(e) => return Some(Freshness::stale(format!("(unreadable record: {e})"))),
         };
         let Some(mut stored) = record.get_mut("scenario").map(serde_json::Value::take) else {
-            return Some(vec!["(no scenario in the record)".into()]);
+            return Some(Freshness::stale("(no scenario in the record)".into()));
         };
         let mut current = serde_json::to_value(scenario).unwrap_or_default();
         for v in [&mut stored, &mut current] {
@@ -128,35 +153,25 @@ impl RunRecord {
                 map.remove("source");
             }
         }
-        let mut keys = Vec::new();
-        differing_keys("", &stored, &current, &mut keys);
-        let stored_inputs: BTreeMap<String, String> = record
+        let mut changed = Vec::new();
+        differing_keys("", &stored, &current, &mut changed);
+        let stored_inputs = record
             .get_mut("inputs")
-            .and_then(|v| serde_json::from_value(v.take()).ok())
-            .unwrap_or_default();
-        let current_inputs = input_digests(scenario);
-        let names: std::collections::BTreeSet<&String> =
-            stored_inputs.keys().chain(current_inputs.keys()).collect();
-        for name in names {
-            if stored_inputs.get(name) != current_inputs.get(name) {
-                keys.push(format!("{name} (the file's contents)"));
-            }
-        }
-        Some(keys)
-    }
-
-    /// Whether the record at `path` was written by a build made from other sources (see
-    /// [`Versions::source`]; a record without the digest is older than it, so it counts;
-    /// false when there is no readable record).
-    pub fn from_other_build(path: &Path) -> bool {
-        let Ok(text) = std::fs::read_to_string(path) else {
-            return false;
-        };
-        let Ok(record) = serde_json::from_str::<serde_json::Value>(&text) else {
-            return false;
-        };
+            .map(serde_json::Value::take)
+            .unwrap_or_else(|| serde_json::json!({}));
+        let current_inputs = serde_json::to_value(input_digests(scenario)).unwrap_or_default();
+        let mut inputs = Vec::new();
+        differing_keys("", &stored_inputs, &current_inputs, &mut inputs);
+        changed.extend(
+            inputs
+                .into_iter()
+                .map(|k| format!("{k} (the file's contents)")),
+        );
         let source = record["versions"]["source"].as_str().unwrap_or_default();
-        source != Versions::current().source
+        Some(Freshness {
+            changed,
+            other_build: source != env!("QUADLAB_SOURCE_DIGEST"),
+        })
     }
 
     /// Reads a record written by [`RunRecord::write`].
@@ -211,16 +226,11 @@ fn input_digests(scenario: &Scenario) -> BTreeMap<String, String> {
     inputs
 }
 
-/// A 64-bit FNV-1a digest of the file at `path` in hex (for change detection, not
-/// security), or `unreadable` when it cannot be read.
+/// The digest of the file at `path` (see [`super::fnv`]), or `unreadable` when it cannot
+/// be read.
 fn digest(path: &Path) -> String {
     match std::fs::read(path) {
-        Ok(bytes) => {
-            let h = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
-                (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-            });
-            format!("fnv1a64:{h:016x}")
-        }
+        Ok(bytes) => super::fnv::text(super::fnv::extend(super::fnv::START, &bytes)),
         Err(_) => "unreadable".into(),
     }
 }

@@ -67,13 +67,12 @@ pub fn run(
         let case = &todo[i];
         let dir = study.out.join("cases").join(&case.id);
         let file = dir.join("summary.json");
-        let changes = RunRecord::changes(&file, &scenarios[i]);
-        let line = if changes.as_ref().is_some_and(Vec::is_empty) {
-            let other = RunRecord::from_other_build(&file);
+        let fresh = RunRecord::freshness(&file, &scenarios[i]);
+        let line = if let Some(f) = fresh.as_ref().filter(|f| f.current()) {
             let mut r = report.lock().expect("report");
             r.skipped += 1;
-            r.other_build += usize::from(other);
-            if other {
+            r.other_build += usize::from(f.other_build);
+            if f.other_build {
                 "skipped (done, by a build from other sources)".to_string()
             } else {
                 "skipped (done)".to_string()
@@ -86,10 +85,13 @@ pub fn run(
                 Some(line) => {
                     let mut r = report.lock().expect("report");
                     r.ran += 1;
-                    match changes {
-                        Some(keys) => {
+                    match fresh {
+                        Some(f) => {
                             r.stale += 1;
-                            format!("{line} (rerun: its old record differs in {})", list(&keys))
+                            format!(
+                                "{line} (rerun: its old record differs in {})",
+                                list(&f.changed)
+                            )
                         }
                         None => line,
                     }
