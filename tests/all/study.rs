@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use quadlab::sim::StopToken;
-use quadlab::study::{parse_shard, run, shard, Study};
+use quadlab::study::{parse_shard, run, shard, Study, StudyReport};
 
 fn study_file(name: &str, grid: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("quadlab-study-{name}-{}", std::process::id()));
@@ -18,6 +18,20 @@ fn study_file(name: &str, grid: &str) -> PathBuf {
     let path = dir.join("study.toml");
     std::fs::write(&path, text).unwrap();
     path
+}
+
+/// Runs `s`, `jobs` cases at a time: its report and its progress lines.
+fn run_logged(s: &Study, jobs: usize) -> (StudyReport, Vec<String>) {
+    let lines = std::sync::Mutex::new(Vec::new());
+    let report = run(s, jobs, None, &StopToken::new(), &|l: &str| {
+        lines.lock().unwrap().push(l.to_string())
+    })
+    .unwrap();
+    (report, lines.into_inner().unwrap())
+}
+
+fn read_json(path: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
 #[test]
@@ -88,13 +102,9 @@ fn a_two_case_study_runs_writes_its_tables_and_resumes() {
     let mut s = Study::load(&path).unwrap();
     s.seeds = vec![0];
     let _ = std::fs::remove_dir_all(&s.out);
-    let lines = std::sync::Mutex::new(Vec::new());
-    let report = run(&s, 2, None, &StopToken::new(), &|l: &str| {
-        lines.lock().unwrap().push(l.to_string())
-    })
-    .unwrap();
+    let (report, lines) = run_logged(&s, 2);
     assert_eq!((report.ran, report.skipped, report.gathered), (2, 0, 2));
-    assert_eq!(lines.lock().unwrap().len(), 2);
+    assert_eq!(lines.len(), 2);
     let csv = std::fs::read_to_string(s.out.join("results.csv")).unwrap();
     let rows: Vec<&str> = csv.lines().collect();
     assert_eq!(rows.len(), 3, "{csv}");
@@ -160,21 +170,16 @@ fn a_record_written_for_other_settings_is_run_again() {
     // Every case's settings change (as when a default or the base file changes): both
     // records are stale, both cases run again, and the progress line says why.
     s.set.push("controller.qp_tolerance=1e-5".into());
-    let lines = std::sync::Mutex::new(Vec::new());
-    let changed = run(&s, 2, None, &StopToken::new(), &|l: &str| {
-        lines.lock().unwrap().push(l.to_string())
-    })
-    .unwrap();
+    let (changed, lines) = run_logged(&s, 2);
     assert_eq!((changed.ran, changed.stale, changed.skipped), (2, 2, 0));
-    for line in lines.lock().unwrap().iter() {
+    for line in &lines {
         assert!(
             line.ends_with("(rerun: its old record differs in controller.qp_tolerance)"),
             "{line}"
         );
     }
     let case = s.out.join("cases/0000_duration=0.3_seed=0/summary.json");
-    let record: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&case).unwrap()).unwrap();
+    let record = read_json(&case);
     assert_eq!(record["scenario"]["controller"]["qp_tolerance"], 1e-5);
     // A setting the stored record lacks (written before the setting existed) counts as
     // changed, and so does an unreadable record; the untouched case is skipped.
@@ -185,13 +190,9 @@ fn a_record_written_for_other_settings_is_run_again() {
         .remove("qp_barrier_per_step");
     std::fs::write(&case, old.to_string()).unwrap();
     let other = s.out.join("cases/0001_duration=0.3_seed=1/summary.json");
-    let lines = std::sync::Mutex::new(Vec::new());
-    let again = run(&s, 1, None, &StopToken::new(), &|l: &str| {
-        lines.lock().unwrap().push(l.to_string())
-    })
-    .unwrap();
+    let (again, lines) = run_logged(&s, 1);
     assert_eq!((again.ran, again.stale, again.skipped), (1, 1, 1));
-    let lines = lines.lock().unwrap().join("\n");
+    let lines = lines.join("\n");
     assert!(
         lines.contains("(rerun: its old record differs in controller.qp_barrier_per_step)"),
         "{lines}"
@@ -203,8 +204,7 @@ fn a_record_written_for_other_settings_is_run_again() {
         (1, 1, 1)
     );
     // A record of the same scenario by a build from other sources is kept, and counted.
-    let mut elsewhere: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&case).unwrap()).unwrap();
+    let mut elsewhere = read_json(&case);
     assert!(elsewhere["versions"]["source"]
         .as_str()
         .unwrap()
@@ -212,17 +212,12 @@ fn a_record_written_for_other_settings_is_run_again() {
     elsewhere["versions"]["source"] = "fnv1a64:0000000000000000".into();
     std::fs::write(&case, elsewhere.to_string()).unwrap();
     // … and so is one older than the digest (none stored).
-    let mut older: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&other).unwrap()).unwrap();
+    let mut older = read_json(&other);
     older["versions"].as_object_mut().unwrap().remove("source");
     std::fs::write(&other, older.to_string()).unwrap();
-    let lines = std::sync::Mutex::new(Vec::new());
-    let kept = run(&s, 1, None, &StopToken::new(), &|l: &str| {
-        lines.lock().unwrap().push(l.to_string())
-    })
-    .unwrap();
+    let (kept, lines) = run_logged(&s, 1);
     assert_eq!((kept.ran, kept.skipped, kept.other_build), (0, 2, 2));
-    let lines = lines.lock().unwrap().join("\n");
+    let lines = lines.join("\n");
     assert!(
         lines.contains("0000_duration=0.3_seed=0: skipped (done, by a build from other sources)")
             && lines.contains(
