@@ -306,9 +306,18 @@ fn inspect(path: &PathBuf) -> Result<()> {
         println!("  {name:<12} -> {joint:<16} {kind:<15} torque [{lo:>6.1}, {hi:>6.1}] N m");
     }
     println!("keyframe   {}", info.keyframe);
-    println!("feet (start pose, world)");
-    for (name, p) in &info.feet {
-        println!("  {name:<8} ({:>7.4}, {:>7.4}, {:>7.4}) m", p.x, p.y, p.z);
+    println!("feet (start pose, world; the rule that found each)");
+    for foot in &info.feet {
+        let p = foot.position;
+        let found = format!(
+            "{} ({})",
+            foot.point,
+            foot.rule.to_string().replace("{leg}", foot.leg)
+        );
+        println!(
+            "  {:<3} ({:>7.4}, {:>7.4}, {:>7.4}) m  {found}",
+            foot.leg, p.x, p.y, p.z
+        );
     }
     println!("trunk height at start: {:.4} m", info.stand_height);
     Ok(())

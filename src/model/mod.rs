@@ -3,4 +3,5 @@
 pub mod friction;
 pub mod params;
 pub mod rotation;
+pub mod scale;
 pub mod srb;

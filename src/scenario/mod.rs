@@ -8,6 +8,7 @@
 mod error;
 mod overrides;
 pub mod randomize;
+mod scaled;
 mod sections;
 pub mod shipped;
 mod validate;
@@ -91,6 +92,10 @@ pub struct Scenario {
     /// Where the scenario was read from (relative paths inside resolve against its folder).
     #[serde(skip)]
     pub source: PathBuf,
+    /// The dotted keys the file and its overrides set: a robot-scaled key among them keeps
+    /// its value on every robot ([`Scenario::scaled_to`]).
+    #[serde(skip)]
+    pub explicit: std::collections::BTreeSet<String>,
 }
 
 impl Scenario {
@@ -140,19 +145,19 @@ impl Scenario {
                 .collect::<Vec<_>>()
                 .join(" "),
         };
+        let mut table: toml::Table = toml::from_str(text).map_err(|e| parse_err(e.to_string()))?;
         let mut scenario: Scenario = if overrides.is_empty() {
             // Straight from the text, so errors carry line numbers.
             toml::from_str(text).map_err(|e| parse_err(e.to_string()))?
         } else {
-            let mut table: toml::Table =
-                toml::from_str(text).map_err(|e| parse_err(e.to_string()))?;
             for o in overrides {
                 let (key, value) = parse_override(o)?;
                 apply_override(&mut table, &key, value, o)?;
             }
-            Scenario::deserialize(table)
+            Scenario::deserialize(table.clone())
                 .map_err(|e| parse_err(format!("after overrides {overrides:?}: {}", e.message())))?
         };
+        scenario.explicit = scaled::keys_of(&table);
         scenario.source = path.to_path_buf();
         scenario.resolve_paths();
         if scenario.name.is_empty() {

@@ -203,6 +203,10 @@ pub struct Push {
     /// Application point in the trunk frame (m).
     #[serde(default)]
     pub point: [f64; 3],
+    /// Whether `force` is written for a robot of the A1's mass and scales with the loaded
+    /// robot's mass (the shipped scenarios' pushes); default false: newtons as written.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub scale_with_mass: bool,
 }
 
 /// `[termination]`: when a run counts as fallen.

@@ -13,7 +13,7 @@ use crate::locomotion::planner::LegPlanner;
 use crate::locomotion::reference::{Command, Reference};
 use crate::model::srb::SrbModel;
 use crate::plant::latency::Delayed;
-use crate::plant::mujoco::MujocoPlant;
+use crate::plant::mujoco::{a1_scale, MujocoPlant};
 use crate::plant::rigid_body::RigidBodyPlant;
 use crate::plant::terrain::Terrain;
 use crate::plant::Plant;
@@ -30,13 +30,14 @@ pub fn terrain_of(scenario: &Scenario) -> Terrain {
 type TorqueLimits = [[f64; 2]; crate::plant::NJOINTS];
 
 /// The plant a scenario names, with `options.mjcf` as its model if given, the motor ranges
-/// of that model (what the leg stack clamps to) and the keyframe it started from.
+/// of that model (what the leg stack clamps to), the keyframe it started from with how far
+/// it was raised, and the scenario scaled to the robot ([`Scenario::scaled_to`]).
 fn build_plant(
     scenario: &Scenario,
     options: &SimOptions,
     draws: &Draws,
     terrain: &Terrain,
-) -> Result<(Box<dyn Plant>, TorqueLimits, String), RunError> {
+) -> Result<(Box<dyn Plant>, TorqueLimits, (String, f64), Scenario), RunError> {
     let path = options.mjcf.as_ref().unwrap_or(&scenario.plant.mjcf);
     let mut mujoco = MujocoPlant::load_with(
         path,
@@ -44,7 +45,8 @@ fn build_plant(
         terrain,
         scenario.plant.keyframe.as_deref(),
     )?;
-    let keyframe = mujoco.keyframe().to_string();
+    let scenario = scenario.scaled_to(&mujoco.robot_scale(), &a1_scale());
+    let keyframe = (mujoco.keyframe().to_string(), mujoco.keyframe_lift());
     mujoco.set_contact_threshold(scenario.plant.contact_threshold);
     if draws.initial != Default::default() {
         let (p, yaw, v, w) = draws.initial_vectors();
@@ -67,7 +69,7 @@ fn build_plant(
             )?)
         }
     };
-    Ok((plant, limits, keyframe))
+    Ok((plant, limits, keyframe, scenario))
 }
 
 /// Physics steps per planner tick: δ must be a whole multiple of the timestep.
@@ -90,6 +92,8 @@ pub(super) struct Parts {
     pub(super) plant: Delayed<Box<dyn Plant>>,
     /// The keyframe the robot starts from.
     pub(super) keyframe: String,
+    /// How far the keyframe was raised to put its lowest foot on the floor (m).
+    pub(super) keyframe_lift: f64,
     pub(super) perception: Perception,
     pub(super) planner: Box<dyn ForcePlanner>,
     pub(super) delay: DelayCompensator,
@@ -105,7 +109,9 @@ impl Parts {
         let draws = Draws::new(scenario.seed, &scenario.randomize, &scenario.commands);
         // Sampled once: the scene, the leg stack and the reference share one ground.
         let terrain = terrain_of(scenario);
-        let (plant, torque_limits, keyframe) = build_plant(scenario, options, &draws, &terrain)?;
+        let (plant, torque_limits, (keyframe, keyframe_lift), scenario) =
+            build_plant(scenario, options, &draws, &terrain)?;
+        let scenario = &scenario;
         let plant = Delayed::new(plant, scenario.mismatch.latency_ticks);
         let dt = plant.timestep();
         let settings = scenario.controller.mpc.clone();
@@ -173,6 +179,7 @@ impl Parts {
             draws,
             plant,
             keyframe,
+            keyframe_lift,
             perception,
             planner,
             delay,

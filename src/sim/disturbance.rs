@@ -65,6 +65,7 @@ mod tests {
             duration: 0.2,
             force: [0.0, 50.0, 0.0],
             point: [0.0; 3],
+            scale_with_mass: false,
         }]);
         assert_eq!(d.at(0.999), None);
         assert_eq!(d.at(1.0), Some(0));

@@ -110,6 +110,7 @@ impl Draws {
                     duration,
                     force: [magnitude * azimuth.cos(), magnitude * azimuth.sin(), 0.0],
                     point: [0.0; 3],
+                    scale_with_mass: false,
                 });
             }
         }

@@ -167,6 +167,7 @@ impl<'a> Simulation<'a> {
             draws,
             plant,
             keyframe,
+            keyframe_lift,
             perception,
             planner,
             delay,
@@ -201,6 +202,7 @@ impl<'a> Simulation<'a> {
                 delta,
                 gait: legs.gait().name.clone(),
                 keyframe,
+                keyframe_lift,
             },
         );
         let yaw = plant.state().euler.z;

@@ -44,6 +44,8 @@ pub enum Event {
         gait: String,
         /// The keyframe the robot started from.
         keyframe: String,
+        /// How far that keyframe was raised so that its lowest foot rests on the floor (m).
+        keyframe_lift: f64,
     },
     /// A new entry of the command timeline takes over.
     Command {
@@ -149,10 +151,21 @@ impl fmt::Display for Event {
                 delta,
                 gait,
                 keyframe,
-            } => write!(
-                f,
-                "start: scenario `{scenario}`, {controller:?} on {plant:?}, N = {horizon}, δ = {delta} s, gait {gait}, from keyframe `{keyframe}`"
-            ),
+                keyframe_lift,
+            } => {
+                write!(
+                    f,
+                    "start: scenario `{scenario}`, {controller:?} on {plant:?}, N = {horizon}, δ = {delta} s, gait {gait}, from keyframe `{keyframe}`"
+                )?;
+                if *keyframe_lift > 0.0 {
+                    write!(
+                        f,
+                        " raised {:.1} cm so that its lowest foot rests on the floor",
+                        keyframe_lift * 100.0
+                    )?;
+                }
+                Ok(())
+            }
             Event::Command {
                 vx,
                 vy,

@@ -8,6 +8,7 @@ mod critic_learning;
 mod critic_models;
 mod determinism;
 mod estimator;
+mod foot_discovery;
 mod foot_jacobian;
 mod fuzz;
 mod gait_changes;

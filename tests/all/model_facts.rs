@@ -4,7 +4,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 use quadlab::model::rotation::rot_y;
-use quadlab::plant::mujoco::MujocoPlant;
+use quadlab::plant::mujoco::{FootRule, MujocoPlant};
 
 const SCENE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf/scene_flat.xml");
 
@@ -134,8 +134,11 @@ fn joint_ranges_and_actuator_limits_are_as_specified() {
     }
     assert_eq!(info.timestep, 0.002);
     // The stand keyframe puts the feet on the floor (foot radius 0.02 m).
-    for (site, pos) in &info.feet {
-        assert!((pos.z - 0.02).abs() < 2e-3, "{site} at height {}", pos.z);
+    for foot in &info.feet {
+        let z = foot.position.z;
+        assert!((z - 0.02).abs() < 2e-3, "{} at height {z}", foot.point);
+        assert_eq!(foot.rule, FootRule::FootSite, "{}", foot.leg);
+        assert_eq!(foot.point, format!("site `{}_foot`", foot.leg));
     }
     assert!((info.stand_height - 0.2687).abs() < 1e-9);
 }

@@ -60,20 +60,28 @@ fn a_model_without_fr_calf_joint_names_the_joint() {
 }
 
 #[test]
-fn a_missing_foot_site_and_keyframe_are_named() {
+fn a_leg_without_a_foot_and_a_missing_keyframe_are_named() {
     let dir = temp_dir("nosite");
     let robot = std::fs::read_to_string(format!("{MJCF}/a1.xml")).unwrap();
+    // No site, no foot body, and the calf's foot geom does not collide: no rule finds it.
     std::fs::write(
         dir.join("nosite.xml"),
         robot
             .replace("<site name=\"RL_foot\"", "<site name=\"RL_toe\"")
-            .replace("site=\"RL_foot\"/>", "site=\"RL_toe\"/>"),
+            .replace("site=\"RL_foot\"/>", "site=\"RL_toe\"/>")
+            .replace(
+                "<geom name=\"RL_foot\" class=\"foot\"",
+                "<geom name=\"RL_foot\" class=\"foot\" contype=\"0\" conaffinity=\"0\"",
+            ),
     )
     .unwrap();
     let err = MujocoPlant::load(dir.join("nosite.xml")).err().unwrap();
-    assert!(
-        err.to_string().ends_with("no site named `RL_foot`"),
-        "{err}"
+    assert_eq!(
+        err.to_string(),
+        format!(
+            "MJCF {}: no foot found for leg `RL`: tried a site `RL_foot`, a site `RL`, a body `RL_foot` and a colliding geom on the calf body `RL_calf`",
+            dir.join("nosite.xml").display()
+        )
     );
     // Without a `stand` key the model's only keyframe is the start; without any, it is
     // refused.

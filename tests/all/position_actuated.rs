@@ -95,16 +95,14 @@ fn the_servo_model_stands_and_trots_as_the_motor_model_does() {
 }
 
 #[test]
-fn bad_start_poses_and_servos_without_a_torque_limit_are_refused() {
+fn unreachable_start_poses_and_servos_without_a_torque_limit_are_refused() {
     let message = |scene: &PathBuf| MujocoPlant::load(scene).err().unwrap().to_string();
+    // A keyframe with the feet below the floor is raised onto it, not refused.
     let sunk = servo_a1("sunk", |s| {
         s.replace("qpos=\"0 0 0.2687 ", "qpos=\"0 0 0.2000 ")
     });
-    let m = message(&sunk);
-    assert!(
-        m.contains("keyframe `home` puts foot `FR` 6.9 cm below the floor (z = 0)"),
-        "{m}"
-    );
+    let lift = MujocoPlant::load(&sunk).unwrap().keyframe_lift();
+    assert!((lift - 0.0687).abs() < 2e-3, "raised {lift} m");
     let high = servo_a1("high", |s| {
         s.replace("qpos=\"0 0 0.2687 ", "qpos=\"0 0 0.9000 ")
     });

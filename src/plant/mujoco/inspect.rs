@@ -7,9 +7,23 @@ use mujoco_rs::mujoco_c::mjtJoint;
 use mujoco_rs::prelude::*;
 use nalgebra::Vector3;
 
-use super::{ActuatorKind, MujocoPlant};
+use super::feet::FootPoint;
+use super::{ActuatorKind, FootRule, MujocoPlant};
 use crate::model::params::SrbParams;
 use crate::plant::{PlantError, JOINT_SUFFIXES, LEG_NAMES};
+
+/// One foot as `quadlab inspect` reports it.
+#[derive(Clone, Debug)]
+pub struct FootInfo {
+    /// The leg (`FR`, `FL`, `RR`, `RL`).
+    pub leg: &'static str,
+    /// The point read as the foot: ``site `FR_foot` `` or ``geom `FR` ``.
+    pub point: String,
+    /// The discovery rule that found it.
+    pub rule: FootRule,
+    /// Position at the start pose (world, m).
+    pub position: Vector3<f64>,
+}
 
 /// A model fact sheet for `quadlab inspect`.
 #[derive(Clone, Debug)]
@@ -27,8 +41,8 @@ pub struct ModelInfo {
     pub actuators: Vec<(String, String, ActuatorKind, [f64; 2])>,
     /// The keyframe the robot starts from.
     pub keyframe: String,
-    /// Feet: site name and position at the start pose (world, m).
-    pub feet: Vec<(String, Vector3<f64>)>,
+    /// Feet: how each was found and where it is at the start pose.
+    pub feet: Vec<FootInfo>,
     /// Physics timestep (s).
     pub timestep: f64,
     /// Trunk height at the start pose (m).
@@ -104,10 +118,20 @@ impl MujocoPlant {
             .iter()
             .enumerate()
             .map(|(leg, b)| {
-                (
-                    name_of(MjtObjBase::mjOBJ_SITE, b.site),
-                    self.state.feet[leg].position,
-                )
+                let point = match b.foot {
+                    FootPoint::Site(site) => {
+                        format!("site `{}`", name_of(MjtObjBase::mjOBJ_SITE, site))
+                    }
+                    FootPoint::Geom(geom) => {
+                        format!("geom `{}`", name_of(MjtObjBase::mjOBJ_GEOM, geom))
+                    }
+                };
+                FootInfo {
+                    leg: LEG_NAMES[leg],
+                    point,
+                    rule: b.foot_rule,
+                    position: self.state.feet[leg].position,
+                }
             })
             .collect();
         Ok(ModelInfo {

@@ -1,6 +1,8 @@
 //! The start pose: a keyframe of the model, chosen by name (`[plant] keyframe`), else
-//! `stand`, else the model's only or first one; a pose that puts a foot below the floor or
-//! the trunk out of its legs' reach is refused.
+//! `stand`, else the model's only or first one. A pose that puts a foot below the floor is
+//! raised until the lowest foot rests on it (published keyframes often sit a centimetre or
+//! two low; MuJoCo's users just start from them); a pose with the trunk out of its legs'
+//! reach is refused.
 
 use std::path::Path;
 
@@ -53,8 +55,24 @@ pub(super) fn choose(
 }
 
 impl MujocoPlant {
-    /// Checks the start pose (positions current): no foot below the floor (z = 0), and at
-    /// least one hip within its leg's reach of it.
+    /// How far the current pose must rise for its lowest foot to rest on the floor (z = 0):
+    /// zero unless a foot's sole is more than [`BELOW_FLOOR`] below it.
+    pub(super) fn floor_lift(&self) -> f64 {
+        let model = self.data.model();
+        let lowest = self
+            .legs
+            .iter()
+            .map(|b| b.foot.position(&self.data).z - model.geom_size()[b.foot_geom][0])
+            .fold(f64::INFINITY, f64::min);
+        if lowest < -BELOW_FLOOR {
+            -lowest
+        } else {
+            0.0
+        }
+    }
+
+    /// Checks the start pose (positions current, raised by [`MujocoPlant::floor_lift`]): at
+    /// least one hip within its leg's reach of the floor.
     pub(super) fn check_start_pose(&self) -> Result<(), PlantError> {
         let model = self.data.model();
         let d = &self.data;
@@ -67,15 +85,7 @@ impl MujocoPlant {
         let mut lowest_hip = (f64::INFINITY, 0.0, "");
         for (leg, b) in self.legs.iter().enumerate() {
             let radius = model.geom_size()[b.foot_geom][0];
-            let foot = Vector3::from(d.site_xpos()[b.site]);
-            let bottom = foot.z - radius;
-            if bottom < -BELOW_FLOOR {
-                return Err(bad(format!(
-                    "keyframe `{key}` puts foot `{}` {:.1} cm below the floor (z = 0); raise the trunk in its qpos",
-                    LEG_NAMES[leg],
-                    -bottom * 100.0
-                )));
-            }
+            let foot = b.foot.position(d);
             let anchor =
                 |k: usize| Vector3::from(d.xanchor()[model.dof_jntid()[b.dof[k]] as usize]);
             let (hip, knee) = (anchor(1), anchor(2));

@@ -1,8 +1,8 @@
 //! The MuJoCo plant: a Unitree-named quadruped MJCF simulated with full leg dynamics.
 //!
-//! Every object is bound by name once at load (`trunk`, `{leg}_{hip,thigh,calf}_joint`, the
-//! motor driving each joint, the `{leg}_foot` site and the foot geom), so any MJCF that
-//! follows the Unitree naming with torque (motor) actuators can serve as the plant.
+//! Every object is bound by name once at load (`trunk` or `base`,
+//! `{leg}_{hip,thigh,calf}_joint`, the actuator driving each joint, the foot by the rules of
+//! [`feet`]), so any MJCF that follows the Unitree naming can serve as the plant.
 //!
 //! A step runs MuJoCo's `mj_step2` (actuation, constraints, integration) then `mj_step1`
 //! (kinematics and velocities of the new state), so the state read after [`MujocoPlant::step`]
@@ -20,9 +20,11 @@ use nalgebra::{Matrix3, Vector3};
 
 mod actuators;
 mod edit;
+mod feet;
 mod geometry;
 mod inspect;
 mod keyframe;
+mod measure;
 mod nominal;
 mod sensors;
 pub mod shipped;
@@ -35,7 +37,9 @@ pub use state::CONTACT_THRESHOLD;
 use warnings::WARNING_NAMES;
 
 pub use actuators::ActuatorKind;
+pub use feet::FootRule;
 pub use inspect::ModelInfo;
+pub use measure::a1_scale;
 pub use nominal::NominalModel;
 
 use super::terrain::Terrain;
@@ -45,6 +49,7 @@ use super::{
     LEG_NAMES, NJOINTS,
 };
 use crate::model::params::{BodyInertial, SrbParams};
+use crate::model::scale::RobotScale;
 
 /// The version of the MuJoCo library loaded at run time (`mj_versionString`; quadlab is
 /// built and fetched for 3.17.0: mujoco-rs 7.0.0, the mujoco 3.17.0 wheel).
@@ -65,8 +70,12 @@ struct LegBinding {
     qpos: [usize; 3],
     dof: [usize; 3],
     actuator: [usize; 3],
-    site: usize,
+    /// Where the foot is read (a site, or the foot geom's centre).
+    foot: feet::FootPoint,
+    /// The geom that touches the ground.
     foot_geom: usize,
+    /// The rule that found the foot.
+    foot_rule: FootRule,
 }
 
 /// The MuJoCo-simulated robot.
@@ -83,6 +92,9 @@ pub struct MujocoPlant {
     /// The start keyframe: index and name.
     key: usize,
     key_name: String,
+    /// How far the start keyframe is raised so that its lowest foot rests on the floor (m;
+    /// zero for a keyframe whose feet are on or above it).
+    lift: f64,
     /// What drove each joint in the model file.
     actuator_kinds: [ActuatorKind; NJOINTS],
     warning_baseline: Vec<i32>,
@@ -98,6 +110,8 @@ pub struct MujocoPlant {
     sensor_binding: Result<sensors::SensorBinding, sensors::MissingSensor>,
     /// Joint speed at which a motor's torque has fallen to zero (rad/s; none: no limit).
     motor_speed_limit: Option<f64>,
+    /// The nominal model's size at its start pose, for the scale rules.
+    scale: RobotScale,
 }
 
 fn missing(path: &Path, kind: &'static str, name: &str) -> PlantError {
@@ -223,32 +237,14 @@ impl MujocoPlant {
                 torque_limits[3 * leg + k] = [lo, hi];
                 actuator[k] = act;
             }
-            // `{leg}_foot`, else a site named by the leg alone (as some published models have).
-            let site_name = format!("{leg_name}_foot");
-            let site = model
-                .name_to_id(MjtObjBase::mjOBJ_SITE, &site_name)
-                .or_else(|| model.name_to_id(MjtObjBase::mjOBJ_SITE, leg_name))
-                .ok_or_else(|| missing(&path, "site", &site_name))?;
-            // The foot geom: the colliding geom of the site's body closest to the site.
-            let site_body = model.site_bodyid()[site];
-            let site_pos = model.site_pos()[site];
-            let foot_geom = (0..model.ffi().ngeom as usize)
-                .filter(|&g| model.geom_bodyid()[g] == site_body && model.geom_contype()[g] != 0)
-                .min_by(|&a, &b| {
-                    let da = dist3(&model.geom_pos()[a], &site_pos);
-                    let db = dist3(&model.geom_pos()[b], &site_pos);
-                    da.total_cmp(&db)
-                })
-                .ok_or_else(|| PlantError::BadObject {
-                    path: path.clone(),
-                    message: format!("site `{site_name}` has no colliding foot geom on its body"),
-                })?;
+            let foot = feet::find(&model, leg_name, joint_ids[3 * leg + 2], &path)?;
             legs.push(LegBinding {
                 qpos,
                 dof,
                 actuator,
-                site,
-                foot_geom,
+                foot: foot.point,
+                foot_geom: foot.geom,
+                foot_rule: foot.rule,
             });
         }
         let legs: [LegBinding; 4] = legs.try_into().expect("four legs were bound");
@@ -265,6 +261,7 @@ impl MujocoPlant {
             model_torque_limits: torque_limits,
             key,
             key_name,
+            lift: 0.0,
             actuator_kinds,
             warning_baseline: vec![0; WARNING_NAMES.len()],
             state: RobotState::default(),
@@ -278,10 +275,21 @@ impl MujocoPlant {
             foot_forces: [Vector3::zeros(); 4],
             sensor_binding,
             motor_speed_limit: None,
+            scale: RobotScale {
+                mass: 0.0,
+                leg_length: 0.0,
+                stand_height: 0.0,
+                foot_radius: 0.0,
+            },
         };
         plant.reset()?;
+        plant.lift = plant.floor_lift();
+        if plant.lift > 0.0 {
+            plant.reset()?;
+        }
         plant.check_start_pose()?;
         plant.srb = plant.composite_params();
+        plant.scale = plant.measure();
         Ok(plant)
     }
 
@@ -290,7 +298,14 @@ impl MujocoPlant {
         &self.key_name
     }
 
-    /// Resets to the start keyframe (time 0, no external forces).
+    /// How far the start keyframe was raised so that its lowest foot rests on the floor (m;
+    /// zero when no foot started below it).
+    pub fn keyframe_lift(&self) -> f64 {
+        self.lift
+    }
+
+    /// Resets to the start keyframe, raised by [`MujocoPlant::keyframe_lift`] (time 0, no
+    /// external forces).
     pub fn reset(&mut self) -> Result<(), PlantError> {
         self.data
             .reset_keyframe(self.key)
@@ -298,6 +313,10 @@ impl MujocoPlant {
                 path: self.path.clone(),
                 message: format!("cannot reset to keyframe `{}`: {e}", self.key_name),
             })?;
+        if self.lift > 0.0 {
+            let z = self.free_qpos + 2;
+            self.data.qpos_mut()[z] += self.lift;
+        }
         self.data.forward();
         self.read_foot_forces();
         self.warning_baseline = self.warning_counts();
@@ -481,10 +500,6 @@ impl MujocoPlant {
 
 fn mat3(m: &[f64; 9]) -> Matrix3<f64> {
     Matrix3::from_row_slice(m)
-}
-
-fn dist3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 
 /// MuJoCo's multi-line messages folded onto one line.

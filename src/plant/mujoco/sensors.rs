@@ -10,6 +10,7 @@ use mujoco_rs::mujoco_c::mjtSensor;
 use mujoco_rs::prelude::*;
 use nalgebra::Vector3;
 
+use super::feet::FootPoint;
 use super::{LegBinding, MujocoPlant};
 use crate::plant::{PlantError, Sensors, LEG_NAMES, NJOINTS};
 
@@ -82,13 +83,26 @@ pub(super) fn bind(
     }
     let mut touch = [0; 4];
     for (leg, b) in legs.iter().enumerate() {
-        touch[leg] =
-            find(model, mjtSensor::mjSENS_TOUCH, site, |s| s == b.site, 1).ok_or_else(|| {
-                MissingSensor(format!(
-                    "no `touch` sensor on site `{}_foot`",
+        // On the foot site; for a foot read at its geom, on any site of the geom's body.
+        let foot_body = model.geom_bodyid()[b.foot_geom] as usize;
+        let on_foot = |s: usize| match b.foot {
+            FootPoint::Site(id) => s == id,
+            FootPoint::Geom(_) => model.site_bodyid()[s] as usize == foot_body,
+        };
+        touch[leg] = find(model, mjtSensor::mjSENS_TOUCH, site, on_foot, 1).ok_or_else(|| {
+            let name = |kind, id| model.id_to_name(kind, id).unwrap_or("#?").to_string();
+            MissingSensor(match b.foot {
+                FootPoint::Site(id) => format!(
+                    "no `touch` sensor on site `{}`",
+                    name(MjtObjBase::mjOBJ_SITE, id)
+                ),
+                FootPoint::Geom(_) => format!(
+                    "no `touch` sensor on a site of body `{}` (leg {})",
+                    name(MjtObjBase::mjOBJ_BODY, foot_body),
                     LEG_NAMES[leg]
-                ))
-            })?;
+                ),
+            })
+        })?;
     }
     Ok(SensorBinding {
         orientation,

@@ -2,6 +2,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::feet::FootPoint;
 use super::{mat3, MujocoPlant};
 use crate::model::rotation::euler_zyx;
 use crate::plant::{FootState, RobotState};
@@ -78,16 +79,23 @@ impl MujocoPlant {
             // between steps (`MjData::jac_site` returns new vectors every call).
             jacp.resize(3 * nv, 0.0);
             // SAFETY: model and data are valid and belong together; `jacp` holds 3 nv
-            // numbers; `b.site` was resolved from this model at bind time; no rotational
-            // Jacobian is asked for.
+            // numbers; the site or geom id was resolved from this model at bind time; no
+            // rotational Jacobian is asked for.
             unsafe {
-                mujoco_rs::mujoco_c::mj_jacSite(
+                let (m, dd, jp, jr) = (
                     d.model().ffi(),
                     d.ffi(),
                     jacp.as_mut_ptr(),
                     std::ptr::null_mut(),
-                    b.site as i32,
                 );
+                match b.foot {
+                    FootPoint::Site(site) => {
+                        mujoco_rs::mujoco_c::mj_jacSite(m, dd, jp, jr, site as i32)
+                    }
+                    FootPoint::Geom(geom) => {
+                        mujoco_rs::mujoco_c::mj_jacGeom(m, dd, jp, jr, geom as i32)
+                    }
+                }
             }
             let mut velocity = Vector3::zeros();
             for r in 0..3 {
@@ -104,7 +112,7 @@ impl MujocoPlant {
             let omega = Vector3::new(cvel[0], cvel[1], cvel[2]);
             let radius = d.model().geom_size()[b.foot_geom][0];
             state.feet[leg] = FootState {
-                position: Vector3::from(d.site_xpos()[b.site]),
+                position: b.foot.position(d),
                 ground_velocity: velocity + omega.cross(&Vector3::new(0.0, 0.0, -radius)),
                 velocity,
                 jacobian,
