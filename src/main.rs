@@ -1,7 +1,7 @@
 //! The `quadlab` command line.
 
 use std::io::IsTerminal as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
@@ -320,6 +320,24 @@ fn inspect(path: &PathBuf) -> Result<()> {
         );
     }
     println!("trunk height at start: {:.4} m", info.stand_height);
+    if plant.keyframe_lift() > 0.0 {
+        println!(
+            "  (keyframe `{}` raised {:.1} cm so that its lowest foot rests on the floor)",
+            info.keyframe,
+            plant.keyframe_lift() * 100.0
+        );
+    }
+    let (scale, a1) = (plant.robot_scale(), quadlab::plant::mujoco::a1_scale());
+    let r = scale.ratios(&a1);
+    println!(
+        "scale to the A1: mass {:.3} kg (M = {:.3}), leg {:.4} m (L = {:.3}), standing CoM {:.4} m (H = {:.3}), foot radius {:.4} m",
+        scale.mass, r.mass, scale.leg_length, r.length, scale.stand_height, r.height, scale.foot_radius
+    );
+    println!("robot-scaled defaults (src/model/scale.rs; a scenario that sets a key keeps it)");
+    let defaults = Scenario::parse("duration = 1.0", Path::new("defaults.toml"), &[])?;
+    for (key, rule, value) in defaults.scaled_to(&scale, &a1).scaled_values() {
+        println!("  {key:<28} {value:>10.4}   ({rule:?})");
+    }
     Ok(())
 }
 

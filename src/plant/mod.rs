@@ -15,12 +15,14 @@ pub mod mujoco;
 pub mod rigid_body;
 pub mod robot_model;
 pub mod sensors;
+mod start;
 pub mod terrain;
 pub mod visual;
 
 pub use error::PlantError;
 pub use robot_model::{BaseState, RobotModel};
 pub use sensors::Sensors;
+pub use start::StartPose;
 
 /// Leg names in quadlab's order (Unitree convention).
 pub const LEG_NAMES: [&str; 4] = ["FR", "FL", "RR", "RL"];

@@ -120,9 +120,13 @@ impl Scenario {
         out
     }
 
-    /// The robot-scaled keys, for the docs and `quadlab inspect`.
-    pub fn scaled_keys() -> impl Iterator<Item = (&'static str, Rule)> {
-        KEYS.iter().map(|k| (k.key, k.rule))
+    /// Each robot-scaled key with its rule and its value in this scenario (for `quadlab
+    /// inspect`).
+    pub fn scaled_values(&self) -> Vec<(&'static str, Rule, f64)> {
+        let mut s = self.clone();
+        KEYS.iter()
+            .map(|k| (k.key, k.rule, *(k.field)(&mut s)))
+            .collect()
     }
 }
 

@@ -16,7 +16,7 @@ use crate::plant::latency::Delayed;
 use crate::plant::mujoco::{a1_scale, MujocoPlant};
 use crate::plant::rigid_body::RigidBodyPlant;
 use crate::plant::terrain::Terrain;
-use crate::plant::Plant;
+use crate::plant::{Plant, StartPose};
 use crate::scenario::{ControllerKind, PlantKind, Scenario};
 
 /// The scenario's terrain with its rough field sampled (seed: its own, else the scenario's).
@@ -37,7 +37,7 @@ fn build_plant(
     options: &SimOptions,
     draws: &Draws,
     terrain: &Terrain,
-) -> Result<(Box<dyn Plant>, TorqueLimits, (String, f64), Scenario), RunError> {
+) -> Result<(Box<dyn Plant>, TorqueLimits, StartPose, Scenario), RunError> {
     let path = options.mjcf.as_ref().unwrap_or(&scenario.plant.mjcf);
     let mut mujoco = MujocoPlant::load_with(
         path,
@@ -46,7 +46,7 @@ fn build_plant(
         scenario.plant.keyframe.as_deref(),
     )?;
     let scenario = scenario.scaled_to(&mujoco.robot_scale(), &a1_scale());
-    let keyframe = (mujoco.keyframe().to_string(), mujoco.keyframe_lift());
+    let keyframe = mujoco.start_pose();
     mujoco.set_contact_threshold(scenario.plant.contact_threshold);
     if draws.initial != Default::default() {
         let (p, yaw, v, w) = draws.initial_vectors();
@@ -90,10 +90,8 @@ pub(super) struct Parts {
     pub(super) scenario: Scenario,
     pub(super) draws: Draws,
     pub(super) plant: Delayed<Box<dyn Plant>>,
-    /// The keyframe the robot starts from.
-    pub(super) keyframe: String,
-    /// How far the keyframe was raised to put its lowest foot on the floor (m).
-    pub(super) keyframe_lift: f64,
+    /// The start pose: the keyframe, raised or replaced.
+    pub(super) start: StartPose,
     pub(super) perception: Perception,
     pub(super) planner: Box<dyn ForcePlanner>,
     pub(super) delay: DelayCompensator,
@@ -109,7 +107,7 @@ impl Parts {
         let draws = Draws::new(scenario.seed, &scenario.randomize, &scenario.commands);
         // Sampled once: the scene, the leg stack and the reference share one ground.
         let terrain = terrain_of(scenario);
-        let (plant, torque_limits, (keyframe, keyframe_lift), scenario) =
+        let (plant, torque_limits, start, scenario) =
             build_plant(scenario, options, &draws, &terrain)?;
         let scenario = &scenario;
         let plant = Delayed::new(plant, scenario.mismatch.latency_ticks);
@@ -178,8 +176,7 @@ impl Parts {
             scenario: scenario.clone(),
             draws,
             plant,
-            keyframe,
-            keyframe_lift,
+            start,
             perception,
             planner,
             delay,

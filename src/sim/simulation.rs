@@ -166,8 +166,7 @@ impl<'a> Simulation<'a> {
             scenario,
             draws,
             plant,
-            keyframe,
-            keyframe_lift,
+            start,
             perception,
             planner,
             delay,
@@ -201,8 +200,7 @@ impl<'a> Simulation<'a> {
                 horizon,
                 delta,
                 gait: legs.gait().name.clone(),
-                keyframe,
-                keyframe_lift,
+                start,
             },
         );
         let yaw = plant.state().euler.z;

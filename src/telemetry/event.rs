@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::mpc::Outcome;
 use crate::control::qp::QpStatus;
+use crate::plant::StartPose;
 use crate::scenario::{ControllerKind, PlantKind};
 
 /// How a run ended.
@@ -42,10 +43,8 @@ pub enum Event {
         delta: f64,
         /// Gait name.
         gait: String,
-        /// The keyframe the robot started from.
-        keyframe: String,
-        /// How far that keyframe was raised so that its lowest foot rests on the floor (m).
-        keyframe_lift: f64,
+        /// The start pose: the keyframe, raised or replaced.
+        start: StartPose,
     },
     /// A new entry of the command timeline takes over.
     Command {
@@ -150,22 +149,11 @@ impl fmt::Display for Event {
                 horizon,
                 delta,
                 gait,
-                keyframe,
-                keyframe_lift,
-            } => {
-                write!(
-                    f,
-                    "start: scenario `{scenario}`, {controller:?} on {plant:?}, N = {horizon}, δ = {delta} s, gait {gait}, from keyframe `{keyframe}`"
-                )?;
-                if *keyframe_lift > 0.0 {
-                    write!(
-                        f,
-                        " raised {:.1} cm so that its lowest foot rests on the floor",
-                        keyframe_lift * 100.0
-                    )?;
-                }
-                Ok(())
-            }
+                start,
+            } => write!(
+                f,
+                "start: scenario `{scenario}`, {controller:?} on {plant:?}, N = {horizon}, δ = {delta} s, gait {gait}, {start}"
+            ),
             Event::Command {
                 vx,
                 vy,

@@ -188,3 +188,44 @@ fn knees_that_bend_the_other_way_stand_and_trot() {
     assert_completed(&summary, "reversed-knee trot");
     assert!(summary.distance_m > 3.0, "{} m", summary.distance_m);
 }
+
+#[test]
+fn a_keyframe_that_cannot_be_stood_on_is_replaced_by_a_stand_pose_from_the_model() {
+    // The knees at +1.8 rad, outside the calf joints' range [−2.6965, −0.9163].
+    let scene = variant("badkey", |s| {
+        s.replace(
+            "qpos=\"0 0 0.2687 1 0 0 0 0 0.9 -1.8 0 0.9 -1.8 0 0.9 -1.8 0 0.9 -1.8\"",
+            "qpos=\"0 0 0.2687 1 0 0 0 0 0.9 1.8 0 0.9 1.8 0 0.9 1.8 0 0.9 1.8\"",
+        )
+    });
+    let plant = MujocoPlant::load(&scene).unwrap();
+    let start = plant.start_pose();
+    assert_eq!(
+        start.replaced.as_deref(),
+        Some("it puts joint `FR_calf_joint` at 1.800 rad, outside its range [-2.697, -0.916]")
+    );
+    // Knees clamped into the range, each foot under its thigh joint, the soles on the floor.
+    let state = plant.state();
+    for (leg, foot) in state.feet.iter().enumerate() {
+        assert!((state.joint_positions[3 * leg + 2] + 0.9163).abs() < 1e-9);
+        assert!((foot.position.z - 0.02).abs() < 1e-9, "{}", foot.position.z);
+    }
+    let (stand, sink) = {
+        let scenario = load_scenario("stand", &["duration=3.0"]);
+        let options = SimOptions {
+            mjcf: Some(scene.clone()),
+            ..Default::default()
+        };
+        let mut sink = MemorySink::default();
+        (
+            quadlab::sim::run(&scenario, &options, &mut sink).unwrap(),
+            sink,
+        )
+    };
+    assert_completed(&stand, "made stand pose");
+    let event = sink.events[0].1.to_string();
+    assert!(
+        event.ends_with("from keyframe `stand` replaced by a stand pose made from the model (it puts joint `FR_calf_joint` at 1.800 rad, outside its range [-2.697, -0.916])"),
+        "{event}"
+    );
+}

@@ -89,9 +89,10 @@ fn a_run_record_reads_back_as_written() {
     let path = dir.join("summary.json");
     record.write(&path).unwrap();
     let back = RunRecord::read(&path).unwrap();
-    // The scenario's source path is not part of the record.
+    // The scenario's source path and the keys it set are not part of the record.
     let mut expected = record.clone();
     expected.scenario.source = Default::default();
+    expected.scenario.explicit = Default::default();
     assert_eq!(back, expected);
     assert!(!dir.join("summary.json.part").exists());
     let err = RunRecord::read(&dir.join("missing.json"))

@@ -28,6 +28,7 @@ mod measure;
 mod nominal;
 mod sensors;
 pub mod shipped;
+mod stand_pose;
 mod state;
 mod terrain;
 mod warnings;
@@ -45,8 +46,8 @@ pub use nominal::NominalModel;
 use super::terrain::Terrain;
 use super::visual::{BodyPose, Visual};
 use super::{
-    JointTorques, LegCommand, Plant, PlantError, RobotModel, RobotState, Sensors, JOINT_SUFFIXES,
-    LEG_NAMES, NJOINTS,
+    JointTorques, LegCommand, Plant, PlantError, RobotModel, RobotState, Sensors, StartPose,
+    JOINT_SUFFIXES, LEG_NAMES, NJOINTS,
 };
 use crate::model::params::{BodyInertial, SrbParams};
 use crate::model::scale::RobotScale;
@@ -95,6 +96,9 @@ pub struct MujocoPlant {
     /// How far the start keyframe is raised so that its lowest foot rests on the floor (m;
     /// zero for a keyframe whose feet are on or above it).
     lift: f64,
+    /// The stand pose made from the model when the keyframe cannot be stood on (`qpos`), and
+    /// why.
+    made_pose: Option<(Vec<f64>, String)>,
     /// What drove each joint in the model file.
     actuator_kinds: [ActuatorKind; NJOINTS],
     warning_baseline: Vec<i32>,
@@ -262,6 +266,7 @@ impl MujocoPlant {
             key,
             key_name,
             lift: 0.0,
+            made_pose: None,
             actuator_kinds,
             warning_baseline: vec![0; WARNING_NAMES.len()],
             state: RobotState::default(),
@@ -283,6 +288,11 @@ impl MujocoPlant {
             },
         };
         plant.reset()?;
+        if let Some(why) = plant.unstandable() {
+            let qpos = plant.make_stand_pose();
+            plant.made_pose = Some((qpos, why));
+            plant.reset()?;
+        }
         plant.lift = plant.floor_lift();
         if plant.lift > 0.0 {
             plant.reset()?;
@@ -304,6 +314,16 @@ impl MujocoPlant {
         self.lift
     }
 
+    /// The start pose: the keyframe, how far it was raised, and why it was replaced by a
+    /// stand pose made from the model, if it was.
+    pub fn start_pose(&self) -> StartPose {
+        StartPose {
+            keyframe: self.key_name.clone(),
+            lift: self.lift,
+            replaced: self.made_pose.as_ref().map(|(_, why)| why.clone()),
+        }
+    }
+
     /// Resets to the start keyframe, raised by [`MujocoPlant::keyframe_lift`] (time 0, no
     /// external forces).
     pub fn reset(&mut self) -> Result<(), PlantError> {
@@ -313,6 +333,9 @@ impl MujocoPlant {
                 path: self.path.clone(),
                 message: format!("cannot reset to keyframe `{}`: {e}", self.key_name),
             })?;
+        if let Some((qpos, _)) = &self.made_pose {
+            self.data.qpos_mut().copy_from_slice(qpos);
+        }
         if self.lift > 0.0 {
             let z = self.free_qpos + 2;
             self.data.qpos_mut()[z] += self.lift;
