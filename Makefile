@@ -27,6 +27,7 @@ demo: build
 	@echo "open it:   rerun $(DEMO_OUT)/trot/recording.rrd   (viewer: pip install rerun-sdk==0.36.3)"
 
 test: $(MUJOCO_LIB)
+	bash scripts/fetch-robots.sh >/dev/null
 	$(CARGO) test --release
 	$(MAKE) --no-print-directory python
 	$(VENV)/bin/python -m pytest -q python/tests

@@ -17,6 +17,7 @@
 //! | `swing.kd` | 16 N·s/m | × M / √L (force / speed) |
 //! | `footholds.max_reach` | 0.4 m | × L |
 //! | `footholds.feedback_gain` | 0.16 s | × √H (the capture-point time √(h/g)) |
+//! | `leg_dynamics.joint_damping` | 1 N·m·s/rad | × M·L·√L (torque / angular speed) |
 //! | `footholds.foot_radius` | 0.02 m | the model's foot radius |
 //! | `reference.max_lead`, `reference.max_lateral_lead` | 0.05 m | × L (the leash) |
 //! | `termination.min_height` | 0.12 m | × H |
@@ -85,6 +86,8 @@ pub enum Rule {
     Damping,
     /// × √H.
     FallTime,
+    /// × M·L·√L (a joint damping: torque ∝ m g l over angular speed ∝ √(g/l)).
+    JointDamping,
     /// × H.
     Height,
     /// The model's foot radius.
@@ -101,6 +104,7 @@ impl Rule {
             Rule::Stiffness => a1_value * ratios.mass / ratios.length,
             Rule::Damping => a1_value * ratios.mass / ratios.length.sqrt(),
             Rule::FallTime => a1_value * ratios.height.sqrt(),
+            Rule::JointDamping => a1_value * ratios.mass * ratios.length * ratios.length.sqrt(),
             Rule::Height => a1_value * ratios.height,
             Rule::FootRadius => scale.foot_radius,
         }
@@ -126,6 +130,7 @@ mod tests {
             (Rule::Stiffness, 600.0),
             (Rule::Damping, 16.0),
             (Rule::FallTime, 0.16),
+            (Rule::JointDamping, 1.0),
             (Rule::Height, 0.12),
             (Rule::FootRadius, 0.02),
         ] {

@@ -72,6 +72,11 @@ const KEYS: &[ScaledKey] = &[
         field: |s| &mut s.reference.max_lateral_lead,
     },
     ScaledKey {
+        key: "leg_dynamics.joint_damping",
+        rule: Rule::JointDamping,
+        field: |s| &mut s.leg_dynamics.joint_damping,
+    },
+    ScaledKey {
         key: "termination.min_height",
         rule: Rule::Height,
         field: |s| &mut s.termination.min_height,

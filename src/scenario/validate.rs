@@ -159,7 +159,7 @@ impl Scenario {
         }
         let (r, f, w) = (&self.reference, &self.footholds, &self.swing);
         // (key, value, low, high, low excluded, the range as printed); high is included.
-        let rows: [(&str, f64, f64, f64, bool, &str); 18] = [
+        let rows: [(&str, f64, f64, f64, bool, &str); 19] = [
             (
                 "reference.max_acceleration",
                 r.max_acceleration,
@@ -275,6 +275,14 @@ impl Scenario {
                 10.0,
                 true,
                 "(0, 10] rad/s",
+            ),
+            (
+                "leg_dynamics.joint_damping",
+                self.leg_dynamics.joint_damping,
+                0.0,
+                1000.0,
+                false,
+                "[0, 1000] N m s/rad",
             ),
         ];
         for (key, v, lo, hi, lo_excluded, range) in rows {

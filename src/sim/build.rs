@@ -45,7 +45,11 @@ fn build_plant(
         terrain,
         scenario.plant.keyframe.as_deref(),
     )?;
-    let scenario = scenario.scaled_to(&mujoco.robot_scale(), &a1_scale());
+    let mut scenario = scenario.scaled_to(&mujoco.robot_scale(), &a1_scale());
+    if scenario.plant.kind == PlantKind::RigidBody {
+        // No joints to damp: the rigid body reports none.
+        scenario.leg_dynamics.joint_damping = 0.0;
+    }
     let keyframe = mujoco.start_pose();
     mujoco.set_contact_threshold(scenario.plant.contact_threshold);
     if draws.initial != Default::default() {

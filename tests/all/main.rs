@@ -24,6 +24,7 @@ mod mpc_rigid_body_standing;
 mod outputs;
 mod plant_errors;
 mod position_actuated;
+mod published_robots;
 mod push_recovery;
 mod qp_solvers;
 mod randomness;
