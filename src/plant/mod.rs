@@ -8,6 +8,7 @@ use nalgebra::{Matrix3, Vector3};
 use crate::model::params::SrbParams;
 use crate::model::srb::{self, Forces, State};
 
+pub mod decimate;
 mod error;
 pub mod latency;
 pub mod mismatch;

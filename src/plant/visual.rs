@@ -30,6 +30,8 @@ pub enum Shape {
         /// Elevations in [0, 1].
         data: Vec<f32>,
     },
+    /// A triangle mesh in the geom's frame (the model's own, simplified for drawing).
+    Mesh(std::sync::Arc<super::decimate::TriangleMesh>),
 }
 
 /// A shape attached to a body.

@@ -202,7 +202,7 @@ fn a_keyframe_that_cannot_be_stood_on_is_replaced_by_a_stand_pose_from_the_model
     let start = plant.start_pose();
     assert_eq!(
         start.replaced.as_deref(),
-        Some("it puts joint `FR_calf_joint` at 1.800 rad, outside its range [-2.697, -0.916]")
+        Some("it puts joint `FR_calf_joint` at 1.800 rad, outside its range [-2.6965, -0.9163]")
     );
     // Knees clamped into the range, each foot under its thigh joint, the soles on the floor.
     let state = plant.state();
@@ -225,7 +225,7 @@ fn a_keyframe_that_cannot_be_stood_on_is_replaced_by_a_stand_pose_from_the_model
     assert_completed(&stand, "made stand pose");
     let event = sink.events[0].1.to_string();
     assert!(
-        event.ends_with("from keyframe `stand` replaced by a stand pose made from the model (it puts joint `FR_calf_joint` at 1.800 rad, outside its range [-2.697, -0.916])"),
+        event.ends_with("from keyframe `stand` replaced by a stand pose made from the model (it puts joint `FR_calf_joint` at 1.800 rad, outside its range [-2.6965, -0.9163])"),
         "{event}"
     );
 }

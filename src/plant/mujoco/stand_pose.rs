@@ -35,7 +35,7 @@ impl MujocoPlant {
                 if model.jnt_limited()[joint] && !(lo - RANGE_SLACK..=hi + RANGE_SLACK).contains(&q)
                 {
                     return Some(format!(
-                        "it puts joint `{}_{}` at {q:.3} rad, outside its range [{lo:.3}, {hi:.3}]",
+                        "it puts joint `{}_{}` at {q:.3} rad, outside its range [{lo:.4}, {hi:.4}]",
                         LEG_NAMES[leg], JOINT_SUFFIXES[k]
                     ));
                 }

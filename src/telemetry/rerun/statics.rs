@@ -3,6 +3,7 @@
 use rerun::{archetypes, components, datatypes};
 
 use super::{color, f32x3, Poses, RerunSink};
+use crate::plant::decimate::vertex_normals;
 use crate::plant::visual::Shape;
 use crate::plant::LEG_NAMES;
 use crate::telemetry::RunInfo;
@@ -162,6 +163,14 @@ impl RerunSink {
                             .with_albedo_factor(c.0),
                     )
                 }
+                Shape::Mesh(mesh) => self.log(
+                    &path,
+                    None,
+                    &archetypes::Mesh3D::new(mesh.vertices.iter().copied())
+                        .with_triangle_indices(mesh.triangles.iter().copied())
+                        .with_vertex_normals(vertex_normals(mesh))
+                        .with_albedo_factor(c.0),
+                ),
                 Shape::Plane => self.log(
                     &path,
                     None,
