@@ -104,6 +104,10 @@ pub struct RandomPushes {
     /// Direction in the horizontal plane (degrees; 0 = +x, 90 = +y).
     #[serde(default = "full_circle")]
     pub azimuth_deg: [f64; 2],
+    /// Whether `force` is written for a robot of the A1's mass and scales with the loaded
+    /// robot's mass (as `[[pushes]] scale_with_mass`); default false: newtons as written.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub scale_with_mass: bool,
 }
 
 fn one() -> usize {

@@ -108,8 +108,8 @@ pub(super) fn keys_of(table: &toml::Table) -> BTreeSet<String> {
 
 impl Scenario {
     /// This scenario for a robot of `scale` (the A1 being `a1`): every robot-scaled key the
-    /// scenario did not set takes its rule's value, and each push marked `scale_with_mass`
-    /// has its force multiplied by the mass ratio. On the A1 it is the scenario itself.
+    /// scenario did not set takes its rule's value, and each push (fixed or drawn) marked
+    /// `scale_with_mass` has its force multiplied by the mass ratio. On the A1 it is the scenario itself.
     pub fn scaled_to(&self, scale: &RobotScale, a1: &RobotScale) -> Scenario {
         let ratios = scale.ratios(a1);
         let mut out = self.clone();
@@ -120,6 +120,14 @@ impl Scenario {
             }
         }
         for push in out.pushes.iter_mut().filter(|p| p.scale_with_mass) {
+            push.force = push.force.map(|f| Rule::Force.apply(f, &ratios, scale));
+        }
+        for push in out
+            .randomize
+            .pushes
+            .iter_mut()
+            .filter(|p| p.scale_with_mass)
+        {
             push.force = push.force.map(|f| Rule::Force.apply(f, &ratios, scale));
         }
         out

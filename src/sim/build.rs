@@ -29,15 +29,18 @@ pub fn terrain_of(scenario: &Scenario) -> Terrain {
 /// Motor ranges `[min, max]` per joint, leg-major (N·m).
 type TorqueLimits = [[f64; 2]; crate::plant::NJOINTS];
 
-/// The plant a scenario names, with `options.mjcf` as its model if given, the motor ranges
-/// of that model (what the leg stack clamps to), the keyframe it started from with how far
-/// it was raised, and the scenario scaled to the robot ([`Scenario::scaled_to`]).
+/// What [`build_plant`] gives: the plant, the motor ranges of its model (what the leg stack
+/// clamps to), the start pose, the scenario scaled to the robot ([`Scenario::scaled_to`])
+/// and the seeded draws of that scaled scenario.
+type BuiltPlant = (Box<dyn Plant>, TorqueLimits, StartPose, Scenario, Draws);
+
+/// The plant a scenario names, with `options.mjcf` as its model if given, started from the
+/// seeded start offsets.
 fn build_plant(
     scenario: &Scenario,
     options: &SimOptions,
-    draws: &Draws,
     terrain: &Terrain,
-) -> Result<(Box<dyn Plant>, TorqueLimits, StartPose, Scenario), RunError> {
+) -> Result<BuiltPlant, RunError> {
     let path = options.mjcf.as_ref().unwrap_or(&scenario.plant.mjcf);
     let mut mujoco = MujocoPlant::load_with(
         path,
@@ -50,6 +53,7 @@ fn build_plant(
         // No joints to damp: the rigid body reports none.
         scenario.leg_dynamics.joint_damping = 0.0;
     }
+    let draws = Draws::new(scenario.seed, &scenario.randomize, &scenario.commands);
     let keyframe = mujoco.start_pose();
     mujoco.set_contact_threshold(scenario.plant.contact_threshold);
     if draws.initial != Default::default() {
@@ -73,7 +77,7 @@ fn build_plant(
             )?)
         }
     };
-    Ok((plant, limits, keyframe, scenario))
+    Ok((plant, limits, keyframe, scenario, draws))
 }
 
 /// Physics steps per planner tick: δ must be a whole multiple of the timestep.
@@ -108,11 +112,10 @@ pub(super) struct Parts {
 
 impl Parts {
     pub(super) fn build(scenario: &Scenario, options: &SimOptions) -> Result<Self, RunError> {
-        let draws = Draws::new(scenario.seed, &scenario.randomize, &scenario.commands);
         // Sampled once: the scene, the leg stack and the reference share one ground.
         let terrain = terrain_of(scenario);
-        let (plant, torque_limits, start, scenario) =
-            build_plant(scenario, options, &draws, &terrain)?;
+        let (plant, torque_limits, start, scenario, draws) =
+            build_plant(scenario, options, &terrain)?;
         let scenario = &scenario;
         let plant = Delayed::new(plant, scenario.mismatch.latency_ticks);
         let dt = plant.timestep();

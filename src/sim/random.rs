@@ -216,6 +216,7 @@ mod tests {
             duration: [0.1, 0.3],
             force: [10.0, 20.0],
             azimuth_deg: [0.0, 360.0],
+            scale_with_mass: false,
         });
         let a = Draws::new(7, &r, &[]);
         assert_eq!(a, Draws::new(7, &r, &[]));
