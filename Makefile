@@ -103,7 +103,7 @@ robots: build robot-models
 .PHONY: robot-models
 robot-models:
 	bash scripts/fetch-robots.sh >/dev/null
-study-robots: robot-models
+study-robots_horizon: robot-models
 
 # In-process fuzzing of scenario texts, --set overrides, study files and MJCF mutations
 # (tests/all/fuzz.rs); QUADLAB_FUZZ_INPUTS sets the count (default 1,000,000).

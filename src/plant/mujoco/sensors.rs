@@ -58,9 +58,16 @@ pub(super) fn bind(
 ) -> Result<SensorBinding, MissingSensor> {
     let on_trunk = |site: usize| model.site_bodyid()[site] as usize == trunk;
     let site = MjtObjBase::mjOBJ_SITE;
+    let trunk_name = model
+        .id_to_name(MjtObjBase::mjOBJ_BODY, trunk)
+        .unwrap_or("trunk")
+        .to_string();
     let imu = |kind, name: &str, dim| {
-        find(model, kind, site, on_trunk, dim)
-            .ok_or_else(|| MissingSensor(format!("no `{name}` sensor on a site of body `trunk`")))
+        find(model, kind, site, on_trunk, dim).ok_or_else(|| {
+            MissingSensor(format!(
+                "no `{name}` sensor on a site of body `{trunk_name}`"
+            ))
+        })
     };
     let orientation = imu(mjtSensor::mjSENS_FRAMEQUAT, "framequat", 4)?;
     let gyro = imu(mjtSensor::mjSENS_GYRO, "gyro", 3)?;
