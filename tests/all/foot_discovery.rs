@@ -2,7 +2,7 @@
 //! unnamed geom at the end of the calf, a keyframe with the feet below the floor, knees that
 //! bend the other way. Each is authored here as a variant of `mjcf/a1.xml`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use quadlab::plant::mujoco::{FootRule, MujocoPlant};
 use quadlab::sim::SimOptions;
@@ -43,10 +43,14 @@ fn without_foot_sites(mut s: String) -> String {
     s
 }
 
-fn trot(scene: &PathBuf, overrides: &[&str]) -> (quadlab::sim::metrics::Summary, MemorySink) {
-    let scenario = load_scenario("trot", overrides);
+fn run_on(
+    scene: &Path,
+    name: &str,
+    overrides: &[&str],
+) -> (quadlab::sim::metrics::Summary, MemorySink) {
+    let scenario = load_scenario(name, overrides);
     let options = SimOptions {
-        mjcf: Some(scene.clone()),
+        mjcf: Some(scene.to_path_buf()),
         ..Default::default()
     };
     let mut sink = MemorySink::default();
@@ -54,7 +58,7 @@ fn trot(scene: &PathBuf, overrides: &[&str]) -> (quadlab::sim::metrics::Summary,
     (summary, sink)
 }
 
-fn rules(scene: &PathBuf) -> Vec<(FootRule, String)> {
+fn rules(scene: &Path) -> Vec<(FootRule, String)> {
     let mut plant = MujocoPlant::load(scene).unwrap();
     let info = plant.info().unwrap();
     info.feet
@@ -80,7 +84,7 @@ fn an_unnamed_foot_geom_at_the_end_of_the_calf_is_the_foot_and_trots_as_the_site
         assert!(point.starts_with("geom `#"), "{point}");
     }
     // The geom's centre is where the site was: the same run, bit for bit.
-    let (calf, _) = trot(&scene, &["duration=6.0"]);
+    let (calf, _) = run_on(&scene, "trot", &["duration=6.0"]);
     assert_completed(&calf, "calf-geom feet");
     let scenario = load_scenario("trot", &["duration=6.0"]);
     let site = quadlab::sim::run(&scenario, &SimOptions::default(), &mut ()).unwrap();
@@ -103,7 +107,7 @@ fn a_foot_body_is_the_foot_and_trots() {
         assert_eq!(rule, FootRule::FootBody);
         assert_eq!(point, format!("geom `{leg}_sole`"));
     }
-    let (summary, _) = trot(&scene, &["duration=8.0"]);
+    let (summary, _) = run_on(&scene, "trot", &["duration=8.0"]);
     assert_completed(&summary, "foot-body feet");
     assert!(summary.distance_m > 3.0, "{} m", summary.distance_m);
     // The estimator needs a touch sensor on each foot; this model has none.
@@ -136,7 +140,7 @@ fn a_keyframe_with_the_feet_below_the_floor_is_raised_onto_it() {
         .map(|f| f.position.z - 0.02)
         .fold(f64::INFINITY, f64::min);
     assert!(soles.abs() < 1e-9, "lowest sole at {soles} m");
-    let (summary, sink) = trot(&scene, &["duration=4.0"]);
+    let (summary, sink) = run_on(&scene, "trot", &["duration=4.0"]);
     assert_completed(&summary, "raised keyframe");
     let start = sink.events[0].1.to_string();
     assert!(
@@ -171,20 +175,9 @@ fn knees_that_bend_the_other_way_stand_and_trot() {
         // Mirrored about the knee: the same foot positions, the knee behind instead of ahead.
         assert!((mine.position - theirs.position).norm() < 1e-9);
     }
-    let (stand, _) = {
-        let scenario = load_scenario("stand", &["duration=3.0"]);
-        let options = SimOptions {
-            mjcf: Some(scene.clone()),
-            ..Default::default()
-        };
-        let mut sink = MemorySink::default();
-        (
-            quadlab::sim::run(&scenario, &options, &mut sink).unwrap(),
-            sink,
-        )
-    };
+    let (stand, _) = run_on(&scene, "stand", &["duration=3.0"]);
     assert_completed(&stand, "reversed-knee stand");
-    let (summary, _) = trot(&scene, &["duration=8.0"]);
+    let (summary, _) = run_on(&scene, "trot", &["duration=8.0"]);
     assert_completed(&summary, "reversed-knee trot");
     assert!(summary.distance_m > 3.0, "{} m", summary.distance_m);
 }
@@ -210,18 +203,7 @@ fn a_keyframe_that_cannot_be_stood_on_is_replaced_by_a_stand_pose_from_the_model
         assert!((state.joint_positions[3 * leg + 2] + 0.9163).abs() < 1e-9);
         assert!((foot.position.z - 0.02).abs() < 1e-9, "{}", foot.position.z);
     }
-    let (stand, sink) = {
-        let scenario = load_scenario("stand", &["duration=3.0"]);
-        let options = SimOptions {
-            mjcf: Some(scene.clone()),
-            ..Default::default()
-        };
-        let mut sink = MemorySink::default();
-        (
-            quadlab::sim::run(&scenario, &options, &mut sink).unwrap(),
-            sink,
-        )
-    };
+    let (stand, sink) = run_on(&scene, "stand", &["duration=3.0"]);
     assert_completed(&stand, "made stand pose");
     let event = sink.events[0].1.to_string();
     assert!(

@@ -58,17 +58,21 @@ impl MujocoPlant {
     /// How far the current pose must rise for its lowest foot to rest on the floor (z = 0):
     /// zero unless a foot's sole is more than [`BELOW_FLOOR`] below it.
     pub(super) fn floor_lift(&self) -> f64 {
-        let model = self.data.model();
-        let lowest = self
-            .legs
-            .iter()
-            .map(|b| b.foot.position(&self.data).z - model.geom_size()[b.foot_geom][0])
-            .fold(f64::INFINITY, f64::min);
+        let lowest = self.lowest_sole();
         if lowest < -BELOW_FLOOR {
             -lowest
         } else {
             0.0
         }
+    }
+
+    /// The height of the lowest foot's sole (its geom's centre less its radius) now (m).
+    pub(super) fn lowest_sole(&self) -> f64 {
+        let model = self.data.model();
+        self.legs
+            .iter()
+            .map(|b| b.foot.position(&self.data).z - model.geom_size()[b.foot_geom][0])
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// Checks the start pose (positions current, raised by [`MujocoPlant::floor_lift`]): at

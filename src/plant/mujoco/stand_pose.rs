@@ -125,12 +125,7 @@ impl MujocoPlant {
             self.data.qpos_mut()[b.qpos[1]] = q;
         }
         self.data.forward();
-        let model = self.data.model();
-        let lowest = self
-            .legs
-            .iter()
-            .map(|b| b.foot.position(&self.data).z - model.geom_size()[b.foot_geom][0])
-            .fold(f64::INFINITY, f64::min);
+        let lowest = self.lowest_sole();
         self.data.qpos_mut()[free + 2] -= lowest;
         self.data.forward();
         self.data.qpos().to_vec()
