@@ -347,7 +347,14 @@ fn stand(path: &PathBuf, duration: f64, stop: &StopToken) -> Result<()> {
         "--duration must be in (0, 3600] s, got {duration}"
     );
     let mut plant = MujocoPlant::load(path)?;
-    let hold = JointHold::stand(*plant.torque_limits());
+    let scale = plant.robot_scale();
+    let ratios = scale.ratios(&quadlab::plant::mujoco::a1_scale());
+    let hold = JointHold::about(
+        plant.state().joint_positions,
+        &ratios,
+        &scale,
+        *plant.torque_limits(),
+    );
     let steps = (duration / plant.timestep()).round() as usize;
     let start = Instant::now();
     for _ in 0..steps {

@@ -1,6 +1,7 @@
 //! A joint-space PD hold: `τ = K_p (q* − q) − K_d q̇`, clamped to the motor limit. It keeps
 //! the robot at a nominal pose without any dynamics model (used to check the plant and to settle).
 
+use crate::model::scale::{Ratios, RobotScale, Rule};
 use crate::plant::{JointTorques, RobotState, NJOINTS};
 
 /// The A1's nominal standing joint angles per leg (hip, thigh, calf), rad.
@@ -26,6 +27,23 @@ impl JointHold {
             target: std::array::from_fn(|j| STAND_POSE[j % 3]),
             kp: 80.0,
             kd: 3.0,
+            torque_limits,
+        }
+    }
+
+    /// The hold about a robot's start pose `start` (leg-major joint angles), with the A1's
+    /// gains scaled to it ([`crate::model::scale`]: stiffness × M·L, damping × M·L·√L).
+    pub fn about(
+        start: [f64; NJOINTS],
+        ratios: &Ratios,
+        scale: &RobotScale,
+        torque_limits: [[f64; 2]; NJOINTS],
+    ) -> Self {
+        let a1 = Self::stand(torque_limits);
+        Self {
+            target: start,
+            kp: Rule::JointStiffness.apply(a1.kp, ratios, scale),
+            kd: Rule::JointDamping.apply(a1.kd, ratios, scale),
             torque_limits,
         }
     }

@@ -22,6 +22,7 @@
 //! | `reference.max_lead`, `reference.max_lateral_lead` | 0.05 m | × L (the leash) |
 //! | `termination.min_height` | 0.12 m | × H |
 //! | `[[pushes]] force` with `scale_with_mass = true` | as written | × M |
+//! | `quadlab stand`'s joint PD hold | 80 N·m/rad, 3 N·m·s/rad | × M·L, × M·L·√L, about the start pose |
 //!
 //! The A1's `m₀`, `l₀`, `h₀` are read from the shipped A1 model itself ([`RobotScale::a1`]),
 //! so on the A1 every ratio is exactly 1 and every rule returns the A1's value to the bit.
@@ -88,6 +89,8 @@ pub enum Rule {
     FallTime,
     /// × M·L·√L (a joint damping: torque ∝ m g l over angular speed ∝ √(g/l)).
     JointDamping,
+    /// × M·L (a joint stiffness: torque ∝ m g l per radian).
+    JointStiffness,
     /// × H.
     Height,
     /// The model's foot radius.
@@ -105,6 +108,7 @@ impl Rule {
             Rule::Damping => a1_value * ratios.mass / ratios.length.sqrt(),
             Rule::FallTime => a1_value * ratios.height.sqrt(),
             Rule::JointDamping => a1_value * ratios.mass * ratios.length * ratios.length.sqrt(),
+            Rule::JointStiffness => a1_value * ratios.mass * ratios.length,
             Rule::Height => a1_value * ratios.height,
             Rule::FootRadius => scale.foot_radius,
         }
@@ -131,6 +135,7 @@ mod tests {
             (Rule::Damping, 16.0),
             (Rule::FallTime, 0.16),
             (Rule::JointDamping, 1.0),
+            (Rule::JointStiffness, 80.0),
             (Rule::Height, 0.12),
             (Rule::FootRadius, 0.02),
         ] {
