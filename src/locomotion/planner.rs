@@ -9,7 +9,7 @@ use super::dynamics::{feedforward, swing_feedforward, LegDynamicsSettings};
 use super::foothold::{raibert, BodyMotion, FootholdSettings};
 use super::gait::{switch_time, Gait};
 use super::legs::{clamp_torques, stance_torques};
-use super::swing::{swing_point, swing_torques, SwingSettings};
+use super::swing::{swing_point, swing_torques, FootVelocity, SwingSettings};
 use crate::model::srb::{self, leg_force, Forces, Levers, State, NLEGS, P, V};
 use crate::plant::terrain::Terrain;
 use crate::plant::{LegCommand, RobotState, NJOINTS};
@@ -383,11 +383,20 @@ impl LegPlanner {
                 }
                 let s_next = (s + dt / swing_time.max(1e-9)).min(1.0);
                 command.swing_targets[leg] = self.swing_at(leg, &end, s_next).position;
+                let foot_velocity = match self.swing.foot_velocity {
+                    FootVelocity::World => foot.velocity,
+                    FootVelocity::Encoders => {
+                        let qd = Vector3::from_fn(|k, _| state.joint_velocities[3 * leg + k]);
+                        foot.jacobian * qd
+                            + plan.velocity_des
+                            + plan.omega_des.cross(&(foot.position - state.com_position))
+                    }
+                };
                 swing_torques(
                     &self.swing,
                     &foot.jacobian,
                     &foot.position,
-                    &foot.velocity,
+                    &foot_velocity,
                     &target,
                     &swing_feedforward(
                         &self.dynamics,

@@ -27,6 +27,24 @@ pub struct SwingSettings {
     /// moving target about `kd / kp` behind it, so a path tracked on the clock lands that
     /// late; led by about that much, the foot reaches the ground on time.
     pub lead: f64,
+    /// Which foot velocity `v` the damping term `K_d (v_d − v)` compares with the path's.
+    pub foot_velocity: FootVelocity,
+}
+
+/// The foot velocity a swing leg's damping acts on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FootVelocity {
+    /// The foot's world velocity in the controller's state: the trunk's estimated velocity
+    /// plus the leg's motion (the default; today's tables).
+    #[default]
+    World,
+    /// The leg's own motion from the joint encoders, `J q̇`, plus the reference trunk's
+    /// motion at the foot, `v_des + ω_des × r`: what a robot measures without its base
+    /// velocity estimate. Under white noise on the base velocity (`trot_randomized`) the
+    /// world velocity drives lightly damped legs: the go2's running cost 3.11 → 0.068, the
+    /// mini_cheetah's 3.87 → 0.34, the A1's 0.119 → 0.106 (seed 0).
+    Encoders,
 }
 
 impl Default for SwingSettings {
@@ -37,6 +55,7 @@ impl Default for SwingSettings {
             kd: 16.0,
             touchdown_depth: 0.01,
             lead: 0.0,
+            foot_velocity: FootVelocity::World,
         }
     }
 }

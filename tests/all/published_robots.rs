@@ -127,3 +127,22 @@ fn the_kalman_filter_refuses_a_published_model_naming_the_sensor_it_lacks() {
         assert!(err.ends_with(missing), "{robot}: {err}");
     }
 }
+
+#[test]
+fn with_encoder_foot_velocities_the_go2_holds_its_height_under_observation_noise() {
+    let scenario = load_scenario(
+        "trot_randomized",
+        &["output.record=false", "swing.foot_velocity=\"encoders\""],
+    );
+    let options = SimOptions {
+        mjcf: Some(models().join("go2/scene_flat.xml")),
+        ..Default::default()
+    };
+    let summary = quadlab::sim::run(&scenario, &options, &mut ()).unwrap();
+    assert_completed(&summary, "go2 trot_randomized, encoder foot velocities");
+    assert!(
+        summary.rms_height_error_m < 0.005,
+        "{} m",
+        summary.rms_height_error_m
+    );
+}
