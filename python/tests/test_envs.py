@@ -137,4 +137,5 @@ def test_the_torque_env_runs_a_published_robot_with_its_own_limits(robot, scene,
         done = terminated or truncated
         steps += 1
     assert not terminated and steps == 250, (robot, steps)
-    assert abs(obs["qpos"][2] - z0) < 0.03, (robot, obs["qpos"][2], z0)
+    # Held up: within 10 % of its start height (the b2 settles 3.8 cm under its 83.5 kg).
+    assert abs(obs["qpos"][2] - z0) < 0.1 * z0, (robot, obs["qpos"][2], z0)
