@@ -18,7 +18,9 @@
 //! planner's massless-leg assumption is then itself a mismatch. Swing legs get their
 //! Cartesian PD plus `C`, and with `swing` also the damping and friction at the joint speeds
 //! of their path relative to the reference trunk (relative to the measured trunk, the
-//! observation noise drove the legs).
+//! observation noise drove the legs). Both stance and swing legs also get the damping floor
+//! `−(D_min − D)(q̇ − q̇_ref)` on joints whose nominal damping `D` is below `D_min`
+//! (`joint_damping`; nothing on the A1, whose joints have 1 N·m·s/rad).
 
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -91,8 +93,9 @@ pub fn feedforward(
 
 /// `τ_ff` of a swing `leg` whose foot should move at `v_target` (world) while the reference
 /// moves the CoM at `v_des` and turns at `omega_des`: the damping and friction torques at the
-/// joint speeds that move the foot so relative to the reference trunk, plus the bias; the
-/// bias alone when the compensation is off.
+/// joint speeds that move the foot so relative to the reference trunk, plus the bias (the
+/// bias alone with `swing` off), plus the damping floor about those joint speeds; the bias
+/// alone when the compensation is off.
 pub fn swing_feedforward(
     settings: &LegDynamicsSettings,
     state: &RobotState,
