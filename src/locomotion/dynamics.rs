@@ -107,14 +107,21 @@ pub fn swing_feedforward(
     if !settings.compensate {
         return bias(state, leg);
     }
-    let qd = foot_joint_speeds(state, leg, v_target, v_des, omega_des);
-    let mut tau = if settings.swing {
-        at_speeds(settings, state, leg, &qd)
-    } else {
-        bias(state, leg)
-    };
-    add_damping_floor(&mut tau, settings, state, leg, &qd);
+    if settings.swing {
+        return at_foot_velocity(settings, state, leg, v_target, v_des, omega_des);
+    }
+    let mut tau = bias(state, leg);
+    // The path's joint speeds (an LU solve) only for a leg the floor damps: none on the A1.
+    if lacks_damping(settings, state, leg) {
+        let qd = foot_joint_speeds(state, leg, v_target, v_des, omega_des);
+        add_damping_floor(&mut tau, settings, state, leg, &qd);
+    }
     tau
+}
+
+/// Whether a joint of `leg` has less nominal damping than `D_min`.
+fn lacks_damping(settings: &LegDynamicsSettings, state: &RobotState, leg: usize) -> bool {
+    (0..3).any(|k| state.joint_damping[3 * leg + k] < settings.joint_damping)
 }
 
 /// The joint speeds of `leg` that move its foot at `v_foot` (world) under a trunk moving at
