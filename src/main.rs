@@ -309,11 +309,7 @@ fn inspect(path: &PathBuf) -> Result<()> {
     println!("feet (start pose, world; the rule that found each)");
     for foot in &info.feet {
         let p = foot.position;
-        let found = format!(
-            "{} ({})",
-            foot.point,
-            foot.rule.to_string().replace("{leg}", foot.leg)
-        );
+        let found = format!("{} ({})", foot.point, foot.rule.for_leg(foot.leg));
         println!(
             "  {:<3} ({:>7.4}, {:>7.4}, {:>7.4}) m  {found}",
             foot.leg, p.x, p.y, p.z

@@ -7,6 +7,7 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use std::collections::HashMap;
 use std::sync::Arc;
 
+use super::feet::collides;
 use super::MujocoPlant;
 use crate::plant::decimate::{decimate, TriangleMesh};
 use crate::plant::visual::{BodyPose, Geom, Shape, Visual};
@@ -47,7 +48,7 @@ impl MujocoPlant {
                 .map(str::to_string)
                 .unwrap_or_else(|| format!("{prefix}#{id}"))
         };
-        let collides = |g: usize| model.geom_contype()[g] != 0 || model.geom_conaffinity()[g] != 0;
+        let collides = |g: usize| collides(model, g);
         let is_mesh = |g: usize| model.geom_type()[g] as i32 == mjtGeom::mjGEOM_MESH as i32;
         let robot_geom = |g: usize| bodies.contains(&(model.geom_bodyid()[g] as usize));
         // A robot drawn with meshes of its own is drawn from its visual geoms alone (not its

@@ -7,10 +7,9 @@
 use std::path::Path;
 
 use mujoco_rs::prelude::*;
-use nalgebra::Vector3;
 
 use super::{MujocoPlant, STAND_KEY};
-use crate::plant::{PlantError, LEG_NAMES};
+use crate::plant::{PlantError, StartPose, LEG_NAMES};
 
 /// How far a foot may start below the floor (m): a keyframe's round-off, not a penetration.
 const BELOW_FLOOR: f64 = 0.005;
@@ -55,6 +54,44 @@ pub(super) fn choose(
 }
 
 impl MujocoPlant {
+    /// Puts the freshly bound robot at its start pose: the keyframe, replaced by a stand
+    /// pose made from the model if it cannot be stood on, raised onto the floor if a foot is
+    /// below it, then checked for reach.
+    pub(super) fn settle_start_pose(&mut self) -> Result<(), PlantError> {
+        self.reset()?;
+        if let Some(why) = self.unstandable() {
+            let qpos = self.make_stand_pose();
+            self.made_pose = Some((qpos, why));
+            self.reset()?;
+        }
+        self.lift = self.floor_lift();
+        if self.lift > 0.0 {
+            self.reset()?;
+        }
+        self.check_start_pose()
+    }
+
+    /// The start keyframe's name.
+    pub fn keyframe(&self) -> &str {
+        &self.key_name
+    }
+
+    /// How far the start keyframe was raised so that its lowest foot rests on the floor (m;
+    /// zero when no foot started below it).
+    pub fn keyframe_lift(&self) -> f64 {
+        self.lift
+    }
+
+    /// The start pose: the keyframe, how far it was raised, and why it was replaced by a
+    /// stand pose made from the model, if it was.
+    pub fn start_pose(&self) -> StartPose {
+        StartPose {
+            keyframe: self.key_name.clone(),
+            lift: self.lift,
+            replaced: self.made_pose.as_ref().map(|(_, why)| why.clone()),
+        }
+    }
+
     /// How far the current pose must rise for its lowest foot to rest on the floor (z = 0):
     /// zero unless a foot's sole is more than [`BELOW_FLOOR`] below it.
     pub(super) fn floor_lift(&self) -> f64 {
@@ -79,7 +116,6 @@ impl MujocoPlant {
     /// least one hip within its leg's reach of the floor.
     pub(super) fn check_start_pose(&self) -> Result<(), PlantError> {
         let model = self.data.model();
-        let d = &self.data;
         let key = &self.key_name;
         let bad = |message: String| PlantError::BadObject {
             path: self.path.clone(),
@@ -89,11 +125,8 @@ impl MujocoPlant {
         let mut lowest_hip = (f64::INFINITY, 0.0, "");
         for (leg, b) in self.legs.iter().enumerate() {
             let radius = model.geom_size()[b.foot_geom][0];
-            let foot = b.foot.position(d);
-            let anchor =
-                |k: usize| Vector3::from(d.xanchor()[model.dof_jntid()[b.dof[k]] as usize]);
-            let (hip, knee) = (anchor(1), anchor(2));
-            let reach = (knee - hip).norm() + (foot - knee).norm() + radius;
+            let hip = self.joint_anchor(b, 1);
+            let reach = self.leg_length(b) + radius;
             reachable |= hip.z <= reach + BELOW_FLOOR;
             if hip.z < lowest_hip.0 {
                 lowest_hip = (hip.z, reach, LEG_NAMES[leg]);

@@ -46,10 +46,10 @@ pub use nominal::NominalModel;
 use super::terrain::Terrain;
 use super::visual::{BodyPose, Visual};
 use super::{
-    JointTorques, LegCommand, Plant, PlantError, RobotModel, RobotState, Sensors, StartPose,
-    JOINT_SUFFIXES, LEG_NAMES, NJOINTS,
+    JointTorques, LegCommand, Plant, PlantError, RobotModel, RobotState, Sensors, JOINT_SUFFIXES,
+    LEG_NAMES, NJOINTS,
 };
-use crate::model::params::{BodyInertial, SrbParams};
+use crate::model::params::SrbParams;
 use crate::model::scale::RobotScale;
 
 /// The version of the MuJoCo library loaded at run time (`mj_versionString`; quadlab is
@@ -287,41 +287,10 @@ impl MujocoPlant {
                 foot_radius: 0.0,
             },
         };
-        plant.reset()?;
-        if let Some(why) = plant.unstandable() {
-            let qpos = plant.make_stand_pose();
-            plant.made_pose = Some((qpos, why));
-            plant.reset()?;
-        }
-        plant.lift = plant.floor_lift();
-        if plant.lift > 0.0 {
-            plant.reset()?;
-        }
-        plant.check_start_pose()?;
+        plant.settle_start_pose()?;
         plant.srb = plant.composite_params();
         plant.scale = plant.measure();
         Ok(plant)
-    }
-
-    /// The start keyframe's name.
-    pub fn keyframe(&self) -> &str {
-        &self.key_name
-    }
-
-    /// How far the start keyframe was raised so that its lowest foot rests on the floor (m;
-    /// zero when no foot started below it).
-    pub fn keyframe_lift(&self) -> f64 {
-        self.lift
-    }
-
-    /// The start pose: the keyframe, how far it was raised, and why it was replaced by a
-    /// stand pose made from the model, if it was.
-    pub fn start_pose(&self) -> StartPose {
-        StartPose {
-            keyframe: self.key_name.clone(),
-            lift: self.lift,
-            replaced: self.made_pose.as_ref().map(|(_, why)| why.clone()),
-        }
     }
 
     /// Resets to the start keyframe, raised by [`MujocoPlant::keyframe_lift`] (time 0, no
@@ -484,40 +453,6 @@ impl MujocoPlant {
                 qpos[binding.qpos[k]] = joints[3 * leg + k];
             }
         }
-    }
-
-    /// Bodies of the robot: the trunk's subtree.
-    fn robot_bodies(&self) -> Vec<usize> {
-        let model = self.data.model();
-        let root = model.body_rootid()[self.trunk];
-        (1..model.ffi().nbody as usize)
-            .filter(|&b| model.body_rootid()[b] == root)
-            .collect()
-    }
-
-    /// Composite SRB parameters at the current (stand) pose.
-    fn composite_params(&self) -> SrbParams {
-        let model = self.data.model();
-        let bodies: Vec<BodyInertial> = self
-            .robot_bodies()
-            .into_iter()
-            .map(|b| {
-                let frame = mat3(&self.data.ximat()[b]);
-                let principal = Matrix3::from_diagonal(&Vector3::from(model.body_inertia()[b]));
-                BodyInertial {
-                    name: model
-                        .id_to_name(MjtObjBase::mjOBJ_BODY, b)
-                        .unwrap_or_default()
-                        .to_string(),
-                    mass: model.body_mass()[b],
-                    com: Vector3::from(self.data.xipos()[b]),
-                    inertia: frame * principal * frame.transpose(),
-                }
-            })
-            .collect();
-        let mut params = SrbParams::composite(&bodies, &self.state.rotation);
-        params.gravity = -model.ffi().opt.gravity[2];
-        params
     }
 }
 

@@ -40,7 +40,7 @@ impl MujocoPlant {
                     ));
                 }
             }
-            let thigh = Vector3::from(self.data.xanchor()[model.dof_jntid()[b.dof[1]] as usize]);
+            let thigh = self.joint_anchor(b, 1);
             let foot = b.foot.position(&self.data);
             if foot.z >= thigh.z {
                 return Some(format!(
@@ -85,9 +85,7 @@ impl MujocoPlant {
             let offset = |plant: &mut MujocoPlant, q: f64| {
                 plant.data.qpos_mut()[b.qpos[1]] = q;
                 plant.data.forward();
-                let model = plant.data.model();
-                let anchor =
-                    Vector3::from(plant.data.xanchor()[model.dof_jntid()[b.dof[1]] as usize]);
+                let anchor = plant.joint_anchor(&b, 1);
                 let trunk = mat3(&plant.data.xmat()[plant.trunk]);
                 trunk.transpose() * (b.foot.position(&plant.data) - anchor)
             };
