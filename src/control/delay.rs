@@ -39,6 +39,11 @@ impl DelayCompensator {
         self.steps
     }
 
+    /// The latency compensated, a whole number of physics steps (s).
+    pub fn latency(&self) -> f64 {
+        self.steps as f64 * self.dt
+    }
+
     /// Records the stance forces sent at one physics step.
     pub fn sent(&mut self, forces: &Forces) {
         if self.steps == 0 {

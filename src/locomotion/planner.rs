@@ -129,6 +129,11 @@ impl LegPlanner {
         Vector3::new(x, y, foothold.z + self.terrain.height(x, y))
     }
 
+    /// The height of a foot's centre resting on the ground at `(x, y)` (world, m).
+    pub fn rest_height(&self, x: f64, y: f64) -> f64 {
+        self.footholds.ground_height + self.footholds.foot_radius + self.terrain.height(x, y)
+    }
+
     /// The motor ranges the stance torques are clamped to, `[min, max]` per joint (N·m).
     pub fn torque_limits(&self) -> &[[f64; 2]; NJOINTS] {
         &self.torque_limits

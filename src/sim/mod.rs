@@ -9,6 +9,7 @@ pub mod disturbance;
 mod error;
 mod fnv;
 pub mod histogram;
+mod lookahead;
 pub mod metrics;
 pub mod parallel;
 mod planner_tick;

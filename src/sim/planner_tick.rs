@@ -27,11 +27,13 @@ impl Simulation<'_> {
     }
 
     /// The force planner's tick: command timeline → reference → contact schedule and
-    /// levers → plan → learn → metrics.
+    /// levers → plan → learn → metrics. `state` is what the controller sees at `t`, `ahead`
+    /// the robot it predicts for when the command acts (`state` itself without a delay).
     pub(super) fn planner_tick(
         &mut self,
         t: f64,
         state: &RobotState,
+        ahead: &RobotState,
         truth: &RobotState,
     ) -> Result<(), RunError> {
         let target = self.follow_commands(t)?;
@@ -44,7 +46,7 @@ impl Simulation<'_> {
         self.reference
             .horizon_into(self.delta, self.horizon, &mut tick.x_des);
         tick.legs = self.legs.horizon(
-            state,
+            ahead,
             &x_des_now,
             &tick.x_des,
             t,
@@ -59,10 +61,7 @@ impl Simulation<'_> {
             self.planner.observe(sample);
         }
         // With a known actuation delay, plan from the state the next command will meet.
-        let com = state.com_position;
-        let x0 = self
-            .delay
-            .predict(&x, &state.feet.each_ref().map(|f| f.position - com));
+        let x0 = ahead.srb_state();
         self.planner.plan(
             &MpcInput {
                 x0: &x0,

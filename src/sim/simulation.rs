@@ -32,6 +32,7 @@ use nalgebra::{SMatrix, SVector};
 use super::build::Parts;
 use super::disturbance::Disturbances;
 pub use super::error::RunError;
+use super::lookahead;
 use super::metrics::{Metrics, PlannerStats, RunEnd, Status, Summary};
 use super::random::{observed, Draw, Draws, Observer};
 use super::run::abandon;
@@ -423,12 +424,16 @@ impl<'a> Simulation<'a> {
                 }
             }
             None => {
+                // Under a known delay the controller acts on the robot its command will meet.
+                let lead = self.delay.latency();
+                let predicted = (lead > 0.0).then(|| self.ahead(state, lead));
+                let ahead = predicted.as_ref().unwrap_or(state);
                 if planned {
-                    self.planner_tick(t, state, truth)?;
+                    self.planner_tick(t, state, ahead, truth)?;
                 }
                 let command = self
                     .legs
-                    .command(state, &self.forces, &self.tick.legs, t, self.dt);
+                    .command(ahead, &self.forces, &self.tick.legs, t, self.dt);
                 self.delay.sent(&command.forces);
                 self.metrics
                     .unsupported_force(&command.forces, &command.stance, &sensed, self.dt);
@@ -461,6 +466,15 @@ impl<'a> Simulation<'a> {
             )),
             Err(e) => Err(e.into()),
         }
+    }
+
+    /// The robot `lead` s ahead of `state` ([`lookahead::ahead`]), for when the command sent
+    /// now acts.
+    fn ahead(&self, state: &RobotState, lead: f64) -> RobotState {
+        let com = state.com_position;
+        let levers = state.feet.each_ref().map(|f| f.position - com);
+        let x = self.delay.predict(&state.srb_state(), &levers);
+        lookahead::ahead(state, &x, lead, |x, y| self.legs.rest_height(x, y))
     }
 
     /// Steps until the run ends, calling `progress` with the simulation time after every

@@ -1,23 +1,29 @@
 //! Delay compensation (`controller.latency_s`): with 20 ms of actuation latency the trot
-//! costs many times the undelayed one; planning from the state the SRB model predicts for
-//! when the command acts wins back most of that.
+//! costs many times the undelayed one; the force planner and the leg stack acting on the
+//! robot predicted for when the command acts (src/sim/lookahead.rs) win back nearly all of
+//! it, and 30 ms, which the uncompensated trot does not survive, completes.
 
 use crate::common;
 
 use common::run::{assert_completed, run_scenario};
 
 #[test]
-fn compensating_a_20_ms_latency_wins_back_most_of_its_cost() {
+fn compensating_a_20_ms_latency_wins_back_its_cost_and_30_ms_completes() {
     let (_, none, _) = run_scenario("trot", &[]);
     let (_, delayed, _) = run_scenario("trot", &["mismatch.latency_ticks=10"]);
     let (_, compensated, _) = run_scenario(
         "trot",
         &["mismatch.latency_ticks=10", "controller.latency_s=0.02"],
     );
+    let (_, thirty, _) = run_scenario(
+        "trot",
+        &["mismatch.latency_ticks=15", "controller.latency_s=0.03"],
+    );
     for (what, s) in [
         ("no latency", &none),
         ("20 ms", &delayed),
         ("20 ms compensated", &compensated),
+        ("30 ms compensated", &thirty),
     ] {
         assert_completed(s, what);
     }
@@ -27,16 +33,42 @@ fn compensating_a_20_ms_latency_wins_back_most_of_its_cost() {
         "uncompensated {} vs {base}",
         delayed.mean_running_cost
     );
-    // Measured: 0.084 undelayed, 0.594 delayed, 0.193 compensated: 79 % of the delay's cost
-    // won back (0.106, 1.022, 0.176 and 92 % with the exact QP).
-    let (lost, left) = (
-        delayed.mean_running_cost - base,
-        compensated.mean_running_cost - base,
-    );
+    // Measured: 0.084 undelayed, 0.594 delayed, 0.101 compensated (1.19×; 0.193 when only
+    // the force planner predicted), 0.148 at 30 ms.
     assert!(
-        left <= 0.5 * lost,
+        compensated.mean_running_cost <= 1.5 * base,
         "compensated {} vs {base} undelayed, {} delayed",
         compensated.mean_running_cost,
         delayed.mean_running_cost
     );
+    assert!(
+        thirty.mean_running_cost <= 3.0 * base,
+        "30 ms compensated {} vs {base}",
+        thirty.mean_running_cost
+    );
+}
+
+/// Measured contact with the swing feed-forward and lead (studies/contact.toml's stack)
+/// under 20 ms compensated: a foot predicted on the ground when the command acts counts as
+/// landed, so the stance feet are on the ground for all but a few per cent of their
+/// scheduled steps (0.7 % measured; 37.7 % for the gait clock under the same delay).
+#[test]
+fn measured_contact_under_a_compensated_20_ms_latency_keeps_its_feet_on_time() {
+    let (_, s, _) = run_scenario(
+        "trot",
+        &[
+            "mismatch.latency_ticks=10",
+            "controller.latency_s=0.02",
+            "gait.contact=\"measured\"",
+            "leg_dynamics.swing=true",
+            "swing.lead=0.027",
+        ],
+    );
+    assert_completed(&s, "measured contact, 20 ms compensated");
+    assert!(
+        s.stance_without_contact_fraction <= 0.05,
+        "stance without contact {}",
+        s.stance_without_contact_fraction
+    );
+    assert!(s.rms_pitch_deg < 1.5, "RMS pitch {}°", s.rms_pitch_deg);
 }

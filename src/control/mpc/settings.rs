@@ -77,8 +77,8 @@ pub struct MpcSettings {
     /// QP solver: `auto` (default), `riccati` or `clarabel`.
     pub solver: QpMethod,
     /// The actuation delay the controller compensates (s): it plans from the state its SRB
-    /// model predicts that far ahead under the forces already sent (`control::delay`).
-    /// Default 0.
+    /// model predicts that far ahead under the forces already sent (`control::delay`), and
+    /// the leg stack acts on that prediction (`sim::lookahead`). Default 0.
     pub latency_s: f64,
 }
 
