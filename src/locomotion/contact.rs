@@ -5,17 +5,23 @@
 //! Per leg, every physics step:
 //!
 //! ```text
-//! scheduled stance, sensor on since the scheduled touchdown    → Stance  (carries force)
-//! scheduled stance, no contact yet since the scheduled lift-off → Late    (no force; the swing
-//!                                                                 controller keeps reaching down)
-//! scheduled swing, past half of it, sensor on                   → Early   (carries force from now
-//!                                                                 to the next scheduled lift-off)
-//! scheduled swing otherwise                                     → Swing
+//! scheduled stance                                  → Stance (carries force, on the ground
+//!                                                     or not yet)
+//! scheduled swing, past half of it, sensor on       → Early  (carries force from now to the
+//!                                                     next scheduled lift-off)
+//! scheduled swing otherwise                         → Swing
 //! ```
 //!
 //! A touchdown is latched: once a foot has touched, it stays a stance foot until the schedule
-//! lifts it, so a foot that skids or bounces for a step is not dropped from the plan. With
-//! [`ContactSource::Schedule`] the schedule alone decides (the gait clock).
+//! lifts it, so a foot that skids or bounces for a step is not dropped from the plan. A foot
+//! scheduled in stance that has not touched yet (late) carries its planned force too: `−Jᵀ f`
+//! on a leg in the air drives the foot down, and the plan keeps the support it counts on.
+//! Holding a late foot's force back until its sensor fired (the first version, which kept it
+//! reaching down on its swing path instead) lost that support exactly when a push made the
+//! steps land late: on design seeds 100–109 of `trot_randomized` with the swing feed-forward
+//! and lead, a 300 N forward push at four phases was survived in 3 of 40 runs against 27 of
+//! 40 now, a 200 N sideways one in 24 against 40, at the same flat cost (0.100 and 0.106).
+//! With [`ContactSource::Schedule`] the schedule alone decides (the gait clock).
 
 use serde::{Deserialize, Serialize};
 
@@ -36,10 +42,8 @@ pub enum ContactSource {
 /// What one leg does now.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LegContact {
-    /// Scheduled in stance and on the ground.
+    /// Scheduled in stance (on the ground or not yet).
     Stance,
-    /// Scheduled in stance, not yet on the ground.
-    Late,
     /// Scheduled in swing, already on the ground (landed early).
     Early,
     /// In swing.
@@ -98,10 +102,8 @@ impl ContactTracker {
                 self.touched[leg] = true;
             }
             self.legs[leg] = match (self.source, scheduled[leg], self.touched[leg]) {
-                (ContactSource::Schedule, true, _) => LegContact::Stance,
+                (_, true, _) => LegContact::Stance,
                 (ContactSource::Schedule, false, _) => LegContact::Swing,
-                (ContactSource::Measured, true, true) => LegContact::Stance,
-                (ContactSource::Measured, true, false) => LegContact::Late,
                 (ContactSource::Measured, false, true) => LegContact::Early,
                 (ContactSource::Measured, false, false) => LegContact::Swing,
             };
@@ -122,7 +124,7 @@ mod tests {
     const NONE: [Option<f64>; NLEGS] = [None; NLEGS];
 
     #[test]
-    fn a_late_foot_carries_no_force_until_its_sensor_fires_and_then_stays_down() {
+    fn a_late_foot_carries_force_and_a_touched_one_stays_down_through_a_bounce() {
         let mut c = ContactTracker::new(ContactSource::Measured);
         // FR lifts off, swings, is scheduled down again but has not touched.
         c.update(
@@ -135,14 +137,21 @@ mod tests {
             LegContact::Swing,
             "leaving the ground is not a landing"
         );
-        c.update([true; 4], NONE, [false, true, true, true]);
-        assert_eq!(c.legs()[0], LegContact::Late);
+        let late = c.update([true; 4], NONE, [false, true, true, true]);
+        assert_eq!(late[0], LegContact::Stance);
+        assert!(late[0].bears_load());
         c.update([true; 4], NONE, [true; 4]);
-        assert_eq!(c.legs()[0], LegContact::Stance);
         // A bounce does not drop it from the plan.
         let again = c.update([true; 4], NONE, [false, true, true, true]);
         assert_eq!(again[0], LegContact::Stance);
         assert_eq!(c.update([true; 4], NONE, [false, true, true, true]), again);
+        // Its next scheduled lift-off ends its stance even with the sensor on.
+        let lifted = c.update(
+            [false, true, true, true],
+            [Some(0.0), None, None, None],
+            [true; 4],
+        );
+        assert_eq!(lifted[0], LegContact::Swing);
     }
 
     #[test]

@@ -47,11 +47,6 @@ pub struct LegPlanner {
     next_gait: Option<(f64, Gait, f64)>,
 }
 
-/// How fast a late foot keeps reaching down past its foothold (m/s), and how far at most (m).
-pub const REACH_SPEED: f64 = 2.0;
-/// See [`REACH_SPEED`].
-pub const REACH_DEPTH: f64 = 0.08;
-
 /// The body motion the footholds are planned for.
 fn body_motion(state: &RobotState, x_des_now: &State) -> BodyMotion {
     BodyMotion {
@@ -196,8 +191,7 @@ impl LegPlanner {
     }
 
     /// The swing path of `leg` under `plan`, `samples + 1` points (world), as the foot
-    /// tracks it (not reaching down past a late touchdown); empty when the leg is in stance
-    /// at `t`.
+    /// tracks it; empty when the leg is in stance at `t`.
     pub fn swing_path(
         &self,
         leg: usize,
@@ -208,17 +202,17 @@ impl LegPlanner {
         if self.gait.swing_progress(leg, t - self.gait_start).is_none() {
             return Vec::new();
         }
-        let end = self.swing_end(leg, plan, 0.0);
+        let end = self.swing_end(leg, plan);
         (0..=samples)
             .map(|i| self.swing_at(leg, &end, i as f64 / samples as f64).position)
             .collect()
     }
 
     /// Where `leg`'s swing ends under `plan`: its touchdown target pushed `touchdown_depth`
-    /// into the ground (and `reach` further for a late foot).
-    fn swing_end(&self, leg: usize, plan: &LegPlan, reach: f64) -> Vector3<f64> {
+    /// into the ground.
+    fn swing_end(&self, leg: usize, plan: &LegPlan) -> Vector3<f64> {
         let mut end = plan.touchdown[leg];
-        end.z -= self.swing.touchdown_depth + reach;
+        end.z -= self.swing.touchdown_depth;
         end
     }
 
@@ -266,19 +260,12 @@ impl LegPlanner {
             }
         }
         self.gait.schedule_into(tg, delta, n, schedule);
-        // The first stage plans with the contacts the robot has: a late foot gets no force;
-        // an early one is a stance foot until the schedule's next stance begins (which it
+        // An early foot is a stance foot until the schedule's next stance begins (which it
         // then continues).
         let legs = self.sense(state, t);
-        for leg in 0..NLEGS {
-            match legs[leg] {
-                LegContact::Late => schedule[0][leg] = false,
-                LegContact::Early => {
-                    for stage in schedule.iter_mut().take_while(|c| !c[leg]) {
-                        stage[leg] = true;
-                    }
-                }
-                LegContact::Stance | LegContact::Swing => {}
+        for leg in (0..NLEGS).filter(|&leg| legs[leg] == LegContact::Early) {
+            for stage in schedule.iter_mut().take_while(|c| !c[leg]) {
+                stage[leg] = true;
             }
         }
         // The stance the foot is on the ground for now (its start time), if any: its stages
@@ -286,10 +273,7 @@ impl LegPlanner {
         let planted: [Option<f64>; NLEGS] = std::array::from_fn(|leg| match legs[leg] {
             LegContact::Stance => Some(self.gait.stance_start(leg, tg)),
             LegContact::Early => Some(tg + self.gait.time_to_touchdown(leg, tg)),
-            LegContact::Late | LegContact::Swing => None,
-        });
-        let late_start: [Option<f64>; NLEGS] = std::array::from_fn(|leg| {
-            (legs[leg] == LegContact::Late).then(|| self.gait.stance_start(leg, tg))
+            LegContact::Swing => None,
         });
         let same = |a: f64, b: f64| a == b || (a - b).abs() < 1e-9;
         levers.clear();
@@ -310,8 +294,6 @@ impl LegPlanner {
                     let start = self.gait.stance_start(leg, t_mid);
                     if planted[leg].is_some_and(|s| same(s, start)) {
                         state.feet[leg].position
-                    } else if late_start[leg].is_some_and(|s| same(s, start)) {
-                        self.touchdown[leg]
                     } else {
                         self.on_ground(raibert(
                             &self.footholds,
@@ -375,17 +357,8 @@ impl LegPlanner {
                     .gait
                     .swing_progress(leg, tg)
                     .map_or(1.0, |s| (s + lead).min(1.0));
-                // Past its scheduled touchdown and still in the air: keep reaching down.
-                let reach = if legs[leg] == LegContact::Late {
-                    REACH_SPEED * (tg - self.gait.stance_start(leg, tg))
-                } else {
-                    0.0
-                };
-                let end = self.swing_end(leg, plan, reach.min(REACH_DEPTH));
-                let mut target = self.swing_at(leg, &end, s);
-                if reach > 0.0 && reach < REACH_DEPTH {
-                    target.velocity.z -= REACH_SPEED;
-                }
+                let end = self.swing_end(leg, plan);
+                let target = self.swing_at(leg, &end, s);
                 let s_next = (s + dt / swing_time.max(1e-9)).min(1.0);
                 command.swing_targets[leg] = self.swing_at(leg, &end, s_next).position;
                 let foot_velocity = match self.swing.foot_velocity {

@@ -1,42 +1,61 @@
-//! Measured contact in the plan (`gait.contact = "measured"`): the feet's force sensors
-//! decide which feet carry planned force, so a foot still in the air is not counted on.
+//! Measured contact in the plan (`gait.contact = "measured"`): a swing foot whose sensor
+//! fires in the second half of its swing carries planned force from then on; with the swing
+//! feed-forward and lead the feet land on time, cross 12 cm steps and recover from pushes.
 
 use crate::common;
 
 use common::run::{assert_completed, run_scenario};
 
+/// Studies/contact.toml's stack: measured contact, the swing feed-forward and lead.
+const ON_TIME: [&str; 3] = [
+    "gait.contact=\"measured\"",
+    "leg_dynamics.swing=true",
+    "swing.lead=0.027",
+];
+
+/// A 200 N (40 N·s) sideways push starting when the FR/RL pair is in mid-swing, either way,
+/// is survived (studies/push_phase.toml has every phase; today's default stack falls).
 #[test]
-fn with_measured_contact_the_plan_puts_no_force_on_feet_in_the_air() {
+fn a_200_n_sideways_push_in_mid_swing_is_survived() {
+    // The trot's gait starts at 0.3 s with a 0.3 s cycle, FR+RL in stance first: at
+    // t = 5.325 s they are halfway through their swing.
+    for fy in [200.0_f64, -200.0] {
+        let push = format!("pushes=[{{ t = 5.325, duration = 0.2, force = [0.0, {fy}, 0.0] }}]");
+        let mut set = ON_TIME.to_vec();
+        set.push(&push);
+        let (_, s, _) = run_scenario("trot", &set);
+        assert_completed(&s, &format!("trot pushed with {fy} N"));
+        // Pushed well off its line (measured 2.8 m), it walks on upright.
+        assert!(
+            s.final_position[1] * fy.signum() > 1.0,
+            "y = {}",
+            s.final_position[1]
+        );
+        assert!(s.final_position[0] > 6.0, "x = {}", s.final_position[0]);
+        assert!(s.final_position[2] > 0.2, "z = {}", s.final_position[2]);
+    }
+}
+
+#[test]
+fn a_late_foot_keeps_its_planned_force_as_on_the_clock() {
     let (_, clock, _) = run_scenario("trot", &["gait.contact=\"schedule\""]);
     let (_, measured, _) = run_scenario("trot", &["gait.contact=\"measured\""]);
     assert_completed(&clock, "trot on the schedule");
     assert_completed(&measured, "trot with measured contact");
-    // On the clock, a late foot is planned its share of the weight (hundreds of N·s over
-    // 15 s); with measured contact only a foot that loses contact mid-stance is.
-    assert!(
-        clock.force_without_contact_ns > 100.0,
-        "{}",
-        clock.force_without_contact_ns
-    );
-    assert!(
-        measured.force_without_contact_ns < 0.05 * clock.force_without_contact_ns,
-        "{} vs {}",
-        measured.force_without_contact_ns,
-        clock.force_without_contact_ns
-    );
-    assert!(
-        clock.stance_without_contact_fraction > 0.0 && clock.stance_without_contact_fraction < 1.0
-    );
+    // A late foot is planned its share of the weight either way (hundreds of N·s over
+    // 15 s); an early one carries load from its touchdown only with measured contact.
+    for s in [&clock, &measured] {
+        assert!(
+            s.force_without_contact_ns > 100.0,
+            "{}",
+            s.force_without_contact_ns
+        );
+    }
 }
 
 #[test]
 fn with_the_swing_feedforward_and_lead_the_feet_land_on_time() {
-    let on_time = [
-        "gait.contact=\"measured\"",
-        "leg_dynamics.swing=true",
-        "swing.lead=0.027",
-    ];
-    let (_, s, _) = run_scenario("trot", &on_time);
+    let (_, s, _) = run_scenario("trot", &ON_TIME);
     assert_completed(
         &s,
         "trot, measured contact with swing feed-forward and lead",
@@ -54,7 +73,7 @@ fn with_the_swing_feedforward_and_lead_the_feet_land_on_time() {
         late.stance_without_contact_fraction
     );
     // 12 cm steps with the stairs scenario's swing are crossed.
-    let mut steps = on_time.to_vec();
+    let mut steps = ON_TIME.to_vec();
     steps.extend([
         "terrain.kind=\"steps\"",
         "terrain.steps_height=0.12",
