@@ -32,13 +32,16 @@ test: $(MUJOCO_LIB) robot-models
 	$(VENV)/bin/python -m pytest -q python/tests
 
 # The Python package (python/): maturin builds the wheel from the release build's crates
-# into $(TARGET)/wheels and installs it, with numpy, gymnasium, pytest and the mujoco
-# wheel whose libmujoco it loads, into the git-ignored .venv/.
+# into $(TARGET)/wheels/raw; auditwheel gives it its manylinux tag (libmujoco excluded: the
+# extension loads the mujoco wheel's) in $(TARGET)/wheels; it is installed, with numpy,
+# gymnasium, pytest and the mujoco wheel, into the git-ignored .venv/.
 TARGET := $(or $(CARGO_TARGET_DIR),target)
 python: $(MUJOCO_LIB) $(VENV)/bin/python
-	$(VENV)/bin/pip install --quiet --no-input maturin==1.16.0 pytest==9.2.0 gymnasium==1.4.0 mujoco==3.17.0
-	$(VENV)/bin/maturin build --quiet --release --auditwheel skip -m python/Cargo.toml -o $(TARGET)/wheels
-	$(VENV)/bin/pip install --quiet --no-input --force-reinstall --no-deps $$(ls -t $(TARGET)/wheels/quadlab-*.whl | head -1)
+	$(VENV)/bin/pip install --quiet --no-input maturin==1.16.0 pytest==9.2.0 gymnasium==1.4.0 mujoco==3.17.0 auditwheel==6.4.2 patchelf==0.19.3.0
+	rm -rf $(TARGET)/wheels/raw $(TARGET)/wheels/quadlab-*-linux_x86_64.whl
+	$(VENV)/bin/maturin build --quiet --release --auditwheel skip -m python/Cargo.toml -o $(TARGET)/wheels/raw
+	PATH=$(abspath $(VENV))/bin:$$PATH $(VENV)/bin/auditwheel repair --exclude libmujoco.so.3.17.0 -w $(TARGET)/wheels $(TARGET)/wheels/raw/quadlab-*.whl
+	$(VENV)/bin/pip install --quiet --no-input --force-reinstall --no-deps $$(ls -t $(TARGET)/wheels/quadlab-*manylinux*.whl | head -1)
 
 bench: build
 	$(CARGO) run --release --quiet -- bench

@@ -3,9 +3,11 @@ as the frozen critic does, clear errors, and a wheel that installs into a fresh 
 import glob
 import json
 import os
+import re
 import subprocess
 import sys
 import venv
+import zipfile
 
 import numpy as np
 import pytest
@@ -112,14 +114,25 @@ def test_a_finished_simulation_refuses_to_step():
         sim.step()
 
 
-def test_the_wheel_installs_and_runs_in_a_fresh_venv_away_from_the_checkout(tmp_path):
+def test_the_manylinux_wheel_installs_with_its_gym_extra_and_runs_in_a_fresh_venv(tmp_path):
     wheels = sorted(glob.glob(os.path.join(TARGET, "wheels", "quadlab-*.whl")), key=os.path.getmtime)
     assert wheels, f"no wheel in {TARGET}/wheels: run `make python`"
+    wheel = wheels[-1]
+    # auditwheel's tag: publishable, for glibc 2.34 and later (what the Rust std links).
+    assert re.search(r"-cp39-abi3-manylinux_2_\d+_x86_64\.whl$", wheel), wheel
+    # Its only library search path is the mujoco wheel's folder beside it.
+    with zipfile.ZipFile(wheel) as z:
+        so = next(n for n in z.namelist() if n.endswith(".so"))
+        z.extract(so, tmp_path / "unpacked")
+    dynamic = subprocess.run(["readelf", "-d", str(tmp_path / "unpacked" / so)],
+                             capture_output=True, text=True, check=True).stdout
+    paths = re.findall(r"\((?:RPATH|RUNPATH)\)\s+Library r(?:un)?path: \[(.*)\]", dynamic)
+    assert paths == ["$ORIGIN/../mujoco"], dynamic
     env_dir = tmp_path / "venv"
     venv.create(env_dir, with_pip=True)
     py = str(env_dir / "bin" / "python")
-    subprocess.run([py, "-m", "pip", "install", "--quiet", "--no-input", wheels[-1]], check=True)
-    code = ("import quadlab, json; s = quadlab.run('trot', {'duration': 1.0}); "
+    subprocess.run([py, "-m", "pip", "install", "--quiet", "--no-input", wheel + "[gym]"], check=True)
+    code = ("import quadlab, json, gymnasium; s = quadlab.run('trot', {'duration': 1.0}); "
             "print(json.dumps([s['status'], s['mpc_ticks'], quadlab.MUJOCO_VERSION]))")
     env = {k: v for k, v in os.environ.items() if k not in ("LD_LIBRARY_PATH", "MUJOCO_DYNAMIC_LINK_DIR", "PYTHONPATH")}
     out = subprocess.run([py, "-c", code], cwd=tmp_path, env=env, check=True, capture_output=True, text=True)
