@@ -6,7 +6,8 @@
 - `TerminalCost env`: `quadlab/TerminalCost-v0` stepped with constant weights (a
   `set_terminal` and an observation every tick);
 - `Torque env`: `quadlab/Torque-v0` under a joint PD hold computed in numpy, one env step
-  (and one observation dict) per physics step, against the raw MuJoCo step.
+  (and one observation dict) per physics step, against the raw MuJoCo step; and its
+  `reset`, in raw MuJoCo steps.
 
 Each is the fastest of three 10 s trots at N = 10; the raw MuJoCo step comes from
 `quadlab bench` in the same run. Prints steps/s and the ratio to the Rust loop.
@@ -74,6 +75,17 @@ def torque_env(steps=2000):
     return (time.perf_counter() - start) / steps
 
 
+def torque_reset(resets=50):
+    """Seconds per `reset` of `Torque-v0` (each a new simulation from the cached model)."""
+    import gymnasium as gym
+    env = gym.make("quadlab/Torque-v0", scenario=SCENARIO)
+    env.reset(seed=0)
+    start = time.perf_counter()
+    for seed in range(1, resets + 1):
+        env.reset(seed=seed)
+    return (time.perf_counter() - start) / resets
+
+
 def main():
     out = subprocess.run([CLI, "bench", "--duration", "2"], capture_output=True, text=True, check=True).stdout
     raw = re.search(r"= ([0-9.]+) µs/step", out).group(1)
@@ -86,6 +98,8 @@ def main():
     step = min(torque_env() for _ in range(3))
     print(f"Torque env: {step * 1e6:.1f} µs per env step = {step * 1e6 / float(raw):.2f}× the raw MuJoCo step "
           f"({1 / step:.0f} steps/s)")
+    reset = min(torque_reset() for _ in range(3))
+    print(f"Torque env reset: {reset * 1e3:.2f} ms = {reset * 1e6 / float(raw):.0f} raw MuJoCo steps")
 
 
 if __name__ == "__main__":

@@ -164,3 +164,25 @@ fn nan_torques_are_an_error() {
     let err = plant.step_torques(&tau).err().unwrap();
     assert_eq!(err.to_string(), "invalid joint torque: torque 7 is NaN");
 }
+
+/// Compiled models are kept for the process (`plant/mujoco/cache.rs`); a model edited on
+/// disk, here its included robot file, is compiled again, and a fixed model comes back the
+/// same after a broken version of it was refused.
+#[test]
+fn an_edited_model_is_compiled_again_not_taken_from_the_cache() {
+    let dir = temp_dir("cache");
+    let robot = std::fs::read_to_string(format!("{MJCF}/a1.xml")).unwrap();
+    std::fs::write(dir.join("a1.xml"), &robot).unwrap();
+    std::fs::copy(format!("{MJCF}/scene_flat.xml"), dir.join("scene_flat.xml")).unwrap();
+    let path = dir.join("scene_flat.xml");
+    assert_eq!(MujocoPlant::load(&path).unwrap().timestep(), 0.002);
+    let slower = robot.replacen("timestep=\"0.002\"", "timestep=\"0.0025\"", 1);
+    assert_ne!(slower, robot);
+    std::fs::write(dir.join("a1.xml"), &slower).unwrap();
+    assert_eq!(MujocoPlant::load(&path).unwrap().timestep(), 0.0025);
+    let broken = robot.replacen("FR_calf_joint", "FR_knee", 1);
+    std::fs::write(dir.join("a1.xml"), broken).unwrap();
+    assert!(MujocoPlant::load(&path).is_err());
+    std::fs::write(dir.join("a1.xml"), &robot).unwrap();
+    assert_eq!(MujocoPlant::load(&path).unwrap().timestep(), 0.002);
+}

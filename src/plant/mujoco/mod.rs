@@ -19,6 +19,7 @@ use mujoco_rs::prelude::*;
 use nalgebra::{Matrix3, Vector3};
 
 mod actuators;
+mod cache;
 mod edit;
 mod feet;
 mod geometry;
@@ -159,22 +160,21 @@ impl MujocoPlant {
         } else if !path.is_file() {
             return Err(PlantError::FileNotFound { path });
         }
-        let model = if !terrain.is_flat() {
-            terrain::load(&path, terrain).map_err(|e| PlantError::Load {
+        let terrain_key = serde_json::to_string(terrain).unwrap_or_default();
+        let key = cache::key(&path, builtin.as_deref(), &terrain_key);
+        let model = cache::get_or_compile(&key, || {
+            let compiled = if !terrain.is_flat() {
+                terrain::load(&path, terrain).map_err(|e| e.to_string())
+            } else if let Some(name) = &builtin {
+                shipped::load(name).map_err(|e| e.to_string())
+            } else {
+                MjModel::from_xml(&path).map_err(|e| e.to_string())
+            };
+            compiled.map_err(|message| PlantError::Load {
                 path: path.clone(),
-                message: one_line(&e.to_string()),
-            })?
-        } else if let Some(name) = builtin {
-            shipped::load(&name).map_err(|e| PlantError::Load {
-                path: path.clone(),
-                message: one_line(&e.to_string()),
-            })?
-        } else {
-            MjModel::from_xml(&path).map_err(|e| PlantError::Load {
-                path: path.clone(),
-                message: one_line(&e.to_string()),
-            })?
-        };
+                message: one_line(&message),
+            })
+        })?;
         Self::bind(path, model, keyframe)
     }
 
