@@ -103,24 +103,12 @@ fn recording_options(scenario: &Scenario) -> RerunOptions {
     }
 }
 
-/// A running simulation, stepped from Python.
+/// A running simulation, stepped from Python; it owns the sink it writes to.
 #[pyclass(unsendable, module = "quadlab._quadlab")]
 struct Simulation {
-    /// Dropped before `sink`, which it borrows.
     sim: Option<RustSimulation<'static>>,
-    /// The sink `sim` writes to, owned here (see `Drop`).
-    sink: *mut dyn Sink,
     scenario: Scenario,
     summary: Option<String>,
-}
-
-impl Drop for Simulation {
-    fn drop(&mut self) {
-        // The simulation borrows the sink: it goes first.
-        self.sim.take();
-        // SAFETY: `sink` came from `Box::into_raw` in `new`, and nothing borrows it any more.
-        drop(unsafe { Box::from_raw(self.sink) });
-    }
 }
 
 impl Simulation {
@@ -143,22 +131,12 @@ impl Simulation {
     ) -> PyResult<Self> {
         let scenario = load(scenario, overrides)?;
         let sink = sink_for(rrd.as_ref(), &scenario)?;
-        let sink = Box::into_raw(sink);
-        // SAFETY: the box lives until `Drop`, which drops the simulation first.
-        let borrowed: &'static mut dyn Sink = unsafe { &mut *sink };
-        match RustSimulation::new(&scenario, &options(mjcf), borrowed) {
-            Ok(sim) => Ok(Self {
-                sim: Some(sim),
-                sink,
-                scenario,
-                summary: None,
-            }),
-            Err(e) => {
-                // SAFETY: as in `Drop`; the failed constructor holds no borrow.
-                drop(unsafe { Box::from_raw(sink) });
-                Err(value_error(e))
-            }
-        }
+        let sim = RustSimulation::owning(&scenario, &options(mjcf), sink).map_err(value_error)?;
+        Ok(Self {
+            sim: Some(sim),
+            scenario,
+            summary: None,
+        })
     }
 
     /// Physics steps; returns whether the run is still going.

@@ -18,6 +18,7 @@ pub mod record;
 mod report;
 mod run;
 pub mod simulation;
+mod sink_slot;
 pub mod stop;
 pub mod termination;
 pub mod timeline;

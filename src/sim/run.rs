@@ -4,6 +4,7 @@
 use super::build::Parts;
 use super::metrics::Summary;
 use super::simulation::{RunError, SimOptions, Simulation};
+use super::sink_slot::SinkSlot;
 use crate::scenario::Scenario;
 use crate::telemetry::{Event, Sink};
 
@@ -28,10 +29,10 @@ pub fn run_with_progress(
         Ok(parts) => parts,
         Err(e) => return Err(abandon(sink, e)),
     };
-    let mut sim = Simulation::start(parts, options, sink);
+    let mut sim = Simulation::start(parts, options, SinkSlot::Borrowed(sink));
     match sim.run_to_end(progress) {
         Ok(_) => sim.finish(),
-        Err(e) => Err(abandon(sim.sink, e)),
+        Err(e) => Err(abandon(&mut *sim.sink, e)),
     }
 }
 

@@ -36,6 +36,7 @@ use super::lookahead;
 use super::metrics::{Metrics, PlannerStats, RunEnd, Status, Summary};
 use super::random::{observed, Draw, Draws, Observer};
 use super::run::abandon;
+use super::sink_slot::SinkSlot;
 use super::stop::StopToken;
 use super::termination::FallCheck;
 use super::timeline::CommandTimeline;
@@ -117,7 +118,7 @@ pub struct Simulation<'a> {
     pub(super) draws: Draws,
     pub(super) fall: FallCheck,
     pub(super) metrics: Metrics,
-    pub(super) sink: &'a mut dyn Sink,
+    pub(super) sink: SinkSlot<'a>,
     pub(super) stop: StopToken,
     pub(super) dt: f64,
     pub(super) delta: f64,
@@ -159,10 +160,21 @@ impl<'a> Simulation<'a> {
         options: &SimOptions,
         sink: &'a mut dyn Sink,
     ) -> Result<Self, RunError> {
-        Ok(Self::start(Parts::build(scenario, options)?, options, sink))
+        let parts = Parts::build(scenario, options)?;
+        Ok(Self::start(parts, options, SinkSlot::Borrowed(sink)))
     }
 
-    pub(super) fn start(parts: Parts, options: &SimOptions, sink: &'a mut dyn Sink) -> Self {
+    /// [`Simulation::new`] writing to a sink it owns (and drops with itself).
+    pub fn owning(
+        scenario: &Scenario,
+        options: &SimOptions,
+        sink: Box<dyn Sink>,
+    ) -> Result<Simulation<'static>, RunError> {
+        let parts = Parts::build(scenario, options)?;
+        Ok(Simulation::start(parts, options, SinkSlot::Owned(sink)))
+    }
+
+    pub(super) fn start(parts: Parts, options: &SimOptions, mut sink: SinkSlot<'a>) -> Self {
         let Parts {
             scenario,
             draws,
@@ -497,7 +509,7 @@ impl<'a> Simulation<'a> {
                 self.sink.finish()?;
                 Ok(summary)
             }
-            Err(e) => Err(abandon(self.sink, e)),
+            Err(e) => Err(abandon(&mut *self.sink, e)),
         }
     }
 
