@@ -8,6 +8,10 @@
 - `Torque env`: `quadlab/Torque-v0` under a joint PD hold computed in numpy, one env step
   (and one observation dict) per physics step, against the raw MuJoCo step; and its
   `reset`, in raw MuJoCo steps.
+- `vector`: `gym.make_vec("quadlab/Torque-v0", 8)` (the native vector env) on 1 and 2
+  threads under the same PD hold (batched), per env-step against the raw step, beside
+  gymnasium's `AsyncVectorEnv` over 2 single envs; and `TerminalCost-v0`'s native vector env
+  (2 envs) against `AsyncVectorEnv`, in planner ticks/s.
 
 Each is the fastest of three 10 s trots at N = 10; the raw MuJoCo step comes from
 `quadlab bench` in the same run. Prints steps/s and the ratio to the Rust loop.
@@ -86,6 +90,43 @@ def torque_reset(resets=50):
     return (time.perf_counter() - start) / resets
 
 
+STAND = np.tile([0.0, 0.9, -1.8], 4)
+
+
+def pd_hold(obs):
+    return (80.0 * (STAND - obs["qpos_js"]) - 3.0 * obs["qvel_js"]).astype(np.float32)
+
+
+def vector_torque(num_envs, threads=None, mode="vector_entry_point", steps=1000):
+    """Seconds per env-step of `num_envs` Torque-v0 envs under the PD hold."""
+    import gymnasium as gym
+    kwargs = dict(scenario=SCENARIO, overrides={"duration": 2.0}, state_obs_names=("qpos_js", "qvel_js"))
+    if mode == "vector_entry_point":
+        kwargs["threads"] = threads
+    env = gym.make_vec("quadlab/Torque-v0", num_envs, vectorization_mode=mode, **kwargs)
+    obs, _ = env.reset(seed=0)
+    start = time.perf_counter()
+    for _ in range(steps):
+        obs, *_ = env.step(pd_hold(obs))
+    dt = time.perf_counter() - start
+    env.close()
+    return dt / (steps * num_envs)
+
+
+def vector_ticks(mode, num_envs=2, ticks=300):
+    """Planner ticks per second of `num_envs` TerminalCost-v0 envs under constant weights."""
+    import gymnasium as gym
+    env = gym.make_vec("quadlab/TerminalCost-v0", num_envs, vectorization_mode=mode, scenario=SCENARIO)
+    env.reset(seed=0)
+    w = np.full((num_envs, 15), 3.0, dtype=np.float32)
+    start = time.perf_counter()
+    for _ in range(ticks):
+        env.step(w)
+    dt = time.perf_counter() - start
+    env.close()
+    return ticks * num_envs / dt
+
+
 def main():
     out = subprocess.run([CLI, "bench", "--duration", "2"], capture_output=True, text=True, check=True).stdout
     raw = re.search(r"= ([0-9.]+) µs/step", out).group(1)
@@ -100,6 +141,15 @@ def main():
           f"({1 / step:.0f} steps/s)")
     reset = min(torque_reset() for _ in range(3))
     print(f"Torque env reset: {reset * 1e3:.2f} ms = {reset * 1e6 / float(raw):.0f} raw MuJoCo steps")
+    one = min(vector_torque(8, threads=1) for _ in range(3))
+    two = min(vector_torque(8, threads=2) for _ in range(3))
+    asy = min(vector_torque(2, mode="async") for _ in range(2))
+    print(f"vector Torque env, 8 envs: 1 thread {one * 1e6:.1f} µs per env-step = {one * 1e6 / float(raw):.2f}× raw; "
+          f"2 threads {1 / two:.0f} env-steps/s = {one / two:.2f}× 1 thread; "
+          f"AsyncVectorEnv of 2 {1 / asy:.0f} env-steps/s, native 2 threads {asy / two:.1f}× that")
+    native, async_ = vector_ticks("vector_entry_point"), vector_ticks("async")
+    print(f"vector TerminalCost env, 2 envs: native {native:.0f} ticks/s, AsyncVectorEnv {async_:.0f} ticks/s "
+          f"({native / async_:.1f}×)")
 
 
 if __name__ == "__main__":

@@ -19,7 +19,9 @@ use quadlab::telemetry::rerun::{RerunOptions, RerunSink, Target};
 use quadlab::telemetry::Sink;
 
 mod convert;
+mod observe;
 mod study;
+mod vector;
 
 /// Any displayable error as a `ValueError` with its full chain on one line.
 pub(crate) fn value_error(e: impl std::fmt::Display) -> PyErr {
@@ -363,6 +365,8 @@ fn _quadlab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(study::study, m)?)?;
     m.add_class::<Simulation>()?;
+    m.add_class::<vector::VectorEnv>()?;
+    m.add_function(wrap_pyfunction!(vector::episode_seed, m)?)?;
     m.add("MUJOCO_VERSION", quadlab::plant::mujoco::mujoco_version())?;
     Ok(())
 }

@@ -140,6 +140,15 @@ def tracking_reward(v: _View, dt: float) -> float:
     return -dt * float(e[0] * e[0] + e[1] * e[1] + w[2] * w[2])
 
 
+def check_fields(state_obs_names: Sequence[str], legs_order: Sequence[str]) -> None:
+    """Refuses an unknown observation name or a leg order that is not one of the four legs."""
+    unknown = [n for n in state_obs_names if n not in FIELDS]
+    if unknown:
+        raise ValueError(f"Torque-v0: unknown observation {unknown[0]!r}; available: {', '.join(FIELDS)}")
+    if sorted(legs_order) != sorted(LEGS) or len(legs_order) != 4:
+        raise ValueError(f"Torque-v0: legs_order must order {', '.join(LEGS)}, got {tuple(legs_order)}")
+
+
 class TorqueEnv(gym.Env):
     """See the module docs."""
 
@@ -148,11 +157,7 @@ class TorqueEnv(gym.Env):
     def __init__(self, scenario: str = "trot", overrides: Optional[Mapping[str, Any]] = None,
                  state_obs_names: Sequence[str] = DEFAULT_OBS,
                  legs_order: Sequence[str] = DEFAULT_LEGS_ORDER):
-        unknown = [n for n in state_obs_names if n not in FIELDS]
-        if unknown:
-            raise ValueError(f"Torque-v0: unknown observation {unknown[0]!r}; available: {', '.join(FIELDS)}")
-        if sorted(legs_order) != sorted(LEGS) or len(legs_order) != 4:
-            raise ValueError(f"Torque-v0: legs_order must order {', '.join(LEGS)}, got {tuple(legs_order)}")
+        check_fields(state_obs_names, legs_order)
         self.scenario = scenario
         self.overrides = dict(overrides or {})
         self.state_obs_names = tuple(state_obs_names)

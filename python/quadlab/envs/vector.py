@@ -1,0 +1,128 @@
+"""Native vector environments: `gymnasium.make_vec("quadlab/Torque-v0", num_envs=n)` (and
+`quadlab/TerminalCost-v0`) step n simulations in Rust, split over `threads` worker threads
+(default: the cores, at most n), with the GIL released. Observations, rewards and flags are
+written into arrays allocated once; each step returns copies of them (`copy=False` returns
+the arrays themselves, overwritten by the next step).
+
+Each environment is the single environment of the same name, step for step: the same
+observation (fields, frames, order), reward, `terminated` and `truncated`. Autoreset is
+gymnasium 1.x's default, `AutoresetMode.NEXT_STEP`: the step after an environment ends
+resets it (its action is ignored; reward 0, flags false). `reset(seed=s)` seeds environment
+i with `s + i` (a list gives one seed each; `None` draws them from `np_random`); an
+environment's later episodes, started by autoreset, use seeds derived from its reset seed
+(`splitmix64(s + k·φ)`, k the episode), so a batch is reproducible from its reset seeds.
+`info["time"]` holds each environment's simulation time.
+"""
+import os
+from typing import Any, Mapping, Optional, Sequence
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from gymnasium.vector import AutoresetMode
+from gymnasium.vector.utils import batch_space
+
+from .. import LEGS, NZ, Simulation, _overrides, _quadlab
+from .terminal_cost import NOBS, W_MAX
+from .torque import DEFAULT_LEGS_ORDER, DEFAULT_OBS, FIELDS, check_fields
+
+
+class _NativeVectorEnv(gym.vector.VectorEnv):
+    metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
+
+    def _start(self, num_envs: int, threads: Optional[int], scenario: str, overrides: list,
+               kind: str, fields: Sequence[str] = (), legs: Sequence[int] = (0, 1, 2, 3), copy: bool = True):
+        if int(num_envs) < 1:
+            raise ValueError(f"num_envs must be >= 1, got {num_envs}")
+        threads = min(int(num_envs), os.cpu_count() or 1) if threads is None else int(threads)
+        if threads < 1:
+            raise ValueError(f"threads must be >= 1, got {threads}")
+        self.num_envs, self.copy = int(num_envs), bool(copy)
+        self._native = _quadlab.VectorEnv(scenario, overrides, self.num_envs, threads, kind,
+                                          list(fields), list(legs))
+        self.threads = self._native.threads
+        n = self.num_envs
+        self._obs = np.zeros((n, self._native.obs_len))
+        self._rewards = np.zeros(n)
+        self._terminated = np.zeros(n, dtype=np.bool_)
+        self._truncated = np.zeros(n, dtype=np.bool_)
+        self._times = np.zeros(n)
+        self.observation_space = batch_space(self.single_observation_space, n)
+        self.action_space = batch_space(self.single_action_space, n)
+
+    def _read(self):
+        self._native.read(self._obs.reshape(-1), self._rewards, self._terminated, self._truncated, self._times)
+        obs = self._observations()
+        return obs, {"time": self._times.copy()}
+
+    def reset(self, *, seed=None, options: Optional[dict] = None):
+        if options and "reset_mask" in options:
+            raise ValueError("reset: options['reset_mask'] is not supported; autoreset restarts each ended env")
+        super().reset(seed=int(seed) if isinstance(seed, (int, np.integer)) else None)
+        if seed is None:
+            seeds = [int(s) for s in self.np_random.integers(0, 2**31 - 1, size=self.num_envs)]
+        elif isinstance(seed, (int, np.integer)):
+            seeds = [int(seed) + i for i in range(self.num_envs)]
+        else:
+            seeds = [int(s) for s in seed]
+        self._native.reset(seeds)
+        return self._read()
+
+    def step(self, actions):
+        a = np.asarray(actions, dtype=np.float64)
+        self._native.step(a)
+        obs, info = self._read()
+        if self.copy:
+            return obs, self._rewards.copy(), self._terminated.copy(), self._truncated.copy(), info
+        return obs, self._rewards, self._terminated, self._truncated, info
+
+    def close_extras(self, **kwargs):
+        self._native.close()
+
+
+class TorqueVectorEnv(_NativeVectorEnv):
+    """n `quadlab/Torque-v0` environments in Rust (see the module docs)."""
+
+    def __init__(self, num_envs: int = 1, scenario: str = "trot", overrides: Optional[Mapping[str, Any]] = None,
+                 state_obs_names: Sequence[str] = DEFAULT_OBS, legs_order: Sequence[str] = DEFAULT_LEGS_ORDER,
+                 threads: Optional[int] = None, copy: bool = True):
+        check_fields(state_obs_names, legs_order)
+        self.state_obs_names = tuple(state_obs_names)
+        probe = Simulation(scenario, overrides)
+        limits, self.dt = probe.torque_limits, probe.timestep
+        probe.finish()
+        self.single_action_space = spaces.Box(limits[:, 0].astype(np.float32), limits[:, 1].astype(np.float32),
+                                              dtype=np.float32)
+        self.single_observation_space = spaces.Dict({
+            name: spaces.Box(-np.inf, np.inf, shape=(FIELDS[name],), dtype=np.float64)
+            for name in self.state_obs_names
+        })
+        legs = [LEGS.index(leg) for leg in legs_order]
+        self._start(num_envs, threads, scenario, _overrides(overrides), "torque", self.state_obs_names, legs, copy)
+        # Views of the observation buffer, one per field (columns of `_obs`).
+        self._views, at = {}, 0
+        for name in self.state_obs_names:
+            self._views[name] = self._obs[:, at:at + FIELDS[name]]
+            at += FIELDS[name]
+
+    def _observations(self):
+        if self.copy:
+            return {name: v.copy() for name, v in self._views.items()}
+        return self._views
+
+
+class TerminalCostVectorEnv(_NativeVectorEnv):
+    """n `quadlab/TerminalCost-v0` environments in Rust (see the module docs)."""
+
+    def __init__(self, num_envs: int = 1, scenario: str = "trot_randomized",
+                 overrides: Optional[Mapping[str, Any]] = None, w_max: float = W_MAX,
+                 threads: Optional[int] = None, copy: bool = True):
+        self.single_action_space = spaces.Box(0.0, w_max, shape=(NZ,), dtype=np.float32)
+        self.single_observation_space = spaces.Box(-np.inf, np.inf, shape=(NOBS,), dtype=np.float32)
+        overrides = {**(overrides or {}), "controller.kind": "mpc"}
+        self._start(num_envs, threads, scenario, _overrides(overrides), "terminal_cost", copy=copy)
+        self._obs32 = np.zeros((self.num_envs, NOBS), dtype=np.float32)
+
+    def _observations(self):
+        np.copyto(self._obs32, self._obs, casting="same_kind")
+        return self._obs32.copy() if self.copy else self._obs32
