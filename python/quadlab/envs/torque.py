@@ -149,6 +149,22 @@ def check_fields(state_obs_names: Sequence[str], legs_order: Sequence[str]) -> N
         raise ValueError(f"Torque-v0: legs_order must order {', '.join(LEGS)}, got {tuple(legs_order)}")
 
 
+def torque_spaces(scenario: str, overrides: Optional[Mapping[str, Any]], state_obs_names: Sequence[str],
+                  legs_order: Sequence[str]):
+    """Checks the fields and the leg order, and returns one env's action space (the motor
+    ranges of the model the scenario builds), observation space, the ranges (12×2) and the
+    timestep."""
+    check_fields(state_obs_names, legs_order)
+    probe = Simulation(scenario, overrides)
+    limits, dt = probe.torque_limits, probe.timestep
+    probe.finish()
+    action = spaces.Box(limits[:, 0].astype(np.float32), limits[:, 1].astype(np.float32), dtype=np.float32)
+    observation = spaces.Dict({
+        name: spaces.Box(-np.inf, np.inf, shape=(FIELDS[name],), dtype=np.float64) for name in state_obs_names
+    })
+    return action, observation, limits, dt
+
+
 class TorqueEnv(gym.Env):
     """See the module docs."""
 
@@ -157,22 +173,12 @@ class TorqueEnv(gym.Env):
     def __init__(self, scenario: str = "trot", overrides: Optional[Mapping[str, Any]] = None,
                  state_obs_names: Sequence[str] = DEFAULT_OBS,
                  legs_order: Sequence[str] = DEFAULT_LEGS_ORDER):
-        check_fields(state_obs_names, legs_order)
         self.scenario = scenario
         self.overrides = dict(overrides or {})
         self.state_obs_names = tuple(state_obs_names)
+        self.action_space, self.observation_space, limits, self.dt = torque_spaces(
+            scenario, self.overrides, state_obs_names, legs_order)
         self.legs = [LEGS.index(leg) for leg in legs_order]
-        # The motor ranges and the timestep come from the model the scenario builds.
-        probe = Simulation(scenario, self.overrides)
-        limits = probe.torque_limits
-        self.dt = probe.timestep
-        probe.finish()
-        self.action_space = spaces.Box(limits[:, 0].astype(np.float32), limits[:, 1].astype(np.float32),
-                                       dtype=np.float32)
-        self.observation_space = spaces.Dict({
-            name: spaces.Box(-np.inf, np.inf, shape=(FIELDS[name],), dtype=np.float64)
-            for name in self.state_obs_names
-        })
         self._limits = limits
         self._torques = np.zeros(NJOINTS)
         self._sim: Optional[Simulation] = None

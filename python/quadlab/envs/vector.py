@@ -22,9 +22,9 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
-from .. import LEGS, NZ, Simulation, _overrides, _quadlab
+from .. import LEGS, NZ, _overrides, _quadlab
 from .terminal_cost import NOBS, W_MAX
-from .torque import DEFAULT_LEGS_ORDER, DEFAULT_OBS, FIELDS, check_fields
+from .torque import DEFAULT_LEGS_ORDER, DEFAULT_OBS, FIELDS, torque_spaces
 
 
 class _NativeVectorEnv(gym.vector.VectorEnv):
@@ -86,17 +86,9 @@ class TorqueVectorEnv(_NativeVectorEnv):
     def __init__(self, num_envs: int = 1, scenario: str = "trot", overrides: Optional[Mapping[str, Any]] = None,
                  state_obs_names: Sequence[str] = DEFAULT_OBS, legs_order: Sequence[str] = DEFAULT_LEGS_ORDER,
                  threads: Optional[int] = None, copy: bool = True):
-        check_fields(state_obs_names, legs_order)
         self.state_obs_names = tuple(state_obs_names)
-        probe = Simulation(scenario, overrides)
-        limits, self.dt = probe.torque_limits, probe.timestep
-        probe.finish()
-        self.single_action_space = spaces.Box(limits[:, 0].astype(np.float32), limits[:, 1].astype(np.float32),
-                                              dtype=np.float32)
-        self.single_observation_space = spaces.Dict({
-            name: spaces.Box(-np.inf, np.inf, shape=(FIELDS[name],), dtype=np.float64)
-            for name in self.state_obs_names
-        })
+        self.single_action_space, self.single_observation_space, _, self.dt = torque_spaces(
+            scenario, overrides, state_obs_names, legs_order)
         legs = [LEGS.index(leg) for leg in legs_order]
         self._start(num_envs, threads, scenario, _overrides(overrides), "torque", self.state_obs_names, legs, copy)
         # Views of the observation buffer, one per field (columns of `_obs`).
