@@ -6,6 +6,7 @@ pub mod bench_table;
 mod build;
 pub mod critic_bench;
 pub mod disturbance;
+mod ending;
 mod error;
 mod fnv;
 pub mod histogram;

@@ -33,9 +33,8 @@ use super::build::Parts;
 use super::disturbance::Disturbances;
 pub use super::error::RunError;
 use super::lookahead;
-use super::metrics::{Metrics, PlannerStats, RunEnd, Status, Summary};
+use super::metrics::{Metrics, Status};
 use super::random::{observed, Draw, Draws, Observer};
-use super::run::abandon;
 use super::sink_slot::SinkSlot;
 use super::stop::StopToken;
 use super::termination::FallCheck;
@@ -271,12 +270,6 @@ impl<'a> Simulation<'a> {
         }
     }
 
-    fn end(&mut self, status: Status, event: Event) -> Progress {
-        self.sink.event(self.sim_time, &event);
-        self.ended = Some((status, Some(event.to_string())));
-        Progress::Ended(status)
-    }
-
     /// Physics steps through the next planner tick: `true` when one ran, `false` once the
     /// run has ended (duration reached, a fall, divergence).
     pub fn tick(&mut self) -> Result<bool, RunError> {
@@ -500,56 +493,5 @@ impl<'a> Simulation<'a> {
                 progress(self.sim_time);
             }
         }
-    }
-
-    /// Ends the run (if it has not ended) and returns its summary; the sink is finished.
-    pub fn finish(mut self) -> Result<Summary, RunError> {
-        match self.summarise() {
-            Ok(summary) => {
-                self.sink.finish()?;
-                Ok(summary)
-            }
-            Err(e) => Err(abandon(&mut *self.sink, e)),
-        }
-    }
-
-    /// The summary of the run so far: status `running` until it has ended (nothing is
-    /// written and the planner is not finished; [`Simulation::finish`] does both).
-    pub fn summary(&self) -> Summary {
-        let (status, reason) = self.ended.clone().unwrap_or((Status::Running, None));
-        self.summary_with(status, reason)
-    }
-
-    fn summarise(&mut self) -> Result<Summary, RunError> {
-        let (status, reason) = self.ended.take().unwrap_or((Status::Completed, None));
-        let summary = self.summary_with(status, reason);
-        self.planner.finish()?;
-        self.sink.event(
-            self.sim_time,
-            &Event::End {
-                status: summary.status,
-                sim_time: summary.sim_time_s,
-                accumulated_cost: summary.accumulated_running_cost,
-            },
-        );
-        Ok(summary)
-    }
-
-    fn summary_with(&self, status: Status, reason: Option<String>) -> Summary {
-        let randomized = !self.draws.is_nominal() || self.scenario.randomize.observation.is_on();
-        self.metrics.summary(RunEnd {
-            status,
-            reason,
-            sim_time: self.sim_time,
-            wall_time: self.wall.elapsed().as_secs_f64(),
-            planner: PlannerStats {
-                fallbacks: self.planner.fallbacks(),
-                riccati_fallbacks: self.planner.riccati_fallbacks(),
-                critic: self.planner.critic().map(|c| c.into()),
-            },
-            estimator: self.perception.accuracy().summary(),
-            mismatch: self.scenario.mismatch.clone(),
-            randomization: randomized.then(|| self.draws.clone()),
-        })
     }
 }
