@@ -65,12 +65,22 @@ pub const FIELDS: [(&str, Field, usize); 25] = [
     ("contact_forces:base", Field::ContactForcesBase, 12),
 ];
 
-/// The field called `name`, with its length.
-pub fn field(name: &str) -> Option<(Field, usize)> {
+/// The field called `name`.
+pub fn field(name: &str) -> Option<Field> {
     FIELDS
         .iter()
         .find(|(n, _, _)| *n == name)
-        .map(|&(_, f, len)| (f, len))
+        .map(|&(_, f, _)| f)
+}
+
+impl Field {
+    /// How many values the field has.
+    pub fn len(self) -> usize {
+        FIELDS
+            .iter()
+            .find(|(_, f, _)| *f == self)
+            .map_or(0, |&(_, _, len)| len)
+    }
 }
 
 /// The quantities the fields are made of, for one estimate.

@@ -48,6 +48,15 @@ impl Kind {
             Kind::TerminalCost => NZ,
         }
     }
+
+    /// An environment's observation length.
+    fn obs_len(&self) -> usize {
+        match self {
+            Kind::Torque { fields, .. } => fields.iter().map(|f| f.len()).sum(),
+            // The SRB state error and the sin and cos of each leg's gait phase.
+            Kind::TerminalCost => 12 + 2 * NLEGS,
+        }
+    }
 }
 
 /// The seed of an environment's `k`-th episode (k ≥ 1) after a reset with seed `s`: a
@@ -60,6 +69,11 @@ pub fn episode_seed(s: u64, k: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     (z ^ (z >> 31)) & 0x7FFF_FFFF
+}
+
+/// An error of environment `env` (its index in the batch), for the `ValueError` it becomes.
+fn env_error(env: usize, e: impl std::fmt::Display) -> String {
+    format!("env {env}: {e}")
 }
 
 /// One environment.
@@ -112,10 +126,6 @@ impl Share {
         }
     }
 
-    fn fail(&self, i: usize, e: impl std::fmt::Display) -> String {
-        format!("env {}: {e}", self.first + i)
-    }
-
     /// Starts environment `i`'s next episode, with `seed` when given.
     fn start(&mut self, i: usize, seed: Option<u64>) -> Result<(), String> {
         let env = &mut self.envs[i];
@@ -134,11 +144,13 @@ impl Share {
         scenario.seed = seed;
         env.sim = None;
         let mut sim = Simulation::owning(&scenario, &self.options, Box::new(()))
-            .map_err(|e| format!("env {}: {e}", self.first + i))?;
+            .map_err(|e| env_error(self.first + i, e))?;
         self.limits = *sim.torque_limits();
-        if matches!(self.kind, Kind::TerminalCost) && !sim.tick().map_err(|e| self.fail(i, e))? {
-            return Err(self.fail(
-                i,
+        if matches!(self.kind, Kind::TerminalCost)
+            && !sim.tick().map_err(|e| env_error(self.first + i, e))?
+        {
+            return Err(env_error(
+                self.first + i,
                 format!(
                     "scenario `{}` ends before its first planner tick",
                     scenario.name
@@ -202,15 +214,16 @@ impl Share {
         let env = &mut self.envs[i];
         env.torques = tau;
         let sim = env.sim.as_mut().expect("a started env");
+        let first = self.first;
         let step = |sim: &mut Simulation<'static>| {
             sim.step_torques(&tau)
                 .map(|p| p.running())
-                .map_err(|e| e.to_string())
+                .map_err(|e| env_error(first + i, e))
         };
-        let mut running = step(sim).map_err(|e| format!("env {}: {e}", self.first + i))?;
+        let mut running = step(sim)?;
         let dt = sim.timestep();
         if running && sim.time() >= duration - 0.5 * dt {
-            running = step(sim).map_err(|e| format!("env {}: {e}", self.first + i))?;
+            running = step(sim)?;
         }
         let reward = if running {
             tracking_reward(sim.estimate(), &sim.command(), dt)
@@ -229,9 +242,9 @@ impl Share {
         for (k, row) in m.iter_mut().enumerate() {
             row[k] = action[k].max(0.0);
         }
-        let fail = |e: &dyn std::fmt::Display| format!("env {}: {e}", first + i);
-        sim.set_terminal(&m, &[0.0; NZ]).map_err(|e| fail(&e))?;
-        let running = sim.tick().map_err(|e| fail(&e))?;
+        sim.set_terminal(&m, &[0.0; NZ])
+            .map_err(|e| env_error(first + i, e))?;
+        let running = sim.tick().map_err(|e| env_error(first + i, e))?;
         let reward = match sim.plan() {
             Some(tick) if running => -tick.running_cost,
             _ => 0.0,
@@ -384,7 +397,7 @@ impl VectorEnv {
                 let fields = fields
                     .iter()
                     .map(|n| {
-                        field(n).map(|(f, _)| f).ok_or_else(|| {
+                        field(n).ok_or_else(|| {
                             PyValueError::new_err(format!("VectorEnv: unknown observation {n:?}"))
                         })
                     })
@@ -409,10 +422,6 @@ impl VectorEnv {
                 )))
             }
         };
-        let obs_len = match &kind {
-            Kind::Torque { .. } => fields.iter().filter_map(|n| field(n)).map(|(_, l)| l).sum(),
-            Kind::TerminalCost => 12 + 2 * NLEGS,
-        };
         let options = SimOptions {
             mjcf,
             ..SimOptions::default()
@@ -434,7 +443,7 @@ impl VectorEnv {
             workers,
             sizes,
             action_len: kind.action_len(),
-            obs_len,
+            obs_len: kind.obs_len(),
             num_envs,
             last: Out::default(),
         })
