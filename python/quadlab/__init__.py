@@ -15,6 +15,7 @@ Bad input raises `ValueError` with the CLI's message.
 """
 import json
 import math
+import threading
 from typing import Any, Mapping, Optional
 
 import numpy as np
@@ -69,7 +70,8 @@ def run(scenario: str, overrides: Optional[Mapping[str, Any]] = None, out: Optio
     """Runs `scenario` (a shipped name or a file) to its end and returns its summary.
 
     `overrides` are the CLI's `--set` keys (`{"controller.horizon": 4}`); with `out`, writes
-    `out/summary.json` and `out/recording.rrd` as `quadlab run --out` does."""
+    `out/summary.json` and `out/recording.rrd` as `quadlab run --out` does. Ctrl-C ends the
+    run with status "interrupted", writes both and raises `KeyboardInterrupt`."""
     return json.loads(_quadlab.run(scenario, _overrides(overrides, seed), out, mjcf))
 
 
@@ -80,7 +82,9 @@ def study(path: str, jobs: Optional[int] = None, out: Optional[str] = None) -> d
     `out` (default: the study's own folder). Returns the folder (`out`, holding results.csv,
     results.json and aggregate.csv) and the counts of cases: `cases`, `ran`, `skipped`,
     `stale` (run again: their record was for other settings), `other_build` (skipped, but
-    run by a build from other sources), `interrupted`, `gathered`."""
+    run by a build from other sources), `interrupted`, `gathered`. Ctrl-C stops the running
+    cases (they write no record, so the same call resumes them) and raises
+    `KeyboardInterrupt`."""
     if jobs is not None and int(jobs) < 1:
         raise ValueError(f"study: jobs must be >= 1, got {jobs}")
     return json.loads(_quadlab.study(path, None if jobs is None else int(jobs), out))
@@ -93,11 +97,26 @@ class Simulation:
     once the run has ended); `state` and `plan` are dicts of float64 arrays;
     `set_terminal(M, g)` replaces plain MPC's terminal cost by `zᵀ M z + gᵀ z` in the
     critic's coordinates from the next plan on; `finish()` writes the outputs and returns
-    the summary."""
+    the summary.
+
+    A simulation belongs to the thread that made it (MuJoCo's data is not shared between
+    threads): using it from another raises `RuntimeError`; make one per thread, or use the
+    native vector envs. Ctrl-C during a long `step(n)` raises `KeyboardInterrupt` between
+    two physics steps, leaving the run usable where it got to."""
 
     def __init__(self, scenario: str, overrides: Optional[Mapping[str, Any]] = None,
                  seed: Optional[int] = None, mjcf: Optional[str] = None, rrd: Optional[str] = None):
-        self._sim = _quadlab.Simulation(scenario, _overrides(overrides, seed), mjcf, rrd)
+        self._owner = threading.get_ident()
+        self._native = _quadlab.Simulation(scenario, _overrides(overrides, seed), mjcf, rrd)
+
+    @property
+    def _sim(self):
+        """The native simulation, refused to any thread but the one that made it."""
+        if threading.get_ident() != self._owner:
+            raise RuntimeError(
+                f"quadlab.Simulation: made on thread {self._owner}, used from thread "
+                f"{threading.get_ident()}; a simulation belongs to the thread that made it")
+        return self._native
 
     def step(self, n: int = 1) -> bool:
         """`n` physics steps; whether the run is still going."""
@@ -214,6 +233,10 @@ class Simulation:
                 self._sim.finish()
             except RuntimeError:
                 pass
+
+    def __reduce__(self):
+        raise TypeError("quadlab.Simulation cannot be pickled (it holds a running MuJoCo "
+                        "simulation); pickle the gymnasium envs, which pickle their settings")
 
 
 try:  # gymnasium is optional (`pip install quadlab[gym]`)

@@ -19,6 +19,7 @@ use quadlab::telemetry::rerun::{RerunOptions, RerunSink, Target};
 use quadlab::telemetry::Sink;
 
 mod convert;
+mod interrupt;
 mod observe;
 mod study;
 mod vector;
@@ -54,7 +55,8 @@ fn scenarios() -> Vec<&'static str> {
 
 /// Runs a scenario to its end; returns the summary as JSON. With `out`, writes
 /// `out/summary.json` (the CLI's record) and `out/recording.rrd` unless the scenario turns
-/// recording off.
+/// recording off. Ctrl-C ends the run `interrupted`, writes both and raises
+/// `KeyboardInterrupt`.
 #[pyfunction]
 #[pyo3(signature = (scenario, overrides, out=None, mjcf=None))]
 fn run(
@@ -66,7 +68,7 @@ fn run(
 ) -> PyResult<String> {
     let scenario = load(scenario, overrides)?;
     let options = options(mjcf);
-    py.detach(|| -> PyResult<String> {
+    interrupt::interruptible(py, &options.stop, || -> PyResult<String> {
         let sink_path = match &out {
             Some(dir) => {
                 std::fs::create_dir_all(dir)
@@ -105,6 +107,10 @@ fn recording_options(scenario: &Scenario) -> RerunOptions {
     }
 }
 
+/// How many physics steps `Simulation.step(n)` takes between two looks at Python's signals
+/// (about 10 ms of wall time).
+const SIGNAL_EVERY: usize = 256;
+
 /// A running simulation, stepped from Python; it owns the sink it writes to.
 #[pyclass(unsendable, module = "quadlab._quadlab")]
 struct Simulation {
@@ -141,11 +147,16 @@ impl Simulation {
         })
     }
 
-    /// Physics steps; returns whether the run is still going.
+    /// Physics steps; returns whether the run is still going. A signal handler's exception
+    /// (Ctrl-C: `KeyboardInterrupt`) is raised between two steps, leaving the run where it
+    /// got to.
     #[pyo3(signature = (n=1))]
-    fn step(&mut self, n: usize) -> PyResult<bool> {
+    fn step(&mut self, py: Python<'_>, n: usize) -> PyResult<bool> {
         let sim = self.sim()?;
-        for _ in 0..n {
+        for i in 0..n {
+            if i % SIGNAL_EVERY == SIGNAL_EVERY - 1 {
+                py.check_signals()?;
+            }
             if !sim.step().map_err(value_error)?.running() {
                 return Ok(false);
             }

@@ -9,7 +9,9 @@ use crate::value_error;
 
 /// Runs the study at `path` (resuming: finished cases are kept), `jobs` at a time (default:
 /// the cores), into `out` (default: the study's own); returns the output folder and the
-/// counts ran / skipped / stale / other_build / interrupted / gathered as JSON.
+/// counts ran / skipped / stale / other_build / interrupted / gathered as JSON. Ctrl-C
+/// stops the running cases (they write no record, so a rerun resumes them) and raises
+/// `KeyboardInterrupt`.
 #[pyfunction]
 #[pyo3(signature = (path, jobs=None, out=None))]
 pub fn study(
@@ -26,9 +28,10 @@ pub fn study(
     if !(1..=1024).contains(&jobs) {
         return Err(value_error(format!("jobs must be in 1..=1024, got {jobs}")));
     }
-    let report = py
-        .detach(|| quadlab::study::run(&study, jobs, None, &StopToken::new(), &|_| {}))
-        .map_err(value_error)?;
+    let stop = StopToken::new();
+    let report = crate::interrupt::interruptible(py, &stop, || {
+        quadlab::study::run(&study, jobs, None, &stop, &|_| {}).map_err(value_error)
+    })?;
     let json = serde_json::json!({
         "name": study.name,
         "out": study.out,

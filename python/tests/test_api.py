@@ -109,7 +109,8 @@ def test_a_finished_simulation_refuses_to_step():
     assert so_far["status"] == "running" and so_far["mpc_ticks"] == 2
     assert abs(so_far["sim_time_s"] - sim.time) < 1e-12
     s = sim.finish()
-    assert s["status"] == "completed" and sim.summary() == s
+    assert s["status"] == "interrupted" and sim.summary() == s
+    assert s["reason"] == f"finished at {sim.summary()['sim_time_s']:.3f} s, before the scenario's end"
     with pytest.raises(RuntimeError, match="finished"):
         sim.step()
 

@@ -14,7 +14,8 @@ impl Simulation<'_> {
         Progress::Ended(status)
     }
 
-    /// Ends the run (if it has not ended) and returns its summary; the sink is finished.
+    /// Ends the run (if it has not ended: status `interrupted` before the scenario's duration,
+    /// `completed` at it) and returns its summary; the sink is finished.
     pub fn finish(mut self) -> Result<Summary, RunError> {
         match self.summarise() {
             Ok(summary) => {
@@ -33,7 +34,17 @@ impl Simulation<'_> {
     }
 
     fn summarise(&mut self) -> Result<Summary, RunError> {
-        let (status, reason) = self.ended.take().unwrap_or((Status::Completed, None));
+        let (status, reason) = self.ended.take().unwrap_or_else(|| {
+            if self.k < self.steps {
+                let reason = format!(
+                    "finished at {:.3} s, before the scenario's end",
+                    self.sim_time
+                );
+                (Status::Interrupted, Some(reason))
+            } else {
+                (Status::Completed, None)
+            }
+        });
         let summary = self.summary_with(status, reason);
         self.planner.finish()?;
         self.sink.event(

@@ -17,6 +17,7 @@ import numpy as np
 from gymnasium import spaces
 
 from .. import NZ, Simulation
+from .settings import PickledBySettings
 
 #: Upper bound of each action weight (the running cost's weights are at most 500).
 W_MAX = 1e4
@@ -29,13 +30,14 @@ def srb_state(s: dict) -> np.ndarray:
     return np.concatenate([s["com_position"], s["euler"], s["com_velocity"], s["omega_body"]])
 
 
-class TerminalCostEnv(gym.Env):
-    """See the module docs."""
+class TerminalCostEnv(PickledBySettings, gym.Env):
+    """See the module docs; pickles as its settings (`settings.py`)."""
 
     metadata = {"render_modes": []}
 
     def __init__(self, scenario: str = "trot_randomized", overrides: Optional[Mapping[str, Any]] = None,
                  w_max: float = W_MAX):
+        self._settings = dict(scenario=scenario, overrides=overrides, w_max=w_max)
         self.scenario = scenario
         self.overrides = {**(overrides or {}), "controller.kind": "mpc"}
         self.action_space = spaces.Box(0.0, w_max, shape=(NZ,), dtype=np.float32)

@@ -34,6 +34,7 @@ import numpy as np
 from gymnasium import spaces
 
 from .. import LEGS, NJOINTS, Simulation
+from .settings import PickledBySettings
 
 #: The observation names, each with its length.
 FIELDS = {
@@ -165,14 +166,16 @@ def torque_spaces(scenario: str, overrides: Optional[Mapping[str, Any]], state_o
     return action, observation, limits, dt
 
 
-class TorqueEnv(gym.Env):
-    """See the module docs."""
+class TorqueEnv(PickledBySettings, gym.Env):
+    """See the module docs; pickles as its settings (`settings.py`)."""
 
     metadata = {"render_modes": []}
 
     def __init__(self, scenario: str = "trot", overrides: Optional[Mapping[str, Any]] = None,
                  state_obs_names: Sequence[str] = DEFAULT_OBS,
                  legs_order: Sequence[str] = DEFAULT_LEGS_ORDER):
+        self._settings = dict(scenario=scenario, overrides=overrides, state_obs_names=tuple(state_obs_names),
+                              legs_order=tuple(legs_order))
         self.scenario = scenario
         self.overrides = dict(overrides or {})
         self.state_obs_names = tuple(state_obs_names)

@@ -14,6 +14,7 @@ environment's later episodes, started by autoreset, use seeds derived from its r
 `info["time"]` holds each environment's simulation time.
 """
 import os
+import threading
 from typing import Any, Mapping, Optional, Sequence
 
 import gymnasium as gym
@@ -27,6 +28,19 @@ from .terminal_cost import NOBS, W_MAX
 from .torque import DEFAULT_LEGS_ORDER, DEFAULT_OBS, FIELDS, torque_spaces
 
 
+class _Held:
+    """Releases a lock taken with `acquire(blocking=False)` at the end of a `with` block."""
+
+    def __init__(self, lock: threading.Lock):
+        self.lock = lock
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.lock.release()
+
+
 class _NativeVectorEnv(gym.vector.VectorEnv):
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
@@ -38,6 +52,8 @@ class _NativeVectorEnv(gym.vector.VectorEnv):
         if threads < 1:
             raise ValueError(f"threads must be >= 1, got {threads}")
         self.num_envs, self.copy = int(num_envs), bool(copy)
+        # One batch call at a time: the native batch runs with the GIL released.
+        self._busy = threading.Lock()
         self._native = _quadlab.VectorEnv(scenario, overrides, self.num_envs, threads, kind,
                                           list(fields), list(legs))
         self.threads = self._native.threads
@@ -65,13 +81,23 @@ class _NativeVectorEnv(gym.vector.VectorEnv):
             seeds = [int(seed) + i for i in range(self.num_envs)]
         else:
             seeds = [int(s) for s in seed]
-        self._native.reset(seeds)
-        return self._read()
+        with self._exclusive("reset"):
+            self._native.reset(seeds)
+            return self._read()
+
+    def _exclusive(self, call: str):
+        if not self._busy.acquire(blocking=False):
+            raise RuntimeError(f"{type(self).__name__}: {call}() is running on another thread; one batch step at a time")
+        return _Held(self._busy)
 
     def step(self, actions):
         a = np.asarray(actions, dtype=np.float64)
-        self._native.step(a)
-        obs, info = self._read()
+        if a.shape != (self.num_envs, self.single_action_space.shape[0]):
+            raise ValueError(f"VectorEnv.step: actions must be {self.num_envs}×{self.single_action_space.shape[0]}, "
+                             f"got {list(a.shape)}")
+        with self._exclusive("step"):
+            self._native.step(a)
+            obs, info = self._read()
         if self.copy:
             return obs, self._rewards.copy(), self._terminated.copy(), self._truncated.copy(), info
         return obs, self._rewards, self._terminated, self._truncated, info
