@@ -13,7 +13,7 @@ from gymnasium.vector import AutoresetMode  # noqa: E402
 from quadlab.envs import TerminalCostVectorEnv, TorqueVectorEnv  # noqa: E402
 
 FIELDS = ("qpos", "qvel", "tau_ctrl_setpoint", "feet_pos:base", "feet_vel:base", "base_lin_vel_err:base",
-          "base_ang_vel_err", "gravity_vector:base", "contact_state", "contact_forces:base", "base_ori_SO3")
+          "base_ang_vel_err", "gravity_vector:base", "contact_state", "contact_forces:base", "base_ori_SO3", "feet_vel_rel", "feet_vel_rel:base")
 
 
 def test_make_vec_builds_the_native_vector_envs():
