@@ -6,9 +6,11 @@ use std::path::Path;
 use std::time::Instant;
 
 use super::critic_bench::{time_critic_ticks, CriticTickTime};
+use super::metrics::Status;
 use super::run::run;
 use super::simulation::{RunError, SimOptions};
 use super::stop::StopToken;
+use crate::estimator::EstimatorKind;
 use crate::locomotion::joint_hold::JointHold;
 use crate::plant::mujoco::MujocoPlant;
 use crate::plant::PlantError;
@@ -20,6 +22,8 @@ use crate::telemetry::rerun::{RerunOptions, RerunSink, Target};
 pub struct LoopRate {
     /// Horizon N.
     pub horizon: usize,
+    /// What the controller sees (the row's label): "truth" or "kf".
+    pub estimator: &'static str,
     /// Physics steps per wall second.
     pub steps_per_s: f64,
     /// Simulated seconds per wall second.
@@ -104,32 +108,68 @@ pub fn bench(
     for &n in horizons {
         let mut s = scenario.clone();
         s.controller.mpc.horizon = n;
-        // The fastest of three runs, as for the raw rate (runs are deterministic: the three
-        // differ only in wall time).
-        let mut summary = run(&s, &options, &mut ())?;
-        for _ in 0..2 {
-            if summary.status == crate::sim::metrics::Status::Interrupted {
-                break;
-            }
-            let again = run(&s, &options, &mut ())?;
-            if again.wall_time_s < summary.wall_time_s {
-                summary = again;
-            }
-        }
-        if summary.status == crate::sim::metrics::Status::Interrupted {
-            return Err(interrupted());
-        }
-        let steps = summary.sim_time_s / timestep;
-        loops.push(LoopRate {
-            horizon: n,
-            steps_per_s: steps / summary.wall_time_s,
-            real_time_factor: summary.real_time_factor,
-            mpc_ms: summary.mpc_solve_ms_mean,
-            mpc_share: summary.mpc_solve_ms_mean * 1e-3 * summary.mpc_ticks as f64
-                / summary.wall_time_s,
-            qp_iterations: summary.qp_iterations_mean,
-        });
+        loops.push(loop_rate(&s, &options, timestep, "truth")?);
     }
+    // The Kalman filter's cost: N = 10 with the controller on the filter's estimate.
+    let mut s = scenario.clone();
+    s.controller.mpc.horizon = 10;
+    s.estimator.kind = EstimatorKind::Kf;
+    loops.push(loop_rate(&s, &options, timestep, "kf")?);
+    let recording = recording_cost(scenario, &options)?;
+    let mut critic_ticks = Vec::new();
+    for n in [5, 10] {
+        critic_ticks.extend(time_critic_ticks(
+            n,
+            CRITIC_BLOCKS,
+            CRITIC_BLOCK_TICKS,
+            stop,
+        )?);
+    }
+    Ok(BenchReport {
+        raw_steps_per_s,
+        timestep,
+        loops,
+        recording: Some(recording),
+        critic_ticks,
+    })
+}
+
+/// The fastest of three runs of `s` (runs are deterministic: the three differ only in wall
+/// time, so one slow stretch does not count), as a closed-loop rate labelled `estimator`.
+fn loop_rate(
+    s: &Scenario,
+    options: &SimOptions,
+    timestep: f64,
+    estimator: &'static str,
+) -> Result<LoopRate, RunError> {
+    let mut summary = run(s, options, &mut ())?;
+    for _ in 0..2 {
+        if summary.status == Status::Interrupted {
+            break;
+        }
+        let again = run(s, options, &mut ())?;
+        if again.wall_time_s < summary.wall_time_s {
+            summary = again;
+        }
+    }
+    if summary.status == Status::Interrupted {
+        return Err(RunError::Interrupted);
+    }
+    let steps = summary.sim_time_s / timestep;
+    Ok(LoopRate {
+        horizon: s.controller.mpc.horizon,
+        estimator,
+        steps_per_s: steps / summary.wall_time_s,
+        real_time_factor: summary.real_time_factor,
+        mpc_ms: summary.mpc_solve_ms_mean,
+        mpc_share: summary.mpc_solve_ms_mean * 1e-3 * summary.mpc_ticks as f64
+            / summary.wall_time_s,
+        qp_iterations: summary.qp_iterations_mean,
+    })
+}
+
+/// `scenario` at N = 10 with the Rerun sink writing a file beside telemetry off.
+fn recording_cost(scenario: &Scenario, options: &SimOptions) -> Result<RecordingCost, RunError> {
     let mut s = scenario.clone();
     s.controller.mpc.horizon = 10;
     let path = std::env::temp_dir().join(format!("quadlab-bench-{}.rrd", std::process::id()));
@@ -144,35 +184,20 @@ pub fn bench(
     let mut on_s = f64::INFINITY;
     for _ in 0..3 {
         let start = Instant::now();
-        run(&s, &options, &mut ())?;
+        run(&s, options, &mut ())?;
         off_s = off_s.min(start.elapsed().as_secs_f64());
         let start = Instant::now();
         let mut sink = RerunSink::create(&Target::File(path.clone()), &recording)?;
-        run(&s, &options, &mut sink)?;
+        run(&s, options, &mut sink)?;
         on_s = on_s.min(start.elapsed().as_secs_f64());
     }
     let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
     let _ = std::fs::remove_file(&path);
-    let mut critic_ticks = Vec::new();
-    for n in [5, 10] {
-        critic_ticks.extend(time_critic_ticks(
-            n,
-            CRITIC_BLOCKS,
-            CRITIC_BLOCK_TICKS,
-            stop,
-        )?);
-    }
-    Ok(BenchReport {
-        raw_steps_per_s,
-        timestep,
-        loops,
-        recording: Some(RecordingCost {
-            horizon: 10,
-            off_s,
-            on_s,
-            bytes,
-        }),
-        critic_ticks,
+    Ok(RecordingCost {
+        horizon: 10,
+        off_s,
+        on_s,
+        bytes,
     })
 }
 

@@ -23,8 +23,9 @@ pub fn table(report: &BenchReport, mjcf: &Path, scenario: &str, duration: f64) -
         duration
     );
     row!(
-        "  {:>3}  {:>10}  {:>8}  {:>10}  {:>8}  {:>9}  {:>7}  {:>9}",
+        "  {:>3}  {:>9}  {:>10}  {:>8}  {:>10}  {:>8}  {:>9}  {:>7}  {:>9}",
         "N",
+        "estimate",
         "steps/s",
         "vs raw",
         "x realtime",
@@ -35,8 +36,9 @@ pub fn table(report: &BenchReport, mjcf: &Path, scenario: &str, duration: f64) -
     );
     for l in &report.loops {
         row!(
-            "  {:>3}  {:>10.0}  {:>8.3}  {:>10.1}  {:>8.3}  {:>8.1}%  {:>7.2}  {:>9.1}",
+            "  {:>3}  {:>9}  {:>10.0}  {:>8.3}  {:>10.1}  {:>8.3}  {:>8.1}%  {:>7.2}  {:>9.1}",
             l.horizon,
+            l.estimator,
             l.steps_per_s,
             l.steps_per_s / raw,
             l.real_time_factor,
