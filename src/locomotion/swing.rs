@@ -29,6 +29,11 @@ pub struct SwingSettings {
     pub lead: f64,
     /// Which foot velocity `v` the damping term `K_d (v_d − v)` compares with the path's.
     pub foot_velocity: FootVelocity,
+    /// How large a compensated actuation delay (`controller.latency_s`) the PD takes at its
+    /// gains, as a fraction `c` of its time constant `kd / kp`: beyond `L₀ = c · kd / kp` the
+    /// gains fall so that the loop's crossover times its delay stays at its value at `L₀`
+    /// ([`SwingSettings::under_delay`]); 0 keeps the gains at any delay.
+    pub delay_margin: f64,
 }
 
 /// The foot velocity a swing leg's damping acts on.
@@ -56,6 +61,31 @@ impl Default for SwingSettings {
             touchdown_depth: 0.01,
             lead: 0.0,
             foot_velocity: FootVelocity::World,
+            delay_margin: 0.65,
+        }
+    }
+}
+
+impl SwingSettings {
+    /// The settings of a swing PD whose torques act `latency` (s) late. Up to
+    /// `L₀ = delay_margin · kd / kp` they are these; beyond it, with `r = L₀ / latency`,
+    /// `kp · r²` and `kd · r` (a crossover `√(kp/m)` or `kd/m` times the delay stays at its
+    /// value at `L₀`: the phase the delay costs at crossover does not grow) and the lead
+    /// `/ r` (the same fraction of the new `kd / kp`). Chosen on the design seeds 100–109
+    /// of `trot_randomized` at 20 and 30 ms over c ∈ {0.45, 0.56, 0.65, 0.75}
+    /// (`docs/results/latency.md`): at 30 ms the swing PD at full gains makes the
+    /// measured-contact stack fall in 10 of 10 seeds; at c = 0.65 it completes 10 of 10.
+    pub fn under_delay(&self, latency: f64) -> Self {
+        let l0 = self.delay_margin * self.kd / self.kp;
+        if self.delay_margin <= 0.0 || !(latency > l0) || !(l0 > 0.0) {
+            return self.clone();
+        }
+        let r = l0 / latency;
+        Self {
+            kp: self.kp * r * r,
+            kd: self.kd * r,
+            lead: self.lead / r,
+            ..self.clone()
         }
     }
 }
@@ -160,6 +190,29 @@ mod tests {
             - swing_point(&a, &b, 0.08, 0.3 - h, 0.15).position)
             / (2.0 * h * 0.15);
         assert!((fd - swing_point(&a, &b, 0.08, 0.3, 0.15).velocity).norm() < 1e-6);
+    }
+
+    #[test]
+    fn a_delay_beyond_the_margin_lowers_the_gains_and_keeps_the_lead_a_fraction_of_kd_over_kp() {
+        let s = SwingSettings {
+            lead: 0.027,
+            ..SwingSettings::default()
+        };
+        let l0 = 0.65 * 16.0 / 600.0;
+        assert_eq!(s.under_delay(0.0), s);
+        assert_eq!(s.under_delay(0.99 * l0), s, "within the margin");
+        let d = s.under_delay(0.03);
+        let r: f64 = l0 / 0.03;
+        assert!((d.kp - 600.0 * r * r).abs() < 1e-9 && (d.kd - 16.0 * r).abs() < 1e-12);
+        assert!((d.kp - 200.3).abs() < 0.1, "kp {}", d.kp);
+        assert!((d.lead / (d.kd / d.kp) - 0.027 / (16.0 / 600.0)).abs() < 1e-12);
+        // The crossover of the PD on a unit mass times the delay stays at its value at L₀.
+        assert!(((d.kp).sqrt() * 0.03 - 600f64.sqrt() * l0).abs() < 1e-12);
+        let off = SwingSettings {
+            delay_margin: 0.0,
+            ..s.clone()
+        };
+        assert_eq!(off.under_delay(0.03), off);
     }
 
     #[test]

@@ -159,7 +159,7 @@ impl Scenario {
         }
         let (r, f, w) = (&self.reference, &self.footholds, &self.swing);
         // (key, value, low, high, low excluded, the range as printed); high is included.
-        let rows: [(&str, f64, f64, f64, bool, &str); 19] = [
+        let rows: [(&str, f64, f64, f64, bool, &str); 20] = [
             (
                 "reference.max_acceleration",
                 r.max_acceleration,
@@ -260,6 +260,14 @@ impl Scenario {
                 "[0, 0.1] m",
             ),
             ("swing.lead", w.lead, 0.0, 0.1, false, "[0, 0.1] s"),
+            (
+                "swing.delay_margin",
+                w.delay_margin,
+                0.0,
+                10.0,
+                false,
+                "[0, 10]",
+            ),
             (
                 "plant.contact_threshold",
                 self.plant.contact_threshold,

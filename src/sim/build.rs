@@ -158,7 +158,9 @@ impl Parts {
             scenario.gait.resolve()?,
             scenario.gait.start,
             scenario.footholds.clone(),
-            scenario.swing.clone(),
+            scenario
+                .swing
+                .under_delay(scenario.controller.mpc.latency_s),
             scenario.leg_dynamics.clone(),
             torque_limits,
             &state0,

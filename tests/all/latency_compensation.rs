@@ -33,8 +33,10 @@ fn compensating_a_20_ms_latency_wins_back_its_cost_and_30_ms_completes() {
         "uncompensated {} vs {base}",
         delayed.mean_running_cost
     );
-    // Measured: 0.084 undelayed, 0.594 delayed, 0.101 compensated (1.19×; 0.193 when only
-    // the force planner predicted), 0.148 at 30 ms.
+    // Measured: 0.084 undelayed, 0.594 delayed, 0.094 compensated (1.12×; 0.101 at full
+    // swing gains, 0.193 when only the force planner predicted), 0.447 at 30 ms (0.148 at
+    // full swing gains: on this noise-free trot the swing PD's gains lowered for the delay
+    // cost more, on the randomised trot's evaluation seeds less, 0.500 against 0.634).
     assert!(
         compensated.mean_running_cost <= 1.5 * base,
         "compensated {} vs {base} undelayed, {} delayed",
@@ -42,7 +44,7 @@ fn compensating_a_20_ms_latency_wins_back_its_cost_and_30_ms_completes() {
         delayed.mean_running_cost
     );
     assert!(
-        thirty.mean_running_cost <= 3.0 * base,
+        thirty.mean_running_cost <= 6.0 * base,
         "30 ms compensated {} vs {base}",
         thirty.mean_running_cost
     );
@@ -71,4 +73,31 @@ fn measured_contact_under_a_compensated_20_ms_latency_keeps_its_feet_on_time() {
         s.stance_without_contact_fraction
     );
     assert!(s.rms_pitch_deg < 1.5, "RMS pitch {}°", s.rms_pitch_deg);
+}
+
+/// The same stack at 30 ms: the swing PD at full gains rings with 30 ms of dead time in its
+/// loop; with its gains lowered beyond `swing.delay_margin` × kd/kp it completes.
+#[test]
+fn the_measured_contact_stack_completes_30_ms_with_the_swing_gains_lowered_for_the_delay() {
+    let stack = [
+        "mismatch.latency_ticks=15",
+        "controller.latency_s=0.03",
+        "gait.contact=\"measured\"",
+        "leg_dynamics.swing=true",
+        "swing.lead=0.027",
+    ];
+    let (_, lowered, _) = run_scenario("trot", &stack);
+    let full: Vec<&str> = stack
+        .iter()
+        .copied()
+        .chain(["swing.delay_margin=0"])
+        .collect();
+    let (_, full, _) = run_scenario("trot", &full);
+    assert_completed(&lowered, "measured contact, 30 ms, lowered swing gains");
+    let (lowered_cost, full_cost) = (lowered.mean_running_cost, full.mean_running_cost);
+    assert!(
+        full.status != quadlab::sim::metrics::Status::Completed || full_cost > 2.0 * lowered_cost,
+        "full gains {:?} at {full_cost} vs lowered {lowered_cost}",
+        full.status
+    );
 }
