@@ -77,7 +77,9 @@ impl SwingSettings {
     /// measured-contact stack fall in 10 of 10 seeds; at c = 0.65 it completes 10 of 10.
     pub fn under_delay(&self, latency: f64) -> Self {
         let l0 = self.delay_margin * self.kd / self.kp;
-        if self.delay_margin <= 0.0 || !(latency > l0) || !(l0 > 0.0) {
+        // Settings are validated finite; kp = 0 gives no time constant to keep.
+        let within = latency <= l0 || l0.is_nan() || l0 <= 0.0;
+        if self.delay_margin <= 0.0 || within {
             return self.clone();
         }
         let r = l0 / latency;
