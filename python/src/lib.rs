@@ -21,6 +21,7 @@ use quadlab::telemetry::Sink;
 mod convert;
 mod interrupt;
 mod observe;
+mod share;
 mod study;
 mod vector;
 
@@ -377,7 +378,7 @@ fn _quadlab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(study::study, m)?)?;
     m.add_class::<Simulation>()?;
     m.add_class::<vector::VectorEnv>()?;
-    m.add_function(wrap_pyfunction!(vector::episode_seed, m)?)?;
+    m.add_function(wrap_pyfunction!(share::episode_seed, m)?)?;
     m.add("MUJOCO_VERSION", quadlab::plant::mujoco::mujoco_version())?;
     Ok(())
 }

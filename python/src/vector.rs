@@ -5,10 +5,7 @@
 //! simulation is built, stepped and dropped on one thread); the calling thread hands out
 //! the actions and waits with the GIL released. A batch step writes every
 //! environment's observation, reward and flags into flat buffers that the Python side
-//! copies into its preallocated arrays. Autoreset is gymnasium 1.x's "next step": an
-//! environment that ended at one step is reset at the next (its action ignored, reward 0,
-//! flags false). An environment's k-th reset after `reset(seed = s)` uses seed `s` for
-//! k = 0 and [`episode_seed`]`(s, k)` after, so a batch is reproducible from its seeds.
+//! copies into its preallocated arrays; autoreset and the episodes' seeds are `share.rs`'s.
 
 use std::path::PathBuf;
 use std::sync::mpsc::{channel, Receiver, Sender};
@@ -18,264 +15,13 @@ use std::thread::JoinHandle;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use quadlab::control::critic::NZ;
 use quadlab::model::srb::NLEGS;
-use quadlab::plant::NJOINTS;
 use quadlab::scenario::Scenario;
-use quadlab::sim::metrics::Status;
-use quadlab::sim::{SimOptions, Simulation};
+use quadlab::sim::SimOptions;
 
-use crate::observe::{field, observe, tracking_reward, Field};
+use crate::observe::field;
+use crate::share::{Kind, Out, Share};
 use crate::value_error;
-
-/// Which environment the batch runs.
-#[derive(Clone, Debug)]
-enum Kind {
-    /// `Torque-v0`: 12 joint torques per physics step; these observation fields, per-leg
-    /// rows in the order `legs`.
-    Torque {
-        fields: Vec<Field>,
-        legs: [usize; 4],
-    },
-    /// `TerminalCost-v0`: 15 terminal weights per planner tick.
-    TerminalCost,
-}
-
-impl Kind {
-    fn action_len(&self) -> usize {
-        match self {
-            Kind::Torque { .. } => NJOINTS,
-            Kind::TerminalCost => NZ,
-        }
-    }
-
-    /// An environment's observation length.
-    fn obs_len(&self) -> usize {
-        match self {
-            Kind::Torque { fields, .. } => fields.iter().map(|f| f.len()).sum(),
-            // The SRB state error and the sin and cos of each leg's gait phase.
-            Kind::TerminalCost => 12 + 2 * NLEGS,
-        }
-    }
-}
-
-/// The seed of an environment's `k`-th episode (k ≥ 1) after a reset with seed `s`: a
-/// splitmix64 step of `s` and `k`, kept in `[0, 2³¹)` like the single environments' draws.
-#[pyfunction]
-pub fn episode_seed(s: u64, k: u64) -> u64 {
-    let mut z = s
-        .wrapping_add(k.wrapping_mul(0x9E37_79B9_7F4A_7C15))
-        .wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    (z ^ (z >> 31)) & 0x7FFF_FFFF
-}
-
-/// An error of environment `env` (its index in the batch), for the `ValueError` it becomes.
-fn env_error(env: usize, e: impl std::fmt::Display) -> String {
-    format!("env {env}: {e}")
-}
-
-/// One environment.
-struct Env {
-    sim: Option<Simulation<'static>>,
-    torques: [f64; NJOINTS],
-    seed: u64,
-    episode: u64,
-    ended: bool,
-}
-
-/// What a share of the batch returns from a step or a reset, environment by environment.
-#[derive(Default)]
-struct Out {
-    obs: Vec<f64>,
-    rewards: Vec<f64>,
-    terminated: Vec<bool>,
-    truncated: Vec<bool>,
-    times: Vec<f64>,
-}
-
-/// A share of the batch, owned by one thread.
-struct Share {
-    scenario: Scenario,
-    options: SimOptions,
-    kind: Kind,
-    limits: [[f64; 2]; NJOINTS],
-    first: usize,
-    envs: Vec<Env>,
-}
-
-impl Share {
-    fn new(scenario: Scenario, options: SimOptions, kind: Kind, first: usize, n: usize) -> Self {
-        let envs = (0..n)
-            .map(|_| Env {
-                sim: None,
-                torques: [0.0; NJOINTS],
-                seed: 0,
-                episode: 0,
-                ended: false,
-            })
-            .collect();
-        Self {
-            scenario,
-            options,
-            kind,
-            limits: [[f64::NEG_INFINITY, f64::INFINITY]; NJOINTS],
-            first,
-            envs,
-        }
-    }
-
-    /// Starts environment `i`'s next episode, with `seed` when given.
-    fn start(&mut self, i: usize, seed: Option<u64>) -> Result<(), String> {
-        let env = &mut self.envs[i];
-        match seed {
-            Some(s) => {
-                env.seed = s;
-                env.episode = 0;
-            }
-            None => env.episode += 1,
-        }
-        let seed = match env.episode {
-            0 => env.seed,
-            k => episode_seed(env.seed, k),
-        };
-        let mut scenario = self.scenario.clone();
-        scenario.seed = seed;
-        env.sim = None;
-        let mut sim = Simulation::owning(&scenario, &self.options, Box::new(()))
-            .map_err(|e| env_error(self.first + i, e))?;
-        self.limits = *sim.torque_limits();
-        if matches!(self.kind, Kind::TerminalCost)
-            && !sim.tick().map_err(|e| env_error(self.first + i, e))?
-        {
-            return Err(env_error(
-                self.first + i,
-                format!(
-                    "scenario `{}` ends before its first planner tick",
-                    scenario.name
-                ),
-            ));
-        }
-        let env = &mut self.envs[i];
-        env.sim = Some(sim);
-        env.torques = [0.0; NJOINTS];
-        env.ended = false;
-        Ok(())
-    }
-
-    /// Resets every environment (`seeds` one each, or each its next episode) and reports
-    /// their first observations.
-    fn reset(&mut self, seeds: Option<&[u64]>) -> Result<Out, String> {
-        let mut out = Out::default();
-        for i in 0..self.envs.len() {
-            self.start(i, seeds.map(|s| s[i]))?;
-            self.report(i, &mut out, 0.0, false, false);
-        }
-        Ok(out)
-    }
-
-    /// One step of every environment under `actions` (row-major, one row each).
-    fn step(&mut self, actions: &[f64]) -> Result<Out, String> {
-        let width = self.kind.action_len();
-        let mut out = Out::default();
-        for i in 0..self.envs.len() {
-            if self.envs[i].ended {
-                self.start(i, None)?;
-                self.report(i, &mut out, 0.0, false, false);
-                continue;
-            }
-            let action = &actions[i * width..(i + 1) * width];
-            let (running, reward) = match self.kind {
-                Kind::Torque { .. } => self.step_torque(i, action)?,
-                Kind::TerminalCost => self.step_terminal(i, action)?,
-            };
-            let (terminated, truncated) = if running {
-                (false, false)
-            } else {
-                let sim = self.envs[i].sim.as_ref().expect("a started env");
-                let failed = matches!(sim.status(), Some(Status::Fell | Status::Diverged));
-                (failed, !failed)
-            };
-            self.envs[i].ended = !running;
-            self.report(i, &mut out, reward, terminated, truncated);
-        }
-        Ok(out)
-    }
-
-    /// `Torque-v0`'s step: the clamped torques for one physics step (two when it is the
-    /// scenario's last, so the final state is judged); the tracking reward while running.
-    fn step_torque(&mut self, i: usize, action: &[f64]) -> Result<(bool, f64), String> {
-        let tau: [f64; NJOINTS] = std::array::from_fn(|j| {
-            let [lo, hi] = self.limits[j];
-            action[j].max(lo).min(hi)
-        });
-        let duration = self.scenario.duration;
-        let env = &mut self.envs[i];
-        env.torques = tau;
-        let sim = env.sim.as_mut().expect("a started env");
-        let first = self.first;
-        let step = |sim: &mut Simulation<'static>| {
-            sim.step_torques(&tau)
-                .map(|p| p.running())
-                .map_err(|e| env_error(first + i, e))
-        };
-        let mut running = step(sim)?;
-        let dt = sim.timestep();
-        if running && sim.time() >= duration - 0.5 * dt {
-            running = step(sim)?;
-        }
-        let reward = if running {
-            tracking_reward(sim.estimate(), &sim.command(), dt)
-        } else {
-            0.0
-        };
-        Ok((running, reward))
-    }
-
-    /// `TerminalCost-v0`'s step: the weights (negatives as 0) as the terminal's diagonal,
-    /// then the next planner tick; minus the tick's running cost while running.
-    fn step_terminal(&mut self, i: usize, action: &[f64]) -> Result<(bool, f64), String> {
-        let first = self.first;
-        let sim = self.envs[i].sim.as_mut().expect("a started env");
-        let mut m = [[0.0; NZ]; NZ];
-        for (k, row) in m.iter_mut().enumerate() {
-            row[k] = action[k].max(0.0);
-        }
-        sim.set_terminal(&m, &[0.0; NZ])
-            .map_err(|e| env_error(first + i, e))?;
-        let running = sim.tick().map_err(|e| env_error(first + i, e))?;
-        let reward = match sim.plan() {
-            Some(tick) if running => -tick.running_cost,
-            _ => 0.0,
-        };
-        Ok((running, reward))
-    }
-
-    /// Appends environment `i`'s observation and flags to `out`.
-    fn report(&self, i: usize, out: &mut Out, reward: f64, terminated: bool, truncated: bool) {
-        let env = &self.envs[i];
-        let sim = env.sim.as_ref().expect("a started env");
-        let s = sim.estimate();
-        match &self.kind {
-            Kind::Torque { fields, legs } => {
-                observe(s, &sim.command(), &env.torques, fields, legs, &mut out.obs)
-            }
-            Kind::TerminalCost => {
-                let x = s.srb_state();
-                let reference = sim.plan().map(|t| t.x_des_now).unwrap_or(x);
-                out.obs.extend((x - reference).iter());
-                let phase = sim.gait_phase().map(|p| std::f64::consts::TAU * p);
-                out.obs.extend(phase.iter().map(|p| p.sin()));
-                out.obs.extend(phase.iter().map(|p| p.cos()));
-            }
-        }
-        out.rewards.push(reward);
-        out.terminated.push(terminated);
-        out.truncated.push(truncated);
-        out.times.push(sim.time());
-    }
-}
 
 /// A job for a worker thread.
 enum Job {
@@ -291,11 +37,17 @@ struct Worker {
 }
 
 impl Worker {
-    fn spawn(scenario: Scenario, options: SimOptions, kind: Kind, first: usize, n: usize) -> Self {
+    fn spawn(
+        scenario: Scenario,
+        options: SimOptions,
+        kind: Kind,
+        range: (usize, usize),
+        same_step: bool,
+    ) -> Self {
         let (jobs, job_rx) = channel::<Job>();
         let (result_tx, results) = channel();
         let handle = std::thread::spawn(move || {
-            let mut share = Share::new(scenario, options, kind, first, n);
+            let mut share = Share::new(scenario, options, kind, range, same_step);
             for job in job_rx {
                 let result = match job {
                     Job::Reset(seeds) => share.reset(seeds.as_deref()),
@@ -351,6 +103,7 @@ impl VectorEnv {
             last.terminated.extend_from_slice(&out.terminated);
             last.truncated.extend_from_slice(&out.truncated);
             last.times.extend_from_slice(&out.times);
+            last.final_obs.extend_from_slice(&out.final_obs);
         }
         self.last = last;
         Ok(())
@@ -374,7 +127,7 @@ impl VectorEnv {
 impl VectorEnv {
     /// `kind` is "torque" (with `fields` and `legs`) or "terminal_cost".
     #[new]
-    #[pyo3(signature = (scenario, overrides, num_envs, threads, kind, fields=Vec::new(), legs=vec![0, 1, 2, 3], mjcf=None))]
+    #[pyo3(signature = (scenario, overrides, num_envs, threads, kind, fields=Vec::new(), legs=vec![0, 1, 2, 3], mjcf=None, same_step=false))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         scenario: &str,
@@ -385,6 +138,7 @@ impl VectorEnv {
         fields: Vec<String>,
         legs: Vec<usize>,
         mjcf: Option<PathBuf>,
+        same_step: bool,
     ) -> PyResult<Self> {
         if num_envs == 0 || threads == 0 {
             return Err(PyValueError::new_err(format!(
@@ -434,7 +188,14 @@ impl VectorEnv {
         let workers = sizes
             .iter()
             .map(|&n| {
-                let w = Worker::spawn(scenario.clone(), options.clone(), kind.clone(), first, n);
+                let range = (first, n);
+                let w = Worker::spawn(
+                    scenario.clone(),
+                    options.clone(),
+                    kind.clone(),
+                    range,
+                    same_step,
+                );
                 first += n;
                 w
             })
@@ -515,6 +276,12 @@ impl VectorEnv {
         copy_into(terminated, &last.terminated)?;
         copy_into(truncated, &last.truncated)?;
         copy_into(times, &last.times)
+    }
+
+    /// Under "same step" autoreset, copies the latest step's final observations (num_envs ×
+    /// obs_len; NaN rows for the environments that did not end) into `final_obs`.
+    fn read_final(&self, final_obs: &Bound<'_, PyArray1<f64>>) -> PyResult<()> {
+        copy_into(final_obs, &self.last.final_obs)
     }
 
     #[getter]

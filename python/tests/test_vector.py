@@ -75,6 +75,43 @@ def test_each_torque_env_is_its_single_env_until_it_ends_then_resets_next_step()
     v2.close()
 
 
+def test_same_step_autoreset_returns_the_next_episode_and_the_last_observation_beside_it():
+    n, seed, kw = 2, 21, dict(scenario="trot_randomized", state_obs_names=FIELDS)
+    v = gym.make_vec("quadlab/Torque-v0", num_envs=n, autoreset_mode=AutoresetMode.SAME_STEP, **kw)
+    assert v.metadata["autoreset_mode"] == AutoresetMode.SAME_STEP
+    singles = [gym.make("quadlab/Torque-v0", **kw) for _ in range(n)]
+    v.reset(seed=seed)
+    for i, e in enumerate(singles):
+        e.reset(seed=seed + i)
+    rng = np.random.default_rng(1)
+    ended = {}
+    for t in range(600):
+        a = rng.uniform(-4.0, 4.0, size=(n, 12)).astype(np.float32)
+        obs, r, term, trunc, info = v.step(a)
+        for i, e in enumerate(singles):
+            if i in ended:
+                continue
+            o, sr, st, str_, _ = e.step(a[i])
+            assert (term[i], trunc[i], r[i]) == (st, str_, pytest.approx(sr, abs=1e-9))
+            if not (st or str_):
+                assert "final_obs" not in info or not info["_final_obs"][i]
+                continue
+            ended[i] = t
+            # The ended episode's last observation is the single env's; the returned one is
+            # the next episode's first (its seed derived from the reset seed).
+            assert info["_final_obs"][i]
+            for k in FIELDS:
+                np.testing.assert_allclose(info["final_obs"][i][k], o[k], rtol=0, atol=1e-9)
+            fresh, _ = e.reset(seed=_quadlab.episode_seed(seed + i, 1))
+            for k in FIELDS:
+                np.testing.assert_allclose(obs[k][i], fresh[k], rtol=0, atol=1e-12)
+            assert info["time"][i] == 0.0
+        if len(ended) == n:
+            break
+    assert len(ended) == n, ended
+    v.close()
+
+
 def test_one_and_two_threads_give_the_same_batch():
     runs = []
     for threads in (1, 2):

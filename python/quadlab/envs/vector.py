@@ -7,7 +7,11 @@ the arrays themselves, overwritten by the next step).
 Each environment is the single environment of the same name, step for step: the same
 observation (fields, frames, order), reward, `terminated` and `truncated`. Autoreset is
 gymnasium 1.x's default, `AutoresetMode.NEXT_STEP`: the step after an environment ends
-resets it (its action is ignored; reward 0, flags false). `reset(seed=s)` seeds environment
+resets it (its action is ignored; reward 0, flags false); with
+`autoreset_mode=AutoresetMode.SAME_STEP` the step that ends an environment resets it at once
+and returns the new episode's first observation, the ended one's last in
+`info["final_obs"]` (masked by `info["_final_obs"]`), as stable-baselines3's vector envs do.
+`reset(seed=s)` seeds environment
 i with `s + i` (a list gives one seed each; `None` draws them from `np_random`); an
 environment's later episodes, started by autoreset, use seeds derived from its reset seed
 (`splitmix64(s + k·φ)`, k the episode), so a batch is reproducible from its reset seeds.
@@ -45,7 +49,8 @@ class _NativeVectorEnv(gym.vector.VectorEnv):
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
     def _start(self, num_envs: int, threads: Optional[int], scenario: str, overrides: list,
-               kind: str, fields: Sequence[str] = (), legs: Sequence[int] = (0, 1, 2, 3), copy: bool = True):
+               kind: str, fields: Sequence[str] = (), legs: Sequence[int] = (0, 1, 2, 3), copy: bool = True,
+               autoreset_mode=AutoresetMode.NEXT_STEP):
         if int(num_envs) < 1:
             raise ValueError(f"num_envs must be >= 1, got {num_envs}")
         threads = min(int(num_envs), os.cpu_count() or 1) if threads is None else int(threads)
@@ -54,8 +59,13 @@ class _NativeVectorEnv(gym.vector.VectorEnv):
         self.num_envs, self.copy = int(num_envs), bool(copy)
         # One batch call at a time: the native batch runs with the GIL released.
         self._busy = threading.Lock()
+        mode = AutoresetMode(autoreset_mode)
+        if mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
+            raise ValueError(f"autoreset_mode must be NEXT_STEP or SAME_STEP, got {mode}")
+        self.metadata = {**self.metadata, "autoreset_mode": mode}
+        self._same_step = mode == AutoresetMode.SAME_STEP
         self._native = _quadlab.VectorEnv(scenario, overrides, self.num_envs, threads, kind,
-                                          list(fields), list(legs))
+                                          list(fields), list(legs), None, self._same_step)
         self.threads = self._native.threads
         n = self.num_envs
         self._obs = np.zeros((n, self._native.obs_len))
@@ -98,9 +108,24 @@ class _NativeVectorEnv(gym.vector.VectorEnv):
         with self._exclusive("step"):
             self._native.step(a)
             obs, info = self._read()
+            if self._same_step:
+                self._add_final(info)
         if self.copy:
             return obs, self._rewards.copy(), self._terminated.copy(), self._truncated.copy(), info
         return obs, self._rewards, self._terminated, self._truncated, info
+
+    def _add_final(self, info: dict):
+        """`info["final_obs"]` (one entry per env, the ended ones' last observation) and its
+        mask `info["_final_obs"]`, as gymnasium's SAME_STEP vector envs give them."""
+        ended = self._terminated | self._truncated
+        if not ended.any():
+            return
+        final = np.empty(self._obs.shape)
+        self._native.read_final(final.reshape(-1))
+        entries = np.empty(self.num_envs, dtype=object)
+        for i in np.flatnonzero(ended):
+            entries[i] = self._final_observation(final[i])
+        info["final_obs"], info["_final_obs"] = entries, ended.copy()
 
     def close_extras(self, **kwargs):
         self._native.close()
@@ -111,12 +136,13 @@ class TorqueVectorEnv(_NativeVectorEnv):
 
     def __init__(self, num_envs: int = 1, scenario: str = "trot", overrides: Optional[Mapping[str, Any]] = None,
                  state_obs_names: Sequence[str] = DEFAULT_OBS, legs_order: Sequence[str] = DEFAULT_LEGS_ORDER,
-                 threads: Optional[int] = None, copy: bool = True):
+                 threads: Optional[int] = None, copy: bool = True, autoreset_mode=AutoresetMode.NEXT_STEP):
         self.state_obs_names = tuple(state_obs_names)
         self.single_action_space, self.single_observation_space, _, self.dt = torque_spaces(
             scenario, overrides, state_obs_names, legs_order)
         legs = [LEGS.index(leg) for leg in legs_order]
-        self._start(num_envs, threads, scenario, _overrides(overrides), "torque", self.state_obs_names, legs, copy)
+        self._start(num_envs, threads, scenario, _overrides(overrides), "torque", self.state_obs_names, legs, copy,
+                    autoreset_mode)
         # Views of the observation buffer, one per field (columns of `_obs`).
         self._views, at = {}, 0
         for name in self.state_obs_names:
@@ -128,19 +154,30 @@ class TorqueVectorEnv(_NativeVectorEnv):
             return {name: v.copy() for name, v in self._views.items()}
         return self._views
 
+    def _final_observation(self, row: np.ndarray) -> dict:
+        out, at = {}, 0
+        for name in self.state_obs_names:
+            out[name] = row[at:at + FIELDS[name]].copy()
+            at += FIELDS[name]
+        return out
+
 
 class TerminalCostVectorEnv(_NativeVectorEnv):
     """n `quadlab/TerminalCost-v0` environments in Rust (see the module docs)."""
 
     def __init__(self, num_envs: int = 1, scenario: str = "trot_randomized",
                  overrides: Optional[Mapping[str, Any]] = None, w_max: float = W_MAX,
-                 threads: Optional[int] = None, copy: bool = True):
+                 threads: Optional[int] = None, copy: bool = True, autoreset_mode=AutoresetMode.NEXT_STEP):
         self.single_action_space = spaces.Box(0.0, w_max, shape=(NZ,), dtype=np.float32)
         self.single_observation_space = spaces.Box(-np.inf, np.inf, shape=(NOBS,), dtype=np.float32)
         overrides = {**(overrides or {}), "controller.kind": "mpc"}
-        self._start(num_envs, threads, scenario, _overrides(overrides), "terminal_cost", copy=copy)
+        self._start(num_envs, threads, scenario, _overrides(overrides), "terminal_cost", copy=copy,
+                    autoreset_mode=autoreset_mode)
         self._obs32 = np.zeros((self.num_envs, NOBS), dtype=np.float32)
 
     def _observations(self):
         np.copyto(self._obs32, self._obs, casting="same_kind")
         return self._obs32.copy() if self.copy else self._obs32
+
+    def _final_observation(self, row: np.ndarray) -> np.ndarray:
+        return row.astype(np.float32)
