@@ -119,15 +119,17 @@ def interval(values):
     return float(v.mean()), T975[len(v) - 1] * float(v.std(ddof=1)) / math.sqrt(len(v))
 
 
-def evaluate_policy(model, norm) -> list:
-    """The policy's mean running cost per tick on each evaluation seed (and whether it fell)."""
+def evaluate_policy(model, norm, deterministic: bool) -> list:
+    """The policy's mean running cost per tick on each evaluation seed (and how the run
+    ended): its mean action, or actions drawn as in training (torch seeded by the seed)."""
     out = []
     for seed in EVAL_SEEDS:
+        torch.manual_seed(seed)
         env = gym.make("quadlab/TerminalCost-v0", scenario=SCENARIO, overrides=SETTINGS).unwrapped
         obs, _ = env.reset(seed=seed)
         done = False
         while not done:
-            action, _ = model.predict(norm.normalize_obs(obs[None]), deterministic=True)
+            action, _ = model.predict(norm.normalize_obs(obs[None]), deterministic=deterministic)
             obs, _, terminated, truncated, _ = env.step(weights(action[0]).astype(np.float32))
             done = terminated or truncated
         summary = env._sim.finish()
@@ -156,14 +158,16 @@ def main():
     model.learn(total_timesteps=args.steps)
     trained_s = time.monotonic() - start
     norm.training = False
-    ppo = evaluate_policy(model, norm)
+    ppo = evaluate_policy(model, norm, deterministic=True)
+    drawn = evaluate_policy(model, norm, deterministic=False)
     mpc = evaluate_run({"controller.kind": "mpc"})
     frozen = evaluate_run({"controller.kind": "rql", "controller.critic.learn": False,
                            "controller.critic.initial_scale": 3.0})
-    write_page(args, venv.episodes, ppo, mpc, frozen, trained_s, time.monotonic() - start)
+    write_page(args, venv.episodes, (ppo, drawn, mpc, frozen), trained_s, time.monotonic() - start)
 
 
-def write_page(args, episodes, ppo, mpc, frozen, trained_s, total_s):
+def write_page(args, episodes, results, trained_s, total_s):
+    ppo, drawn, mpc, frozen = results
     os.makedirs(args.out, exist_ok=True)
     import matplotlib
     matplotlib.use("Agg")
@@ -183,7 +187,8 @@ def write_page(args, episodes, ppo, mpc, frozen, trained_s, total_s):
     ax.legend()
     fig.tight_layout()
     fig.savefig(os.path.join(args.out, "ppo_terminal.png"), dpi=110)
-    rows = [("PPO (deterministic policy)", ppo), ("plain MPC", mpc), ("frozen 3× critic", frozen)]
+    rows = [("PPO, its mean action", ppo), ("PPO, actions drawn as in training", drawn),
+            ("plain MPC", mpc), ("frozen 3× critic", frozen)]
     lines = [
         "# PPO learns the terminal cost (`examples/python/ppo_terminal.py`)", "",
         f"From `make ppo` (stable-baselines3 PPO, {args.steps} training ticks on 2 native envs, "
@@ -197,9 +202,10 @@ def write_page(args, episodes, ppo, mpc, frozen, trained_s, total_s):
         done = sum(s == "completed" for _, s in r)
         lines.append(f"| {name} | {done}/{len(r)} | {m:.3f} ± {h:.3f} |")
     lines += ["", "Paired differences (PPO − baseline, same seed):", ""]
-    for name, r in rows[1:]:
-        m, h = interval([a - b for (a, _), (b, _) in zip(ppo, r)])
-        lines.append(f"- PPO − {name}: {m:+.3f} ± {h:.3f}")
+    for who, mine in rows[:2]:
+        for name, r in rows[2:]:
+            m, h = interval([a - b for (a, _), (b, _) in zip(mine, r)])
+            lines.append(f"- {who} − {name}: {m:+.3f} ± {h:.3f}")
     lines += ["", f"![learning curve](ppo_terminal.png)", "",
               f"Action: w = r · 10^({SPAN} a), a ∈ [−1, 1]^15 (a = 0 is the running cost itself); a fall is "
               f"charged {FALL_COST} per tick the episode had left; observations and rewards normalised "

@@ -29,6 +29,25 @@ def test_make_vec_builds_the_native_vector_envs():
     t.close()
 
 
+def lockstep(v, singles, seed, steps=600):
+    """Steps the batch `v` and each single env under the same random torques until each has
+    ended once; yields (t, i, the batch's step, env i's single step) while env i is in its
+    first episode."""
+    rng, ended = np.random.default_rng(seed), set()
+    for t in range(steps):
+        a = rng.uniform(-4.0, 4.0, size=(len(singles), 12)).astype(np.float32)
+        batch = v.step(a)
+        for i, e in enumerate(singles):
+            if i in ended:
+                continue
+            single = e.step(a[i])
+            if single[2] or single[3]:
+                ended.add(i)
+            yield t, i, batch, single
+        if len(ended) == len(singles):
+            return
+
+
 def test_each_torque_env_is_its_single_env_until_it_ends_then_resets_next_step():
     # The randomised trot: its start state depends on the seed, so the seeds are checked too.
     n, seed, kw = 3, 11, dict(scenario="trot_randomized", state_obs_names=FIELDS, legs_order=("RL", "FR", "RR", "FL"))
@@ -39,21 +58,12 @@ def test_each_torque_env_is_its_single_env_until_it_ends_then_resets_next_step()
         o, _ = e.reset(seed=seed + i)
         for k in FIELDS:
             np.testing.assert_allclose(obs[k][i], o[k], rtol=0, atol=1e-12)  # nalgebra and numpy round differently
-    rng = np.random.default_rng(0)
     ended, worst = {}, 0.0
-    for t in range(600):
-        a = rng.uniform(-4.0, 4.0, size=(n, 12)).astype(np.float32)
-        obs, r, term, trunc, info = v.step(a)
-        for i, e in enumerate(singles):
-            if i in ended:
-                continue
-            o, sr, st, str_, _ = e.step(a[i])
-            worst = max([worst, abs(r[i] - sr)] + [float(np.abs(obs[k][i] - o[k]).max()) for k in FIELDS])
-            assert (term[i], trunc[i]) == (st, str_)
-            if st or str_:
-                ended[i] = t
-        if len(ended) == n:
-            break
+    for t, i, (obs, r, term, trunc, info), (o, sr, st, str_, _) in lockstep(v, singles, 0):
+        worst = max([worst, abs(r[i] - sr)] + [float(np.abs(obs[k][i] - o[k]).max()) for k in FIELDS])
+        assert (term[i], trunc[i]) == (st, str_)
+        if st or str_:
+            ended[i] = t
     # Random torques fell every robot; until then every value agrees to rounding.
     assert len(ended) == n and all(term_t < 599 for term_t in ended.values()), ended
     assert worst < 1e-9, worst
@@ -83,31 +93,22 @@ def test_same_step_autoreset_returns_the_next_episode_and_the_last_observation_b
     v.reset(seed=seed)
     for i, e in enumerate(singles):
         e.reset(seed=seed + i)
-    rng = np.random.default_rng(1)
     ended = {}
-    for t in range(600):
-        a = rng.uniform(-4.0, 4.0, size=(n, 12)).astype(np.float32)
-        obs, r, term, trunc, info = v.step(a)
-        for i, e in enumerate(singles):
-            if i in ended:
-                continue
-            o, sr, st, str_, _ = e.step(a[i])
-            assert (term[i], trunc[i], r[i]) == (st, str_, pytest.approx(sr, abs=1e-9))
-            if not (st or str_):
-                assert "final_obs" not in info or not info["_final_obs"][i]
-                continue
-            ended[i] = t
-            # The ended episode's last observation is the single env's; the returned one is
-            # the next episode's first (its seed derived from the reset seed).
-            assert info["_final_obs"][i]
-            for k in FIELDS:
-                np.testing.assert_allclose(info["final_obs"][i][k], o[k], rtol=0, atol=1e-9)
-            fresh, _ = e.reset(seed=_quadlab.episode_seed(seed + i, 1))
-            for k in FIELDS:
-                np.testing.assert_allclose(obs[k][i], fresh[k], rtol=0, atol=1e-12)
-            assert info["time"][i] == 0.0
-        if len(ended) == n:
-            break
+    for t, i, (obs, r, term, trunc, info), (o, sr, st, str_, _) in lockstep(v, singles, 1):
+        assert (term[i], trunc[i], r[i]) == (st, str_, pytest.approx(sr, abs=1e-9))
+        if not (st or str_):
+            assert "final_obs" not in info or not info["_final_obs"][i]
+            continue
+        ended[i] = t
+        # The ended episode's last observation is the single env's; the returned one is
+        # the next episode's first (its seed derived from the reset seed).
+        assert info["_final_obs"][i]
+        for k in FIELDS:
+            np.testing.assert_allclose(info["final_obs"][i][k], o[k], rtol=0, atol=1e-9)
+        fresh, _ = singles[i].reset(seed=_quadlab.episode_seed(seed + i, 1))
+        for k in FIELDS:
+            np.testing.assert_allclose(obs[k][i], fresh[k], rtol=0, atol=1e-12)
+        assert info["time"][i] == 0.0
     assert len(ended) == n, ended
     v.close()
 
