@@ -16,7 +16,8 @@ use quadlab::scenario::Scenario;
 use quadlab::sim::metrics::Status;
 use quadlab::sim::{SimOptions, Simulation};
 
-use crate::observe::{observe, tracking_reward, Field};
+use crate::observe::{observe, Field};
+use crate::torque_step::torque_step;
 
 /// Which environment the batch runs.
 #[derive(Clone, Debug)]
@@ -93,7 +94,6 @@ pub struct Share {
     scenario: Scenario,
     options: SimOptions,
     kind: Kind,
-    limits: [[f64; 2]; NJOINTS],
     first: usize,
     envs: Vec<Env>,
     /// "Same step" autoreset (else "next step").
@@ -121,7 +121,6 @@ impl Share {
             scenario,
             options,
             kind,
-            limits: [[f64::NEG_INFINITY, f64::INFINITY]; NJOINTS],
             first,
             envs,
             same_step,
@@ -147,7 +146,6 @@ impl Share {
         env.sim = None;
         let mut sim = Simulation::owning(&scenario, &self.options, Box::new(()))
             .map_err(|e| env_error(self.first + i, e))?;
-        self.limits = *sim.torque_limits();
         if matches!(self.kind, Kind::TerminalCost)
             && !sim.tick().map_err(|e| env_error(self.first + i, e))?
         {
@@ -213,34 +211,14 @@ impl Share {
         Ok(out)
     }
 
-    /// `Torque-v0`'s step: the clamped torques for one physics step (two when it is the
-    /// scenario's last, so the final state is judged); the tracking reward while running.
+    /// `Torque-v0`'s step ([`torque_step`]).
     fn step_torque(&mut self, i: usize, action: &[f64]) -> Result<(bool, f64), String> {
-        let tau: [f64; NJOINTS] = std::array::from_fn(|j| {
-            let [lo, hi] = self.limits[j];
-            action[j].max(lo).min(hi)
-        });
-        let duration = self.scenario.duration;
-        let env = &mut self.envs[i];
-        env.torques = tau;
-        let sim = env.sim.as_mut().expect("a started env");
         let first = self.first;
-        let step = |sim: &mut Simulation<'static>| {
-            sim.step_torques(&tau)
-                .map(|p| p.running())
-                .map_err(|e| env_error(first + i, e))
-        };
-        let mut running = step(sim)?;
-        let dt = sim.timestep();
-        if running && sim.time() >= duration - 0.5 * dt {
-            running = step(sim)?;
-        }
-        let reward = if running {
-            tracking_reward(sim.estimate(), &sim.command(), dt)
-        } else {
-            0.0
-        };
-        Ok((running, reward))
+        let env = &mut self.envs[i];
+        let sim = env.sim.as_mut().expect("a started env");
+        let step = torque_step(sim, action).map_err(|e| env_error(first + i, e))?;
+        env.torques = step.torques;
+        Ok((step.running, step.reward))
     }
 
     /// `TerminalCost-v0`'s step: the weights (negatives as 0) as the terminal's diagonal,

@@ -53,6 +53,29 @@ def test_the_terminal_cost_env_observes_the_estimate_and_the_gait_phase():
     assert abs(p[0] - p[3]) < 1e-9 and abs(abs(p[0] - p[1]) - 0.5) < 1e-9
 
 
+def test_the_torque_envs_rust_observation_and_reward_are_the_numpy_definitions():
+    from quadlab.envs.torque import FIELDS, _View, observe, tracking_reward
+    names, legs_order = tuple(FIELDS), ("RR", "FL", "RL", "FR")
+    env = gym.make("quadlab/Torque-v0", scenario="trot_randomized", state_obs_names=names,
+                   legs_order=legs_order).unwrapped
+    obs, _ = env.reset(seed=4)
+    hold, worst = obs["qpos_js"].copy(), 0.0
+    for k in range(400):
+        # A PD about the start pose with a sway and a torque beyond the hip's range.
+        action = 60.0 * (hold - obs["qpos_js"]) - 2.0 * obs["qvel_js"] + 5.0 * np.sin(0.05 * k)
+        action[0] = 1e3
+        obs, reward, terminated, truncated, _ = env.step(action)
+        sim = env._sim
+        applied = np.clip(action, env._limits[:, 0], env._limits[:, 1])
+        view = _View(sim.estimate, sim.command, applied, env.legs)
+        expected = observe(sim.estimate, sim.command, applied, names, env.legs)
+        worst = max([worst, abs(reward - tracking_reward(view, env.dt))]
+                    + [float(np.abs(obs[n] - expected[n]).max()) for n in names])
+        assert not (terminated or truncated)
+    assert obs["tau_ctrl_setpoint"][0] == env._limits[0, 1], "the action is clamped"
+    assert worst < 1e-9, worst
+
+
 def test_the_torque_env_passes_the_checker():
     env = gym.make("quadlab/Torque-v0", scenario="trot", overrides={"duration": 0.2})
     check_env(env.unwrapped)

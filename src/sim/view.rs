@@ -47,6 +47,11 @@ impl Simulation<'_> {
         self.sim_time
     }
 
+    /// The scenario's duration (s).
+    pub fn duration(&self) -> f64 {
+        self.scenario.duration
+    }
+
     /// How the run ended, once it has (`None` while it runs).
     pub fn status(&self) -> Option<Status> {
         self.ended.as_ref().map(|(status, _)| *status)

@@ -141,7 +141,8 @@ def observe(s: dict, command: dict, torques: np.ndarray, names: Sequence[str],
             legs: Sequence[int]) -> dict:
     """The named fields of the state dict `s` (a `Simulation.estimate`, whose arrays are
     fresh copies), with the reference from `command` and the applied `torques`; per-leg
-    rows in the order `legs`."""
+    rows in the order `legs`. The definitions in numpy: the env computes the same in Rust
+    (python/src/observe.rs; a test holds the two equal)."""
     return observe_view(_View(s, command, torques, legs), names)
 
 
@@ -197,34 +198,37 @@ class TorqueEnv(PickledBySettings, gym.Env):
             scenario, self.overrides, state_obs_names, legs_order)
         self.legs = [LEGS.index(leg) for leg in legs_order]
         self._limits = limits
-        self._torques = np.zeros(NJOINTS)
         self._sim: Optional[Simulation] = None
-
-    def _view(self) -> _View:
-        return _View(self._sim.estimate, self._sim.command, self._torques, self.legs)
+        self._slices, at = [], 0
+        for name in self.state_obs_names:
+            self._slices.append((name, at, at + FIELDS[name]))
+            at += FIELDS[name]
+        self._buf = np.zeros(at)
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
         super().reset(seed=seed)
         if seed is None:
             seed = int(self.np_random.integers(0, 2**31 - 1))
         self._sim = Simulation(self.scenario, self.overrides, seed=seed)
-        self._torques = np.zeros(NJOINTS)
-        return observe_view(self._view(), self.state_obs_names), {"time": self._sim.time}
+        # The observation is computed in Rust (python/src/observe.rs, as `observe` above
+        # computes it in numpy) into one buffer, split into the dict's fields by copy.
+        native = self._sim._sim
+        native.set_torque_observation(list(self.state_obs_names), self.legs)
+        native.torque_observe(self._buf)
+        return self._split(), {"time": native.time}
+
+    def _split(self) -> dict:
+        return {name: self._buf[a:b].copy() for name, a, b in self._slices}
 
     def step(self, action):
         if self._sim is None:
             raise RuntimeError("call reset() before step()")
-        self._torques = np.clip(np.asarray(action, dtype=np.float64), self._limits[:, 0], self._limits[:, 1])
-        running = self._sim.step_torques(self._torques)
-        if running and self._sim.time >= self._sim.duration - 0.5 * self.dt:
-            # The last physics step has run: end the run here (its final state is judged).
-            running = self._sim.step_torques(self._torques)
-        info = {"time": self._sim.time}
-        view = self._view()
-        obs = observe_view(view, self.state_obs_names)
+        native = self._sim._sim
+        running, reward = native.torque_env_step(np.asarray(action, dtype=np.float64).reshape(-1), self._buf)
+        obs, info = self._split(), {"time": native.time}
         if running:
-            return obs, tracking_reward(view, self.dt), False, False, info
-        status = self._sim.status
+            return obs, reward, False, False, info
+        status = native.status
         info["status"] = status
         terminated = status in ("fell", "diverged")
         return obs, 0.0, terminated, not terminated, info
