@@ -48,6 +48,17 @@ pub struct LegPlanner {
 }
 
 /// The body motion the footholds are planned for.
+/// One horizon stage of one leg, for [`LegPlanner::stage_foothold`].
+#[derive(Clone, Copy)]
+struct Stage {
+    /// Whether the schedule has the leg in stance.
+    stance: bool,
+    /// The stage's middle (gait time, s).
+    t_mid: f64,
+    /// Gait time now (s).
+    now: f64,
+}
+
 fn body_motion(state: &RobotState, x_des_now: &State) -> BodyMotion {
     BodyMotion {
         com: state.com_position,
@@ -246,17 +257,10 @@ impl LegPlanner {
         let n = x_des.len();
         let tg = t - self.gait_start;
         let body = body_motion(state, x_des_now);
-        let stance_time = self.gait.stance_time();
         for leg in 0..NLEGS {
             if !self.gait.in_stance(leg, tg) {
                 let ttd = self.gait.time_to_touchdown(leg, tg);
-                self.touchdown[leg] = self.on_ground(raibert(
-                    &self.footholds,
-                    &body,
-                    &self.hip_offsets[leg],
-                    ttd,
-                    stance_time,
-                ));
+                self.touchdown[leg] = self.foothold(&body, leg, ttd);
             }
         }
         self.gait.schedule_into(tg, delta, n, schedule);
@@ -275,7 +279,6 @@ impl LegPlanner {
             LegContact::Early => Some(tg + self.gait.time_to_touchdown(leg, tg)),
             LegContact::Swing => None,
         });
-        let same = |a: f64, b: f64| a == b || (a - b).abs() < 1e-9;
         levers.clear();
         levers.extend((0..n).map(|i| {
             let com = if i == 0 {
@@ -285,32 +288,58 @@ impl LegPlanner {
             };
             let t_mid = tg + (i as f64 + 0.5) * delta;
             std::array::from_fn(|leg| {
-                let foothold = if !schedule[i][leg] {
-                    self.touchdown[leg]
-                } else if !self.gait.in_stance(leg, t_mid) {
-                    // An early foot's stages before its scheduled stance.
-                    state.feet[leg].position
-                } else {
-                    let start = self.gait.stance_start(leg, t_mid);
-                    if planted[leg].is_some_and(|s| same(s, start)) {
-                        state.feet[leg].position
-                    } else {
-                        self.on_ground(raibert(
-                            &self.footholds,
-                            &body,
-                            &self.hip_offsets[leg],
-                            (start - tg).max(0.0),
-                            stance_time,
-                        ))
-                    }
+                let stage = Stage {
+                    stance: schedule[i][leg],
+                    t_mid,
+                    now: tg,
                 };
-                foothold - com
+                self.stage_foothold(state, &body, leg, stage, planted[leg]) - com
             })
         }));
         LegPlan {
             velocity_des: srb::block(x_des_now, V),
             omega_des: state.rotation * srb::block(x_des_now, srb::OMEGA),
             touchdown: self.touchdown,
+        }
+    }
+
+    /// The Raibert foothold of `leg` for a touchdown `ttd` from now, on the ground.
+    fn foothold(&self, body: &BodyMotion, leg: usize, ttd: f64) -> Vector3<f64> {
+        let stance_time = self.gait.stance_time();
+        self.on_ground(raibert(
+            &self.footholds,
+            body,
+            &self.hip_offsets[leg],
+            ttd,
+            stance_time,
+        ))
+    }
+
+    /// Where `leg`'s foot is during one horizon stage: its touchdown target while it
+    /// swings; its position while it stands on the stance it is planted for (`planted`:
+    /// that stance's start) or before its scheduled stance (an early foot); else its
+    /// Raibert foothold for that stance.
+    fn stage_foothold(
+        &self,
+        state: &RobotState,
+        body: &BodyMotion,
+        leg: usize,
+        stage: Stage,
+        planted: Option<f64>,
+    ) -> Vector3<f64> {
+        let same = |a: f64, b: f64| a == b || (a - b).abs() < 1e-9;
+        if !stage.stance {
+            return self.touchdown[leg];
+        }
+        if !self.gait.in_stance(leg, stage.t_mid) {
+            // An early foot's stages before its scheduled stance.
+            return state.feet[leg].position;
+        }
+        let start = self.gait.stance_start(leg, stage.t_mid);
+        if planted.is_some_and(|s| same(s, start)) {
+            state.feet[leg].position
+        } else {
+            self.foothold(body, leg, (start - stage.now).max(0.0))
         }
     }
 
