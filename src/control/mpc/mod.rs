@@ -216,49 +216,18 @@ impl Mpc {
         // A model's local quadratics are convex by construction; a fixed one is checked.
         self.check_input(input, model.is_none())?;
         if model.is_some() {
-            // The model writes the terminal from here on: a user's check no longer holds.
-            self.terminal_checked = false;
-            if !matches!(self.terminal, Terminal::Quadratic { .. }) {
-                self.terminal = Terminal::Quadratic {
-                    m: SMatrix::zeros(),
-                    g: SVector::zeros(),
-                };
-            }
+            self.hand_terminal_to_model();
         }
-        let n = self.settings.horizon;
         out.step_norms.clear();
         if input.contacts.iter().all(|c| c.iter().all(|s| !s)) {
-            out.forces.clear();
-            out.forces.resize(n, Forces::zeros());
-            self.predict(input, out);
-            self.remember(out);
-            out.outcome = Outcome::NoStance;
-            out.status = QpStatus::Unsolved;
-            out.qp_iterations = 0;
-            out.sqp_iterations = 0;
+            self.no_stance(input, out);
             out.solve_time = start.elapsed().as_secs_f64();
             return Ok(());
         }
 
         self.initial_guess_into(input, out);
-
         let key = CacheKey::new(input.contacts, self.terminal.pattern());
-        if !self.cache.contains_key(&key) {
-            if self.cache.len() >= CACHE_LIMIT {
-                self.cache.clear();
-            }
-            let layout = Layout::new(input.contacts);
-            let owners = ForceOwners::new(&layout);
-            self.cache.insert(
-                key,
-                Cached {
-                    layout: Rc::new(layout),
-                    owners,
-                    solver: None,
-                },
-            );
-        }
-
+        self.cache_layout(&key, input.contacts);
         // Cost: P and q do not depend on the linearisation.
         let layout = Rc::clone(&self.cache[&key].layout);
         self.fill_q(&layout, input);
@@ -279,52 +248,107 @@ impl Mpc {
                 break;
             }
             solved_once = true;
-            let z = &self.z;
-            let (states, forces) = (&mut out.states, &mut out.forces);
-            let mut step: f64 = 0.0;
-            for i in 0..n {
-                for k in 0..NX {
-                    let v = z[layout.x_col(i) + k];
-                    step = step.max((v - states[i][k]).abs());
-                    states[i][k] = v;
-                }
-                for leg in 0..NLEGS {
-                    if let Some(col) = layout.force_col[i][leg] {
-                        let f = project_force(
-                            Vector3::new(z[col], z[col + 1], z[col + 2]),
-                            &self.settings,
-                        );
-                        step = step.max((f - leg_force(&forces[i], leg)).abs().max());
-                        forces[i].fixed_rows_mut::<3>(3 * leg).copy_from(&f);
-                    }
-                }
-            }
+            let step = self.take_iterate(&layout, out);
             out.step_norms.push(step);
             if step < self.settings.sqp_tolerance {
                 break;
             }
         }
 
-        let outcome = if solved_once {
+        out.outcome = if solved_once {
             Outcome::Optimal
         } else {
-            self.fallbacks += 1;
-            let outcome = if self.initial_guess_into(input, out) {
-                Outcome::FallbackShifted
-            } else {
-                Outcome::FallbackStatic
-            };
-            // The forces go to the legs open loop: predict what they do.
-            self.predict(input, out);
-            outcome
+            self.fall_back(input, out)
         };
         self.remember(out);
-        out.outcome = outcome;
         out.status = status;
         out.qp_iterations = qp_iterations;
         out.sqp_iterations = out.step_norms.len().max(1);
         out.solve_time = start.elapsed().as_secs_f64();
         Ok(())
+    }
+
+    /// A terminal model writes the terminal cost from here on (a user's check no longer
+    /// holds): the terminal becomes a quadratic for it to fill.
+    fn hand_terminal_to_model(&mut self) {
+        self.terminal_checked = false;
+        if !matches!(self.terminal, Terminal::Quadratic { .. }) {
+            self.terminal = Terminal::Quadratic {
+                m: SMatrix::zeros(),
+                g: SVector::zeros(),
+            };
+        }
+    }
+
+    /// A tick with no foot in stance anywhere in the horizon: no forces, the free flight
+    /// predicted.
+    fn no_stance(&mut self, input: &MpcInput, out: &mut MpcOutput) {
+        out.forces.clear();
+        out.forces.resize(self.settings.horizon, Forces::zeros());
+        self.predict(input, out);
+        self.remember(out);
+        out.outcome = Outcome::NoStance;
+        out.status = QpStatus::Unsolved;
+        out.qp_iterations = 0;
+        out.sqp_iterations = 0;
+    }
+
+    /// Builds the QP layout of a contact pattern and terminal once (the cache is emptied when
+    /// full).
+    fn cache_layout(&mut self, key: &CacheKey, contacts: &[[bool; NLEGS]]) {
+        if self.cache.contains_key(key) {
+            return;
+        }
+        if self.cache.len() >= CACHE_LIMIT {
+            self.cache.clear();
+        }
+        let layout = Layout::new(contacts);
+        let owners = ForceOwners::new(&layout);
+        self.cache.insert(
+            *key,
+            Cached {
+                layout: Rc::new(layout),
+                owners,
+                solver: None,
+            },
+        );
+    }
+
+    /// The QP's solution `self.z` as the next iterate (forces projected onto their bounds)
+    /// in `out`; returns the largest change of any state or force entry.
+    fn take_iterate(&self, layout: &Layout, out: &mut MpcOutput) -> f64 {
+        let z = &self.z;
+        let (states, forces) = (&mut out.states, &mut out.forces);
+        let mut step: f64 = 0.0;
+        for i in 0..self.settings.horizon {
+            for k in 0..NX {
+                let v = z[layout.x_col(i) + k];
+                step = step.max((v - states[i][k]).abs());
+                states[i][k] = v;
+            }
+            for leg in 0..NLEGS {
+                if let Some(col) = layout.force_col[i][leg] {
+                    let f =
+                        project_force(Vector3::new(z[col], z[col + 1], z[col + 2]), &self.settings);
+                    step = step.max((f - leg_force(&forces[i], leg)).abs().max());
+                    forces[i].fixed_rows_mut::<3>(3 * leg).copy_from(&f);
+                }
+            }
+        }
+        step
+    }
+
+    /// No QP solved: the shifted previous plan (or the static guess) goes to the legs open
+    /// loop, with what it does predicted; counted as a fallback.
+    fn fall_back(&mut self, input: &MpcInput, out: &mut MpcOutput) -> Outcome {
+        self.fallbacks += 1;
+        let outcome = if self.initial_guess_into(input, out) {
+            Outcome::FallbackShifted
+        } else {
+            Outcome::FallbackStatic
+        };
+        self.predict(input, out);
+        outcome
     }
 
     /// Poses and solves the QP at the current linearisation with the configured solver; the
