@@ -11,12 +11,13 @@ use crate::control::ForcePlanner;
 use crate::estimator::Perception;
 use crate::locomotion::planner::LegPlanner;
 use crate::locomotion::reference::{Command, Reference};
+use crate::model::params::SrbParams;
 use crate::model::srb::SrbModel;
 use crate::plant::latency::Delayed;
 use crate::plant::mujoco::{a1_scale, MujocoPlant};
 use crate::plant::rigid_body::RigidBodyPlant;
 use crate::plant::terrain::Terrain;
-use crate::plant::{Plant, StartPose};
+use crate::plant::{Plant, RobotState, StartPose};
 use crate::scenario::{ControllerKind, PlantKind, Scenario};
 
 /// The scenario's terrain with its rough field sampled (seed: its own, else the scenario's).
@@ -119,33 +120,14 @@ impl Parts {
         let scenario = &scenario;
         let plant = Delayed::new(plant, scenario.mismatch.latency_ticks);
         let dt = plant.timestep();
-        let settings = scenario.controller.mpc.clone();
-        let every = steps_per_tick(settings.delta, dt)?;
+        let every = steps_per_tick(scenario.controller.mpc.delta, dt)?;
         if scenario.duration < dt {
             return Err(RunError::Timing(format!(
                 "duration = {} s is shorter than one plant timestep ({dt} s)",
                 scenario.duration
             )));
         }
-        let mut params = plant.srb_params().clone();
-        if let Some(m) = scenario.mismatch.srb_mass {
-            params.mass = m;
-        }
-        params.inertia *= scenario.mismatch.srb_inertia_scale;
-        let delay = DelayCompensator::new(
-            SrbModel::new(params.clone()).ok_or(MpcError::SingularInertia)?,
-            settings.latency_s,
-            dt,
-        );
-        let planner: Box<dyn ForcePlanner> = match scenario.controller.kind {
-            ControllerKind::Mpc => Box::new(Mpc::new(params, settings)?),
-            ControllerKind::Rql => {
-                // The critic's draws follow the scenario's seed unless it has its own.
-                let mut critic = scenario.controller.critic.clone();
-                critic.seed = critic.seed.or(Some(scenario.seed));
-                Box::new(Rql::new(params, settings, critic)?)
-            }
-        };
+        let (planner, delay) = force_planner(scenario, plant.srb_params(), dt)?;
         let mut perception = Perception::new(
             &scenario.estimator,
             &plant,
@@ -173,14 +155,7 @@ impl Parts {
             yaw_rate: 0.0,
             height: state0.com_position.z,
         };
-        // The feet relative to the CoM in the heading frame, at the start pose.
-        let heading = crate::model::rotation::rot_z(state0.euler.z).transpose();
-        let footprint = state0.feet.each_ref().map(|f| {
-            let r = heading * (f.position - state0.com_position);
-            [r.x, r.y]
-        });
-        let reference = Reference::new(scenario.reference.clone(), &state0.srb_state(), rest)
-            .on_terrain(terrain, footprint);
+        let reference = reference_at_start(scenario, &state0, rest, terrain);
         Ok(Self {
             scenario: scenario.clone(),
             draws,
@@ -196,4 +171,53 @@ impl Parts {
             every,
         })
     }
+}
+
+/// The force planner the scenario asks for on the controller's SRB parameters (the
+/// nominal model's, with any `srb_mass` / `srb_inertia_scale` mismatch), and the delay
+/// compensator on the same model.
+fn force_planner(
+    scenario: &Scenario,
+    nominal: &SrbParams,
+    dt: f64,
+) -> Result<(Box<dyn ForcePlanner>, DelayCompensator), RunError> {
+    let settings = scenario.controller.mpc.clone();
+    let mut params = nominal.clone();
+    if let Some(m) = scenario.mismatch.srb_mass {
+        params.mass = m;
+    }
+    params.inertia *= scenario.mismatch.srb_inertia_scale;
+    let delay = DelayCompensator::new(
+        SrbModel::new(params.clone()).ok_or(MpcError::SingularInertia)?,
+        settings.latency_s,
+        dt,
+    );
+    let planner: Box<dyn ForcePlanner> = match scenario.controller.kind {
+        ControllerKind::Mpc => Box::new(Mpc::new(params, settings)?),
+        ControllerKind::Rql => {
+            // The critic's draws follow the scenario's seed unless it has its own.
+            let mut critic = scenario.controller.critic.clone();
+            critic.seed = critic.seed.or(Some(scenario.seed));
+            Box::new(Rql::new(params, settings, critic)?)
+        }
+    };
+    Ok((planner, delay))
+}
+
+/// The reference trajectory from the start state `state0`, resting at `rest`, on
+/// `terrain` with the feet's footprint at the start pose (relative to the CoM, heading
+/// frame).
+fn reference_at_start(
+    scenario: &Scenario,
+    state0: &RobotState,
+    rest: Command,
+    terrain: Terrain,
+) -> Reference {
+    let heading = crate::model::rotation::rot_z(state0.euler.z).transpose();
+    let footprint = state0.feet.each_ref().map(|f| {
+        let r = heading * (f.position - state0.com_position);
+        [r.x, r.y]
+    });
+    Reference::new(scenario.reference.clone(), &state0.srb_state(), rest)
+        .on_terrain(terrain, footprint)
 }
