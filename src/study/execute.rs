@@ -10,7 +10,7 @@ use super::{gather, shard, Case, Study, StudyError};
 use crate::scenario::Scenario;
 use crate::sim::metrics::Status;
 use crate::sim::parallel::map_parallel;
-use crate::sim::record::RunRecord;
+use crate::sim::record::{Freshness, RunRecord};
 use crate::sim::{SimOptions, StopToken};
 
 /// What a study run did.
@@ -46,16 +46,7 @@ pub fn run(
         None => all.clone(),
     };
     // Parse every case up front: a bad key fails before anything runs.
-    let mut scenarios = Vec::new();
-    for case in &todo {
-        let s = Scenario::locate(&study.base, &case.overrides()).map_err(|source| {
-            StudyError::Scenario {
-                case: case.id.clone(),
-                source,
-            }
-        })?;
-        scenarios.push(s);
-    }
+    let scenarios = parse_cases(study, &todo)?;
     let done = Mutex::new(0usize);
     let report = Mutex::new(StudyReport::default());
     let total = todo.len();
@@ -81,26 +72,8 @@ pub fn run(
             report.lock().expect("report").interrupted += 1;
             return Ok(());
         } else {
-            match run_case(&scenarios[i], &dir, &file, case, stop)? {
-                Some(line) => {
-                    let mut r = report.lock().expect("report");
-                    r.ran += 1;
-                    match fresh {
-                        Some(f) => {
-                            r.stale += 1;
-                            format!(
-                                "{line} (rerun: its old record differs in {})",
-                                list(&f.changed)
-                            )
-                        }
-                        None => line,
-                    }
-                }
-                None => {
-                    report.lock().expect("report").interrupted += 1;
-                    "interrupted (no record written)".to_string()
-                }
-            }
+            let ran = run_case(&scenarios[i], &dir, &file, case, stop)?;
+            count_run(&mut report.lock().expect("report"), ran, fresh)
         };
         let k = {
             let mut d = done.lock().expect("done");
@@ -118,6 +91,41 @@ pub fn run(
     let mut report = report.into_inner().expect("report");
     report.gathered = gather(study, &all)?;
     Ok(report)
+}
+
+/// Each case's scenario: the study's base under the case's overrides.
+fn parse_cases(study: &Study, cases: &[Case]) -> Result<Vec<Scenario>, StudyError> {
+    cases
+        .iter()
+        .map(|case| {
+            Scenario::locate(&study.base, &case.overrides()).map_err(|source| {
+                StudyError::Scenario {
+                    case: case.id.clone(),
+                    source,
+                }
+            })
+        })
+        .collect()
+}
+
+/// Counts a case that was run (`ran`: its progress line, `None` if it was interrupted)
+/// into `r`, with `fresh` the old record's freshness if there was one; the progress line.
+fn count_run(r: &mut StudyReport, ran: Option<String>, fresh: Option<Freshness>) -> String {
+    let Some(line) = ran else {
+        r.interrupted += 1;
+        return "interrupted (no record written)".to_string();
+    };
+    r.ran += 1;
+    match fresh {
+        Some(f) => {
+            r.stale += 1;
+            format!(
+                "{line} (rerun: its old record differs in {})",
+                list(&f.changed)
+            )
+        }
+        None => line,
+    }
 }
 
 /// The first few of `keys`, for a progress line.
