@@ -338,45 +338,11 @@ impl RerunSink {
     }
 }
 
-impl Sink for RerunSink {
-    fn start(&mut self, info: &RunInfo) {
-        self.critic_plots = info.controller == ControllerKind::Rql;
-        self.estimator_plots = info.estimator != crate::estimator::EstimatorKind::GroundTruth;
-        self.send_blueprint(blueprint::Panels {
-            critic: self.critic_plots,
-            estimator: self.estimator_plots,
-        });
-        // The name the viewer lists the recording under.
-        let name = format!(
-            "{} — {:?} N = {}",
-            info.scenario, info.controller, info.horizon
-        );
-        self.log(
-            "__properties",
-            None,
-            &archetypes::RecordingInfo::update_fields().with_name(name),
-        );
-        self.log_geometry(info);
-    }
-
-    fn frame_period(&self) -> Option<f64> {
-        Some(self.frame_period)
-    }
-
-    fn frame(&mut self, frame: &FrameRecord) {
-        for (b, pose) in frame.bodies.iter().enumerate().take(self.poses.len()) {
-            let q = pose.rotation.quaternion();
-            let p = &mut self.poses[b];
-            p.times.push(frame.time);
-            p.translations.push(f32x3(&pose.position));
-            p.quaternions
-                .push([q.i as f32, q.j as f32, q.k as f32, q.w as f32]);
-        }
-    }
-
-    fn tick(&mut self, r: &TickRecord) {
+impl RerunSink {
+    /// One tick's scalar plots: tracking errors, costs, the solver, the planned forces, the
+    /// torques, the critic and (when on) the estimator.
+    fn plot_tick(&mut self, r: &TickRecord, x: &srb::State) {
         let t = r.time;
-        let x = r.state.srb_state();
         for k in 0..NX {
             self.scalar(
                 format!("plots/tracking/{}", STATE_NAMES[k]),
@@ -427,7 +393,12 @@ impl Sink for RerunSink {
         if self.estimator_plots {
             self.estimator_tick(r);
         }
+    }
 
+    /// One tick's 3D overlays (forces, swing paths, footholds, contacts, the predicted and
+    /// desired paths), buffered for the next flush.
+    fn buffer_overlays(&mut self, r: &TickRecord, x: &srb::State) {
+        let t = r.time;
         // 3D overlays, buffered.
         let forces = r.plan.forces.first().copied().unwrap_or_default();
         let o = &mut self.overlays;
@@ -447,7 +418,7 @@ impl Sink for RerunSink {
                 });
         }
         o.predicted.push(
-            std::iter::once(x)
+            std::iter::once(*x)
                 .chain(r.plan.states.iter().copied())
                 .map(|s| f32x3(&srb::block(&s, srb::P)))
                 .collect(),
@@ -458,7 +429,49 @@ impl Sink for RerunSink {
                 .map(|s| f32x3(&srb::block(&s, srb::P)))
                 .collect(),
         );
+    }
+}
 
+impl Sink for RerunSink {
+    fn start(&mut self, info: &RunInfo) {
+        self.critic_plots = info.controller == ControllerKind::Rql;
+        self.estimator_plots = info.estimator != crate::estimator::EstimatorKind::GroundTruth;
+        self.send_blueprint(blueprint::Panels {
+            critic: self.critic_plots,
+            estimator: self.estimator_plots,
+        });
+        // The name the viewer lists the recording under.
+        let name = format!(
+            "{} — {:?} N = {}",
+            info.scenario, info.controller, info.horizon
+        );
+        self.log(
+            "__properties",
+            None,
+            &archetypes::RecordingInfo::update_fields().with_name(name),
+        );
+        self.log_geometry(info);
+    }
+
+    fn frame_period(&self) -> Option<f64> {
+        Some(self.frame_period)
+    }
+
+    fn frame(&mut self, frame: &FrameRecord) {
+        for (b, pose) in frame.bodies.iter().enumerate().take(self.poses.len()) {
+            let q = pose.rotation.quaternion();
+            let p = &mut self.poses[b];
+            p.times.push(frame.time);
+            p.translations.push(f32x3(&pose.position));
+            p.quaternions
+                .push([q.i as f32, q.j as f32, q.k as f32, q.w as f32]);
+        }
+    }
+
+    fn tick(&mut self, r: &TickRecord) {
+        let x = r.state.srb_state();
+        self.plot_tick(r, &x);
+        self.buffer_overlays(r, &x);
         self.ticks += 1;
         if self.ticks.is_multiple_of(FLUSH_TICKS) {
             self.flush_columns();
