@@ -50,7 +50,7 @@ use crate::locomotion::reference::Reference;
 use crate::model::rotation::unwrap_near;
 use crate::model::srb::{Forces, Levers, State};
 use crate::plant::latency::Delayed;
-use crate::plant::{JointTorques, LegCommand, Plant, PlantError, RobotState};
+use crate::plant::{JointTorques, LegCommand, Plant, PlantError, RobotState, StartPose};
 use crate::scenario::{PlantKind, Scenario};
 use crate::telemetry::{Event, RunInfo, Sink};
 
@@ -192,29 +192,7 @@ impl<'a> Simulation<'a> {
             scenario.controller.mpc.delta,
             scenario.controller.mpc.horizon,
         );
-        let visual = plant.visual();
-        sink.start(&RunInfo {
-            scenario: &scenario.name,
-            controller: scenario.controller.kind,
-            horizon,
-            delta,
-            estimator: scenario.estimator.kind,
-            visual: &visual,
-        });
-        let frame_period = sink.frame_period();
-        let ticks_wanted = sink.wants_ticks();
-        sink.event(
-            0.0,
-            &Event::Start {
-                scenario: scenario.name.clone(),
-                controller: scenario.controller.kind,
-                plant: scenario.plant.kind,
-                horizon,
-                delta,
-                gait: legs.gait().name.clone(),
-                start,
-            },
-        );
+        let (frame_period, ticks_wanted) = announce(&mut sink, &scenario, &plant, &legs, start);
         let yaw = plant.state().euler.z;
         let plant_state = plant.state().clone();
         let pushes = scenario
@@ -494,4 +472,43 @@ impl<'a> Simulation<'a> {
             }
         }
     }
+}
+
+/// Tells `sink` what runs (the scenario, the controller, the robot's visual) and reports
+/// the start event; returns the sink's frame period and whether it wants every tick.
+fn announce(
+    sink: &mut SinkSlot<'_>,
+    scenario: &Scenario,
+    plant: &Delayed<Box<dyn Plant>>,
+    legs: &LegPlanner,
+    start: StartPose,
+) -> (Option<f64>, bool) {
+    let (delta, horizon) = (
+        scenario.controller.mpc.delta,
+        scenario.controller.mpc.horizon,
+    );
+    let visual = plant.visual();
+    sink.start(&RunInfo {
+        scenario: &scenario.name,
+        controller: scenario.controller.kind,
+        horizon,
+        delta,
+        estimator: scenario.estimator.kind,
+        visual: &visual,
+    });
+    let frame_period = sink.frame_period();
+    let ticks_wanted = sink.wants_ticks();
+    sink.event(
+        0.0,
+        &Event::Start {
+            scenario: scenario.name.clone(),
+            controller: scenario.controller.kind,
+            plant: scenario.plant.kind,
+            horizon,
+            delta,
+            gait: legs.gait().name.clone(),
+            start,
+        },
+    );
+    (frame_period, ticks_wanted)
 }
