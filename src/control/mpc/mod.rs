@@ -362,49 +362,78 @@ impl Mpc {
     ) -> Result<Solved, MpcError> {
         let mut iterations = 0;
         if self.settings.uses_riccati() {
-            let cached = &self.cache[key];
-            let (cost, terminal, gamma) = (&self.cost, &self.terminal, self.settings.gamma);
-            fill_stages(
-                &mut self.stages,
-                layout,
-                &cached.owners,
-                &self.lin,
-                states,
-                forces,
-                &self.q,
-                |sink| walk_p(layout, cost, gamma, terminal, sink),
-            );
-            let settings = RiccatiSettings {
-                mu: self.settings.mu,
-                f_max: self.settings.f_max,
-                max_iterations: self.settings.qp_max_iterations,
-                tolerance: self.settings.qp_tolerance,
-                barrier: self.settings.barrier(),
-            };
-            let out = self.riccati.solve(&self.stages, forces, &settings);
-            iterations = out.iterations;
-            if out.status == RiccatiStatus::Solved {
-                self.z.clear();
-                self.z.resize(layout.n, 0.0);
-                for (i, x) in self.riccati.states().iter().enumerate() {
-                    self.z[layout.x_col(i)..layout.x_col(i) + NX].copy_from_slice(x.as_slice());
-                }
-                for (i, u) in self.riccati.forces().iter().enumerate() {
-                    for (leg, col) in layout.force_col[i].iter().enumerate() {
-                        if let Some(col) = *col {
-                            self.z[col..col + 3]
-                                .copy_from_slice(&u.as_slice()[3 * leg..3 * leg + 3]);
-                        }
-                    }
-                }
-                return Ok(Solved {
-                    status: QpStatus::Solved,
-                    iterations,
-                });
+            match self.solve_riccati(key, layout, states, forces) {
+                Ok(solved) => return Ok(solved),
+                Err(spent) => iterations = spent,
             }
             // Not solved: Clarabel gets the same QP.
             self.riccati_fallbacks += 1;
         }
+        let solved = self.solve_clarabel(key, layout, states, forces)?;
+        Ok(Solved {
+            iterations: iterations + solved.iterations,
+            ..solved
+        })
+    }
+
+    /// The QP by the structured Riccati solver: solved, its solution in `self.z`; or the
+    /// iterations it spent without solving.
+    fn solve_riccati(
+        &mut self,
+        key: &CacheKey,
+        layout: &Layout,
+        states: &[State],
+        forces: &[Forces],
+    ) -> Result<Solved, u32> {
+        let cached = &self.cache[key];
+        let (cost, terminal, gamma) = (&self.cost, &self.terminal, self.settings.gamma);
+        fill_stages(
+            &mut self.stages,
+            layout,
+            &cached.owners,
+            &self.lin,
+            states,
+            forces,
+            &self.q,
+            |sink| walk_p(layout, cost, gamma, terminal, sink),
+        );
+        let settings = RiccatiSettings {
+            mu: self.settings.mu,
+            f_max: self.settings.f_max,
+            max_iterations: self.settings.qp_max_iterations,
+            tolerance: self.settings.qp_tolerance,
+            barrier: self.settings.barrier(),
+        };
+        let out = self.riccati.solve(&self.stages, forces, &settings);
+        if out.status != RiccatiStatus::Solved {
+            return Err(out.iterations);
+        }
+        self.z.clear();
+        self.z.resize(layout.n, 0.0);
+        for (i, x) in self.riccati.states().iter().enumerate() {
+            self.z[layout.x_col(i)..layout.x_col(i) + NX].copy_from_slice(x.as_slice());
+        }
+        for (i, u) in self.riccati.forces().iter().enumerate() {
+            for (leg, col) in layout.force_col[i].iter().enumerate() {
+                if let Some(col) = *col {
+                    self.z[col..col + 3].copy_from_slice(&u.as_slice()[3 * leg..3 * leg + 3]);
+                }
+            }
+        }
+        Ok(Solved {
+            status: QpStatus::Solved,
+            iterations: out.iterations,
+        })
+    }
+
+    /// The QP by Clarabel (its solver built once per pattern), its solution in `self.z`.
+    fn solve_clarabel(
+        &mut self,
+        key: &CacheKey,
+        layout: &Layout,
+        states: &[State],
+        forces: &[Forces],
+    ) -> Result<Solved, MpcError> {
         self.p_values.clear();
         let p_values = &mut self.p_values;
         walk_p(
@@ -439,7 +468,7 @@ impl Mpc {
         self.z.extend_from_slice(solution.z);
         Ok(Solved {
             status: solution.status,
-            iterations: iterations + solution.iterations,
+            iterations: solution.iterations,
         })
     }
 
