@@ -75,17 +75,10 @@ pub(crate) fn run_scenario(
                 .map(|dir| Target::File(dir.join("recording.rrd")))
         });
     // Open the recording before simulating, so an unwritable path fails first.
-    let mut recorder = match &target {
-        Some(t) => Some(RerunSink::create(
-            t,
-            &RerunOptions {
-                frame_rate: scenario.output.frame_rate,
-                recording_id: format!("{}-seed{}", scenario.name, scenario.seed),
-                solve_times: scenario.output.solve_times,
-            },
-        )?),
-        None => None,
-    };
+    let mut recorder = target
+        .as_ref()
+        .map(|t| open_recording(t, &scenario))
+        .transpose()?;
     let mut timeseries = match out.filter(|_| scenario.output.timeseries) {
         Some(dir) => Some(TimeseriesSink::create(&dir.join("timeseries.csv"))?),
         None => None,
@@ -99,14 +92,7 @@ pub(crate) fn run_scenario(
         mjcf: mjcf.map(std::path::Path::to_path_buf),
         stop,
     };
-    // A progress bar for runs that take more than a moment, on a terminal only.
-    let bar = std::io::stderr().is_terminal().then(|| {
-        progress_bar(
-            (scenario.duration * 1000.0).round() as u64,
-            "{bar:40} {msg} simulated, {elapsed} elapsed, ETA {eta}",
-            indicatif::ProgressDrawTarget::hidden(),
-        )
-    });
+    let bar = run_progress_bar(scenario.duration);
     let started = Instant::now();
     let mut progress = |t: f64| {
         if let Some(bar) = &bar {
@@ -131,14 +117,7 @@ pub(crate) fn run_scenario(
     }
     let summary = summary?;
     if let Some(Target::File(file)) = &target {
-        let size = std::fs::metadata(file).map(|m| m.len()).unwrap_or(0);
-        println!(
-            "recording written to {} ({:.1} MB); open it with `rerun {}` (viewer: pip install rerun-sdk=={})",
-            file.display(),
-            size as f64 / 1e6,
-            file.display(),
-            quadlab::telemetry::rerun::RERUN_VERSION
-        );
+        announce_recording(file);
     }
     print_summary(&scenario, &summary);
     if let Some(dir) = out {
@@ -153,6 +132,42 @@ pub(crate) fn run_scenario(
         );
     }
     Ok(())
+}
+
+/// The run's Rerun recording at `target`.
+fn open_recording(target: &Target, scenario: &Scenario) -> Result<RerunSink> {
+    Ok(RerunSink::create(
+        target,
+        &RerunOptions {
+            frame_rate: scenario.output.frame_rate,
+            recording_id: format!("{}-seed{}", scenario.name, scenario.seed),
+            solve_times: scenario.output.solve_times,
+        },
+    )?)
+}
+
+/// A progress bar for runs that take more than a moment (it shows after 2 s), on a
+/// terminal only.
+fn run_progress_bar(duration: f64) -> Option<indicatif::ProgressBar> {
+    std::io::stderr().is_terminal().then(|| {
+        progress_bar(
+            (duration * 1000.0).round() as u64,
+            "{bar:40} {msg} simulated, {elapsed} elapsed, ETA {eta}",
+            indicatif::ProgressDrawTarget::hidden(),
+        )
+    })
+}
+
+/// Says where the recording went and how to open it.
+fn announce_recording(file: &std::path::Path) {
+    let size = std::fs::metadata(file).map(|m| m.len()).unwrap_or(0);
+    println!(
+        "recording written to {} ({:.1} MB); open it with `rerun {}` (viewer: pip install rerun-sdk=={})",
+        file.display(),
+        size as f64 / 1e6,
+        file.display(),
+        quadlab::telemetry::rerun::RERUN_VERSION
+    );
 }
 
 fn print_summary(scenario: &Scenario, s: &Summary) {
