@@ -3,7 +3,9 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::feet::FootPoint;
-use super::{mat3, MujocoPlant};
+use mujoco_rs::prelude::*;
+
+use super::{mat3, LegBinding, MujocoPlant};
 use crate::model::rotation::euler_zyx;
 use crate::plant::{FootState, RobotState};
 
@@ -73,52 +75,8 @@ impl MujocoPlant {
                 state.joint_frictionloss[3 * leg + k] = frictionloss[b.dof[k]];
             }
         }
-        let nv = qvel.len();
         for (leg, b) in self.legs.iter().enumerate() {
-            // Translational Jacobian of the foot site, 3 × nv, row-major, into a buffer kept
-            // between steps (`MjData::jac_site` returns new vectors every call).
-            jacp.resize(3 * nv, 0.0);
-            // SAFETY: model and data are valid and belong together; `jacp` holds 3 nv
-            // numbers; the site or geom id was resolved from this model at bind time; no
-            // rotational Jacobian is asked for.
-            unsafe {
-                let (m, dd, jp, jr) = (
-                    d.model().ffi(),
-                    d.ffi(),
-                    jacp.as_mut_ptr(),
-                    std::ptr::null_mut(),
-                );
-                match b.foot {
-                    FootPoint::Site(site) => {
-                        mujoco_rs::mujoco_c::mj_jacSite(m, dd, jp, jr, site as i32)
-                    }
-                    FootPoint::Geom(geom) => {
-                        mujoco_rs::mujoco_c::mj_jacGeom(m, dd, jp, jr, geom as i32)
-                    }
-                }
-            }
-            let mut velocity = Vector3::zeros();
-            for r in 0..3 {
-                velocity[r] = (0..nv).map(|c| jacp[r * nv + c] * qvel[c]).sum();
-            }
-            let mut jacobian = Matrix3::zeros();
-            for r in 0..3 {
-                for k in 0..3 {
-                    jacobian[(r, k)] = jacp[r * nv + b.dof[k]];
-                }
-            }
-            // The lowest point of the foot sphere, on the foot's body: v + ω × (−ρ e_z).
-            let cvel = d.cvel()[d.model().geom_bodyid()[b.foot_geom] as usize];
-            let omega = Vector3::new(cvel[0], cvel[1], cvel[2]);
-            let radius = d.model().geom_size()[b.foot_geom][0];
-            state.feet[leg] = FootState {
-                position: b.foot.position(d),
-                ground_velocity: velocity + omega.cross(&Vector3::new(0.0, 0.0, -radius)),
-                velocity,
-                jacobian,
-                contact: false,
-                force: Vector3::zeros(),
-            };
+            state.feet[leg] = read_foot(d, b, jacp, qvel);
         }
         self.state = state;
     }
@@ -153,5 +111,57 @@ impl MujocoPlant {
             forces[leg] += on_foot;
         }
         self.foot_forces = forces;
+    }
+}
+
+/// Leg `b`'s foot from `mjData` `d` at joint speeds `qvel`: its point, velocity, the lowest
+/// point's velocity and the 3×3 Jacobian of its leg's joints (`jacp`: a buffer kept between
+/// steps); no force or contact yet.
+fn read_foot(
+    d: &MjData<Box<MjModel>>,
+    b: &LegBinding,
+    jacp: &mut Vec<f64>,
+    qvel: &[f64],
+) -> FootState {
+    let nv = qvel.len();
+    // Translational Jacobian of the foot site, 3 × nv, row-major, into a buffer kept
+    // between steps (`MjData::jac_site` returns new vectors every call).
+    jacp.resize(3 * nv, 0.0);
+    // SAFETY: model and data are valid and belong together; `jacp` holds 3 nv
+    // numbers; the site or geom id was resolved from this model at bind time; no
+    // rotational Jacobian is asked for.
+    unsafe {
+        let (m, dd, jp, jr) = (
+            d.model().ffi(),
+            d.ffi(),
+            jacp.as_mut_ptr(),
+            std::ptr::null_mut(),
+        );
+        match b.foot {
+            FootPoint::Site(site) => mujoco_rs::mujoco_c::mj_jacSite(m, dd, jp, jr, site as i32),
+            FootPoint::Geom(geom) => mujoco_rs::mujoco_c::mj_jacGeom(m, dd, jp, jr, geom as i32),
+        }
+    }
+    let mut velocity = Vector3::zeros();
+    for r in 0..3 {
+        velocity[r] = (0..nv).map(|c| jacp[r * nv + c] * qvel[c]).sum();
+    }
+    let mut jacobian = Matrix3::zeros();
+    for r in 0..3 {
+        for k in 0..3 {
+            jacobian[(r, k)] = jacp[r * nv + b.dof[k]];
+        }
+    }
+    // The lowest point of the foot sphere, on the foot's body: v + ω × (−ρ e_z).
+    let cvel = d.cvel()[d.model().geom_bodyid()[b.foot_geom] as usize];
+    let omega = Vector3::new(cvel[0], cvel[1], cvel[2]);
+    let radius = d.model().geom_size()[b.foot_geom][0];
+    FootState {
+        position: b.foot.position(d),
+        ground_velocity: velocity + omega.cross(&Vector3::new(0.0, 0.0, -radius)),
+        velocity,
+        jacobian,
+        contact: false,
+        force: Vector3::zeros(),
     }
 }
