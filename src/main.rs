@@ -189,88 +189,15 @@ fn run(cli: Cli, stop: StopToken) -> Result<()> {
             shard_count,
             gather,
             out,
-        } => {
-            let mut study = quadlab::study::Study::load(&study)?;
-            if let Some(out) = out {
-                study.out = out;
-            }
-            if gather {
-                let all = study.cases();
-                let done = quadlab::study::gather(&study, &all)?;
-                println!(
-                    "gathered {done} of {} cases of study `{}` into {}/results.csv, results.json and aggregate.csv",
-                    all.len(),
-                    study.name,
-                    study.out.display()
-                );
-                return Ok(());
-            }
-            let shard = match shard.as_deref() {
-                Some(text) => Some(quadlab::study::parse_shard(text)?),
-                None => {
-                    let env = quadlab::study::from_env(&|k| std::env::var(k).ok(), shard_count)?;
-                    env.map(|s| {
-                        println!("shard {}/{} (from {})", s.index, s.count, s.why);
-                        (s.index, s.count)
-                    })
-                }
-            };
-            let jobs =
-                jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-            anyhow::ensure!(
-                (1..=1024).contains(&jobs),
-                "--jobs must be in 1..=1024, got {jobs}"
-            );
-            let n = study.cases().len();
-            println!(
-                "study `{}`: {n} cases into {}",
-                study.name,
-                study.out.display()
-            );
-            // On a terminal: one bar with ETA; piped: one plain line per finished case.
-            let bar = std::io::stdout().is_terminal().then(|| {
-                let todo = shard.map_or(n, |(i, k)| {
-                    quadlab::study::shard(&study.cases(), i, k).len()
-                });
-                progress_bar(
-                    todo as u64,
-                    "{bar:40} {pos}/{len} cases, {elapsed} elapsed, ETA {eta}  {msg}",
-                    indicatif::ProgressDrawTarget::stderr(),
-                )
-            });
-            let report = quadlab::study::run(&study, jobs, shard, &stop, &|line| match &bar {
-                Some(bar) => {
-                    bar.inc(1);
-                    bar.set_message(line.split_once("] ").map_or(line, |(_, l)| l).to_string());
-                }
-                None => println!("{line}"),
-            });
-            if let Some(bar) = &bar {
-                bar.finish_and_clear();
-            }
-            let report = report?;
-            println!(
-                "ran {} ({} replacing records of other settings), skipped {} (done before with the same settings); results of {} cases in {}/results.csv and results.json",
-                report.ran,
-                report.stale,
-                report.skipped,
-                report.gathered,
-                study.out.display()
-            );
-            if report.other_build > 0 {
-                println!(
-                    "note: {} of the skipped cases were run by a build of quadlab from other sources (src/, mjcf/ or Cargo.lock changed since); if the change can alter results, clear {} and run again",
-                    report.other_build,
-                    study.out.display()
-                );
-            }
-            anyhow::ensure!(
-                report.interrupted == 0,
-                "interrupted: {} cases not run (run the same command again to resume)",
-                report.interrupted
-            );
-            Ok(())
-        }
+        } => run_study(
+            &study,
+            jobs,
+            shard.as_deref(),
+            shard_count,
+            gather,
+            out,
+            &stop,
+        ),
         Command::Stand { mjcf, duration } => stand(&mjcf, duration, &stop),
         Command::Bench {
             mjcf,
@@ -279,6 +206,111 @@ fn run(cli: Cli, stop: StopToken) -> Result<()> {
             steps,
             overrides,
         } => bench(&mjcf, &scenario, duration, steps, &overrides, &stop),
+    }
+}
+
+/// `quadlab study`: runs (or with `gather`, only gathers) the study file at `path`, `jobs`
+/// at a time, one shard of it when asked or when a batch system's environment says so.
+fn run_study(
+    path: &std::path::Path,
+    jobs: Option<usize>,
+    shard: Option<&str>,
+    shard_count: Option<usize>,
+    gather: bool,
+    out: Option<PathBuf>,
+    stop: &StopToken,
+) -> Result<()> {
+    let mut study = quadlab::study::Study::load(path)?;
+    if let Some(out) = out {
+        study.out = out;
+    }
+    if gather {
+        let all = study.cases();
+        let done = quadlab::study::gather(&study, &all)?;
+        println!(
+            "gathered {done} of {} cases of study `{}` into {}/results.csv, results.json and aggregate.csv",
+            all.len(),
+            study.name,
+            study.out.display()
+        );
+        return Ok(());
+    }
+    let shard = resolve_shard(shard, shard_count)?;
+    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    anyhow::ensure!(
+        (1..=1024).contains(&jobs),
+        "--jobs must be in 1..=1024, got {jobs}"
+    );
+    let n = study.cases().len();
+    println!(
+        "study `{}`: {n} cases into {}",
+        study.name,
+        study.out.display()
+    );
+    // On a terminal: one bar with ETA; piped: one plain line per finished case.
+    let bar = std::io::stdout().is_terminal().then(|| {
+        let todo = shard.map_or(n, |(i, k)| {
+            quadlab::study::shard(&study.cases(), i, k).len()
+        });
+        progress_bar(
+            todo as u64,
+            "{bar:40} {pos}/{len} cases, {elapsed} elapsed, ETA {eta}  {msg}",
+            indicatif::ProgressDrawTarget::stderr(),
+        )
+    });
+    let report = quadlab::study::run(&study, jobs, shard, stop, &|line| match &bar {
+        Some(bar) => {
+            bar.inc(1);
+            bar.set_message(line.split_once("] ").map_or(line, |(_, l)| l).to_string());
+        }
+        None => println!("{line}"),
+    });
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    let report = report?;
+    print_study_report(&report, &study);
+    anyhow::ensure!(
+        report.interrupted == 0,
+        "interrupted: {} cases not run (run the same command again to resume)",
+        report.interrupted
+    );
+    Ok(())
+}
+
+/// The shard to run: `--shard i/n`, else one a batch system's environment gives (printed).
+fn resolve_shard(
+    shard: Option<&str>,
+    shard_count: Option<usize>,
+) -> Result<Option<(usize, usize)>> {
+    Ok(match shard {
+        Some(text) => Some(quadlab::study::parse_shard(text)?),
+        None => {
+            let env = quadlab::study::from_env(&|k| std::env::var(k).ok(), shard_count)?;
+            env.map(|s| {
+                println!("shard {}/{} (from {})", s.index, s.count, s.why);
+                (s.index, s.count)
+            })
+        }
+    })
+}
+
+/// What a study run did, and a warning when skipped cases came from other sources.
+fn print_study_report(report: &quadlab::study::StudyReport, study: &quadlab::study::Study) {
+    println!(
+        "ran {} ({} replacing records of other settings), skipped {} (done before with the same settings); results of {} cases in {}/results.csv and results.json",
+        report.ran,
+        report.stale,
+        report.skipped,
+        report.gathered,
+        study.out.display()
+    );
+    if report.other_build > 0 {
+        println!(
+            "note: {} of the skipped cases were run by a build of quadlab from other sources (src/, mjcf/ or Cargo.lock changed since); if the change can alter results, clear {} and run again",
+            report.other_build,
+            study.out.display()
+        );
     }
 }
 
