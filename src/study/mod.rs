@@ -223,22 +223,7 @@ impl Study {
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_default()
         });
-        let mut axes = Vec::new();
-        for (key, values) in file.grid {
-            let toml::Value::Array(values) = values else {
-                return Err(err(format!("grid key `{key}` must be an array of values")));
-            };
-            if values.is_empty() {
-                return Err(err(format!("grid key `{key}` has no values")));
-            }
-            if key == "seed" {
-                return Err(err("use `seeds = [...]` for seeds, not a grid key".into()));
-            }
-            axes.push((
-                key,
-                values.iter().map(toml_literal).collect::<Vec<String>>(),
-            ));
-        }
+        let axes = grid_axes(file.grid).map_err(err)?;
         let variants: Vec<Variant> = file
             .variants
             .iter()
@@ -247,14 +232,7 @@ impl Study {
                 set: overrides_of(&v.set),
             })
             .collect();
-        for (i, v) in variants.iter().enumerate() {
-            if v.name.is_empty() || variants[..i].iter().any(|w| w.name == v.name) {
-                return Err(err(format!(
-                    "variant names must be unique and non-empty (`{}`)",
-                    v.name
-                )));
-            }
-        }
+        unique_names(&variants).map_err(err)?;
         if axes.is_empty() && variants.is_empty() {
             return Err(err("a study needs a [grid] or [[variants]]".into()));
         }
@@ -269,27 +247,7 @@ impl Study {
                 "the grid expands to more than {MAX_CASES} cases; split the study"
             )));
         }
-        for y in &file.plot.y {
-            if metrics::by_name(y).is_none() {
-                return Err(err(format!(
-                    "[plot] y: unknown metric `{y}` (known: {})",
-                    metrics::NAMES.join(", ")
-                )));
-            }
-        }
-        for v in file.plot.variants.iter().flatten() {
-            if !variants.iter().any(|known| &known.name == v) {
-                return Err(err(format!("[plot] variants: no variant `{v}`")));
-            }
-        }
-        for (what, key) in [("x", &file.plot.x), ("split", &file.plot.split)] {
-            if let Some(k) = key {
-                let is_variant = k == "variant" && !variants.is_empty();
-                if !is_variant && !axes.iter().any(|(a, _)| a == k) {
-                    return Err(err(format!("[plot] {what}: `{k}` is not a grid key")));
-                }
-            }
-        }
+        check_plot(&file.plot, &variants, &axes).map_err(err)?;
         Ok(Self {
             out: file
                 .out
@@ -409,4 +367,69 @@ impl Case {
             .cloned()
             .collect()
     }
+}
+
+/// The grid's axes: each key with its values as TOML literals (every key an array of at
+/// least one value; seeds are not a grid key).
+fn grid_axes(grid: toml::Table) -> Result<Vec<(String, Vec<String>)>, String> {
+    let mut axes = Vec::new();
+    for (key, values) in grid {
+        let toml::Value::Array(values) = values else {
+            return Err(format!("grid key `{key}` must be an array of values"));
+        };
+        if values.is_empty() {
+            return Err(format!("grid key `{key}` has no values"));
+        }
+        if key == "seed" {
+            return Err("use `seeds = [...]` for seeds, not a grid key".into());
+        }
+        axes.push((
+            key,
+            values.iter().map(toml_literal).collect::<Vec<String>>(),
+        ));
+    }
+    Ok(axes)
+}
+
+/// Variant names are unique and non-empty.
+fn unique_names(variants: &[Variant]) -> Result<(), String> {
+    for (i, v) in variants.iter().enumerate() {
+        if v.name.is_empty() || variants[..i].iter().any(|w| w.name == v.name) {
+            return Err(format!(
+                "variant names must be unique and non-empty (`{}`)",
+                v.name
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The `[plot]` section names known metrics, variants and grid keys.
+fn check_plot(
+    plot: &PlotSpec,
+    variants: &[Variant],
+    axes: &[(String, Vec<String>)],
+) -> Result<(), String> {
+    for y in &plot.y {
+        if metrics::by_name(y).is_none() {
+            return Err(format!(
+                "[plot] y: unknown metric `{y}` (known: {})",
+                metrics::NAMES.join(", ")
+            ));
+        }
+    }
+    for v in plot.variants.iter().flatten() {
+        if !variants.iter().any(|known| &known.name == v) {
+            return Err(format!("[plot] variants: no variant `{v}`"));
+        }
+    }
+    for (what, key) in [("x", &plot.x), ("split", &plot.split)] {
+        if let Some(k) = key {
+            let is_variant = k == "variant" && !variants.is_empty();
+            if !is_variant && !axes.iter().any(|(a, _)| a == k) {
+                return Err(format!("[plot] {what}: `{k}` is not a grid key"));
+            }
+        }
+    }
+    Ok(())
 }
