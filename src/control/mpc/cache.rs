@@ -1,6 +1,7 @@
 //! The per-contact-pattern solver cache: its key and entries.
 
 use super::*;
+use crate::control::qp::QpSolver;
 
 /// A solver-cache key: the contact schedule, 4 bits per step, and the last step's cost
 /// pattern (a fixed-size value: looking a pattern up allocates nothing).

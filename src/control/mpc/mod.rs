@@ -11,9 +11,10 @@
 //! linearised along the current guess of the trajectory into one QP with states and stance
 //! forces as variables (swing-foot forces are not variables at all), solved by the Riccati
 //! interior point (`control::riccati`, stages from `stages.rs`) or by Clarabel on the
-//! sparse formulation (`assembly.rs`): [`QpMethod`]. One SQP iteration per tick (real-time
-//! iteration), warm-started from the shifted previous plan, is the default; more iterations
-//! with a step-norm test converge to the nonlinear optimum.
+//! sparse formulation (`assembly.rs`), posed and solved in `qp_solve.rs`: [`QpMethod`].
+//! One SQP iteration per tick (real-time iteration), warm-started from the shifted previous
+//! plan, is the default; more iterations with a step-norm test converge to the nonlinear
+//! optimum.
 //!
 //! With a [`Terminal::Q`] cost the last running cost is replaced by
 //! `Q(x̂_N, x_des,N, u_N; w) = zᵀ diag(w) z`, `z = [x̂_N − x_des,N; Σ f_N − m g]` — the RQL
@@ -22,6 +23,7 @@
 mod assembly;
 mod cache;
 mod io;
+mod qp_solve;
 mod rollout;
 mod settings;
 mod stages;
@@ -36,16 +38,16 @@ use nalgebra::{SMatrix, SVector, Vector3};
 use serde::Serialize;
 use thiserror::Error;
 
-use self::assembly::{project_force, structure, walk_a, walk_p, Layout};
+use self::assembly::{project_force, Layout};
 use self::cache::*;
 pub use self::io::*;
 pub use self::rollout::*;
 pub use self::settings::{FrictionModel, MpcSettings, QpMethod, MAX_HORIZON};
-use self::stages::{fill_stages, ForceOwners};
+use self::stages::ForceOwners;
 pub use self::terminal::*;
 use super::cost::RunningCost;
-use super::qp::{QpError, QpSettings, QpSolver, QpStatus};
-use super::riccati::{RiccatiSettings, RiccatiSolver, RiccatiStatus, Stage};
+use super::qp::{QpError, QpStatus};
+use super::riccati::{RiccatiSolver, Stage};
 use crate::model::params::SrbParams;
 use crate::model::srb::{leg_force, Forces, Levers, Linearization, SrbModel, State, NLEGS, NX};
 
@@ -351,127 +353,6 @@ impl Mpc {
         outcome
     }
 
-    /// Poses and solves the QP at the current linearisation with the configured solver; the
-    /// solution is left in `self.z` in the sparse layout (states, then stance forces).
-    fn solve_qp(
-        &mut self,
-        key: &CacheKey,
-        layout: &Layout,
-        states: &[State],
-        forces: &[Forces],
-    ) -> Result<Solved, MpcError> {
-        let mut iterations = 0;
-        if self.settings.uses_riccati() {
-            match self.solve_riccati(key, layout, states, forces) {
-                Ok(solved) => return Ok(solved),
-                Err(spent) => iterations = spent,
-            }
-            // Not solved: Clarabel gets the same QP.
-            self.riccati_fallbacks += 1;
-        }
-        let solved = self.solve_clarabel(key, layout, states, forces)?;
-        Ok(Solved {
-            iterations: iterations + solved.iterations,
-            ..solved
-        })
-    }
-
-    /// The QP by the structured Riccati solver: solved, its solution in `self.z`; or the
-    /// iterations it spent without solving.
-    fn solve_riccati(
-        &mut self,
-        key: &CacheKey,
-        layout: &Layout,
-        states: &[State],
-        forces: &[Forces],
-    ) -> Result<Solved, u32> {
-        let cached = &self.cache[key];
-        let (cost, terminal, gamma) = (&self.cost, &self.terminal, self.settings.gamma);
-        fill_stages(
-            &mut self.stages,
-            layout,
-            &cached.owners,
-            &self.lin,
-            states,
-            forces,
-            &self.q,
-            |sink| walk_p(layout, cost, gamma, terminal, sink),
-        );
-        let settings = RiccatiSettings {
-            mu: self.settings.mu,
-            f_max: self.settings.f_max,
-            max_iterations: self.settings.qp_max_iterations,
-            tolerance: self.settings.qp_tolerance,
-            barrier: self.settings.barrier(),
-        };
-        let out = self.riccati.solve(&self.stages, forces, &settings);
-        if out.status != RiccatiStatus::Solved {
-            return Err(out.iterations);
-        }
-        self.z.clear();
-        self.z.resize(layout.n, 0.0);
-        for (i, x) in self.riccati.states().iter().enumerate() {
-            self.z[layout.x_col(i)..layout.x_col(i) + NX].copy_from_slice(x.as_slice());
-        }
-        for (i, u) in self.riccati.forces().iter().enumerate() {
-            for (leg, col) in layout.force_col[i].iter().enumerate() {
-                if let Some(col) = *col {
-                    self.z[col..col + 3].copy_from_slice(&u.as_slice()[3 * leg..3 * leg + 3]);
-                }
-            }
-        }
-        Ok(Solved {
-            status: QpStatus::Solved,
-            iterations: out.iterations,
-        })
-    }
-
-    /// The QP by Clarabel (its solver built once per pattern), its solution in `self.z`.
-    fn solve_clarabel(
-        &mut self,
-        key: &CacheKey,
-        layout: &Layout,
-        states: &[State],
-        forces: &[Forces],
-    ) -> Result<Solved, MpcError> {
-        self.p_values.clear();
-        let p_values = &mut self.p_values;
-        walk_p(
-            layout,
-            &self.cost,
-            self.settings.gamma,
-            &self.terminal,
-            |_, _, v| p_values.push(v),
-        );
-        self.fill_b(layout, states, forces);
-        self.a_values.clear();
-        let a_values = &mut self.a_values;
-        walk_a(layout, &self.settings, &self.lin, |_, _, v| {
-            a_values.push(v)
-        });
-        let cached = self
-            .cache
-            .get_mut(key)
-            .expect("pattern cached before solving");
-        if cached.solver.is_none() {
-            let qp_settings = QpSettings {
-                max_iterations: self.settings.qp_max_iterations,
-                tolerance: self.settings.qp_tolerance,
-                ..QpSettings::default()
-            };
-            let shape = structure(layout, &self.settings, &self.terminal);
-            cached.solver = Some(QpSolver::new(shape, &qp_settings)?);
-        }
-        let solver = cached.solver.as_mut().expect("solver was just built");
-        let solution = solver.solve(&self.p_values, &self.q, &self.a_values, &self.b)?;
-        self.z.clear();
-        self.z.extend_from_slice(solution.z);
-        Ok(Solved {
-            status: solution.status,
-            iterations: solution.iterations,
-        })
-    }
-
     /// Sets the terminal cost to `model`'s local quadratic at the predicted terminal point of
     /// `out` (checked finite: a critic that diverged is an error, not a NaN plan).
     fn model_terminal(
@@ -564,32 +445,6 @@ impl Mpc {
                     };
                 }
             }
-        }
-    }
-
-    /// `b`: `cᵢ = Φ(x̄ᵢ₋₁, ūᵢ) − Aᵢ x̄ᵢ₋₁ − Bᵢ ūᵢ` (plus `A₀ x₀` on the first step), then the
-    /// inequality right-hand sides.
-    fn fill_b(&mut self, layout: &Layout, states: &[State], forces: &[Forces]) {
-        self.b.clear();
-        for i in 0..layout.horizon {
-            let l = &self.lin[i];
-            let c = if i == 0 {
-                l.f - l.dfdu * forces[0]
-            } else {
-                l.f - l.dfdx * states[i - 1] - l.dfdu * forces[i]
-            };
-            self.b.extend(c.iter());
-        }
-        let per_foot: &[f64] = match self.settings.friction {
-            FrictionModel::Pyramid => &[0.0, 0.0, 0.0, 0.0],
-            FrictionModel::Cone => &[],
-        };
-        for _ in 0..layout.n_stance {
-            self.b.extend_from_slice(per_foot);
-            self.b.push(self.settings.f_max);
-        }
-        if self.settings.friction == FrictionModel::Cone {
-            self.b.extend(std::iter::repeat_n(0.0, 3 * layout.n_stance));
         }
     }
 }
