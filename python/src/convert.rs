@@ -1,6 +1,6 @@
 //! Rust values as Python dicts of float64 numpy arrays.
 
-use numpy::{PyArray1, PyArray2};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use quadlab::plant::RobotState;
@@ -56,4 +56,25 @@ pub fn robot_state<'py>(py: Python<'py>, s: &RobotState) -> PyResult<Bound<'py, 
         .collect();
     d.set_item("contacts", PyArray1::from_slice(py, &contacts))?;
     Ok(d)
+}
+
+/// Copies `src` into the caller's array `dst` of the same length; an error names `who`.
+pub fn copy_into<T: numpy::Element + Copy>(
+    who: &str,
+    dst: &Bound<'_, PyArray1<T>>,
+    src: &[T],
+) -> PyResult<()> {
+    let mut dst = dst.readwrite();
+    let slice = dst
+        .as_slice_mut()
+        .map_err(|e| value_error(format!("{who}: {e}")))?;
+    if slice.len() != src.len() {
+        return Err(value_error(format!(
+            "{who}: an array of {} for {} values",
+            slice.len(),
+            src.len()
+        )));
+    }
+    slice.copy_from_slice(src);
+    Ok(())
 }

@@ -69,6 +69,29 @@ pub const FIELDS: [(&str, Field, usize); 27] = [
     ("contact_forces:base", Field::ContactForcesBase, 12),
 ];
 
+/// `Torque-v0`'s observation: the fields called `names`, per-leg rows in the order `legs`
+/// (a permutation of 0..4); an error names `who` and the bad name or order.
+pub fn observation(
+    who: &str,
+    names: &[String],
+    legs: Vec<usize>,
+) -> Result<(Vec<Field>, [usize; 4]), String> {
+    let fields = names
+        .iter()
+        .map(|n| field(n).ok_or_else(|| format!("{who}: unknown observation {n:?}")))
+        .collect::<Result<Vec<_>, _>>()?;
+    let legs: [usize; 4] = legs
+        .try_into()
+        .ok()
+        .filter(|l: &[usize; 4]| {
+            let mut s = *l;
+            s.sort_unstable();
+            s == [0, 1, 2, 3]
+        })
+        .ok_or_else(|| format!("{who}: legs must order 0, 1, 2, 3"))?;
+    Ok((fields, legs))
+}
+
 /// The field called `name`.
 pub fn field(name: &str) -> Option<Field> {
     FIELDS

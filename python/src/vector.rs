@@ -12,14 +12,14 @@ use std::sync::mpsc::{channel, Receiver, Sender};
 use std::sync::Mutex;
 use std::thread::JoinHandle;
 
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2};
+use numpy::{PyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use quadlab::model::srb::NLEGS;
 use quadlab::scenario::Scenario;
 use quadlab::sim::SimOptions;
 
-use crate::observe::field;
+use crate::convert::copy_into;
+use crate::observe::observation;
 use crate::share::{Kind, Out, Share};
 use crate::value_error;
 
@@ -148,25 +148,8 @@ impl VectorEnv {
         let scenario = Scenario::locate(scenario, &overrides).map_err(value_error)?;
         let kind = match kind {
             "torque" => {
-                let fields = fields
-                    .iter()
-                    .map(|n| {
-                        field(n).ok_or_else(|| {
-                            PyValueError::new_err(format!("VectorEnv: unknown observation {n:?}"))
-                        })
-                    })
-                    .collect::<PyResult<Vec<_>>>()?;
-                let legs: [usize; NLEGS] = legs
-                    .try_into()
-                    .ok()
-                    .filter(|l: &[usize; NLEGS]| {
-                        let mut s = *l;
-                        s.sort_unstable();
-                        s == [0, 1, 2, 3]
-                    })
-                    .ok_or_else(|| {
-                        PyValueError::new_err("VectorEnv: legs must order 0, 1, 2, 3")
-                    })?;
+                let (fields, legs) =
+                    observation("VectorEnv", &fields, legs).map_err(PyValueError::new_err)?;
                 Kind::Torque { fields, legs }
             }
             "terminal_cost" => Kind::TerminalCost,
@@ -271,17 +254,17 @@ impl VectorEnv {
         times: &Bound<'_, PyArray1<f64>>,
     ) -> PyResult<()> {
         let last = &self.last;
-        copy_into(obs, &last.obs)?;
-        copy_into(rewards, &last.rewards)?;
-        copy_into(terminated, &last.terminated)?;
-        copy_into(truncated, &last.truncated)?;
-        copy_into(times, &last.times)
+        copy_into("VectorEnv.read", obs, &last.obs)?;
+        copy_into("VectorEnv.read", rewards, &last.rewards)?;
+        copy_into("VectorEnv.read", terminated, &last.terminated)?;
+        copy_into("VectorEnv.read", truncated, &last.truncated)?;
+        copy_into("VectorEnv.read", times, &last.times)
     }
 
     /// Under "same step" autoreset, copies the latest step's final observations (num_envs ×
     /// obs_len; NaN rows for the environments that did not end) into `final_obs`.
     fn read_final(&self, final_obs: &Bound<'_, PyArray1<f64>>) -> PyResult<()> {
-        copy_into(final_obs, &self.last.final_obs)
+        copy_into("VectorEnv.read", final_obs, &self.last.final_obs)
     }
 
     #[getter]
@@ -316,20 +299,4 @@ impl Drop for VectorEnv {
     fn drop(&mut self) {
         self.close();
     }
-}
-
-fn copy_into<T: numpy::Element + Copy>(dst: &Bound<'_, PyArray1<T>>, src: &[T]) -> PyResult<()> {
-    let mut dst = dst.readwrite();
-    let slice = dst
-        .as_slice_mut()
-        .map_err(|e| PyValueError::new_err(format!("VectorEnv.read: {e}")))?;
-    if slice.len() != src.len() {
-        return Err(PyValueError::new_err(format!(
-            "VectorEnv.read: an array of {} for {} values",
-            slice.len(),
-            src.len()
-        )));
-    }
-    slice.copy_from_slice(src);
-    Ok(())
 }
