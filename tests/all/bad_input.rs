@@ -31,6 +31,7 @@ fn out_of_range_and_non_finite_values_name_their_key() {
         ("controller.latency_s=-0.01", "`controller.latency_s` = -0.01 is out of range (allowed: [0, 1] s)"),
         ("commands=[{t = 0.0, gait = \"gallop\"}]", "`commands[0].gait` = \"gallop\" is out of range (allowed: one of stand, trot, pace, bound, walk, pronk)"),
         ("swing.lead=0.5", "`swing.lead` = 0.5 is out of range (allowed: [0, 0.1] s)"),
+        ("swing.delay_margin=-0.5", "`swing.delay_margin` = -0.5 is out of range (allowed: [0, 10])"),
         ("gait.contact=\"sensor\"", "after overrides [\"gait.contact=\\\"sensor\\\"\"]: unknown variant `sensor`, expected `measured` or `schedule`"),
         ("leg_dynamics.friction_velocity=0", "`leg_dynamics.friction_velocity` = 0 is out of range (allowed: (0, 10] rad/s)"),
         ("leg_dynamics.stiffness=1", "unknown field `stiffness`, expected one of `compensate`, `swing`, `friction_velocity`, `joint_damping`"),
