@@ -237,6 +237,14 @@ impl Kf {
         }
     }
 
+    /// Moves each foot's position by `d` (world): a planted foot's centre as it rolls.
+    pub fn roll_feet(&mut self, d: &[Vector3<f64>; 4]) {
+        for (i, d) in d.iter().enumerate() {
+            let mut f = self.x.fixed_rows_mut::<3>(F + 3 * i);
+            f += d;
+        }
+    }
+
     /// The measurement update with every foot's kinematics, one foot at a time.
     pub fn update(&mut self, feet: &[FootMeasurement; 4]) {
         let s = self.settings.clone();

@@ -155,6 +155,14 @@ impl Perception {
             self.kf = Some(Kf::new(self.settings.kf.clone(), base.position, &relative));
             return Ok(());
         };
+        // A planted foot rolls: its centre, which the filter's foot states are, moves at
+        // `ω_foot × ρ n` (the centre's velocity less its lowest point's).
+        kf.roll_feet(
+            &view
+                .feet
+                .each_ref()
+                .map(|f| (f.velocity - f.ground_velocity) * self.dt),
+        );
         let (terrain, radii) = (&self.terrain, &self.radii);
         let feet = std::array::from_fn(|i| {
             let f = kf.foot(i);

@@ -105,7 +105,8 @@ fn the_kf_tracks_the_trot_within_its_targets() {
         s.estimator_velocity_rms_mps
     );
     assert!(
-        s.estimator_position_drift_m <= 0.02 * s.distance_m,
+        // Measured 0.002 m over 6.9 m (0.18 m before the feet's rolling was modelled).
+        s.estimator_position_drift_m <= 0.005 * s.distance_m,
         "drift {} over {} m",
         s.estimator_position_drift_m,
         s.distance_m
