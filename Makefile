@@ -7,7 +7,7 @@ DEMO_OUT ?= runs
 # The git-ignored Python venv: matplotlib for the study figures, the Python package.
 VENV := .venv
 
-.PHONY: all mujoco build demo test bench lint clean robots ablation critic critic-lr envelope fuzz horizon-long contact latency push-phase envelope-contact mismatch critic-design bound python ppo
+.PHONY: all mujoco build demo test bench lint clean robots ablation critic critic-lr envelope fuzz horizon-long contact latency push-phase envelope-clock mismatch critic-design bound python ppo
 
 all: build
 
@@ -62,7 +62,7 @@ $(VENV)/bin/python:
 # else scripts/aggregate_report.py — writes report.md there and the results page
 # docs/results/NAME.md. Every shipped study has a rule; the names below are shorthands.
 STUDIES := $(basename $(notdir $(wildcard studies/*.toml)))
-REPORT_envelope_contact := envelope
+REPORT_envelope_clock := envelope
 REPORT_qp_barrier := qp_tolerance
 REPORT_envelope_exact := envelope
 .PHONY: studies $(addprefix study-,$(STUDIES))
@@ -90,7 +90,7 @@ mismatch: study-mismatch
 # The locomotion envelope (100 variants × 10 seeds, ≈ 100 s; scripts/envelope_study.py
 # writes the study file), and with measured contact (1500 cases, ≈ 4 min).
 envelope: study-envelope
-envelope-contact: study-envelope_contact
+envelope-clock: study-envelope_clock
 # The full and mlp critics' Adam step size (6 variants × 3 horizons × 3 step sizes × 10 seeds).
 critic-lr: study-critic_lr
 # Every horizon works: MPC and the frozen 3x critic, N = 2..40, 0.5/1.0/1.5 m/s (540 cases, ≈ 3 min).

@@ -2,11 +2,12 @@
 """Writes studies/envelope.toml: one variant per controller and cell of the envelope.
 
     scripts/envelope_study.py > studies/envelope.toml
-    scripts/envelope_study.py --contact > studies/envelope_contact.toml
+    scripts/envelope_study.py --clock > studies/envelope_clock.toml
     scripts/envelope_study.py --exact > studies/envelope_exact.toml
 
-`--contact` writes the same envelope with measured contact, the swing feed-forward and the
-swing lead (`gait.contact = "measured"`, `leg_dynamics.swing = true`, `swing.lead = 0.027`).
+`--clock` writes the same envelope on the gait clock without the swing feed-forward and lead
+(`gait.contact = "schedule"`, `leg_dynamics.swing = false`, `swing.lead = 0`: the defaults
+before measured contact, the feed-forward and the lead became them).
 `--exact` writes it with every controller's QP solved exactly (`controller.qp_barrier = 0`,
 the default before the horizon-scaled barrier τ = 5e-4 · N).
 """
@@ -70,19 +71,19 @@ CONTROLLERS = [("mpc", "mpc", ""), ("rql", "rql", ""),
                ("mpc30", "mpc", '"controller.horizon" = 30, ')]
 
 
-CONTACT = '''"gait.contact" = "measured"
-"leg_dynamics.swing" = true
-"swing.lead" = 0.027
+CLOCK = '''"gait.contact" = "schedule"
+"leg_dynamics.swing" = false
+"swing.lead" = 0.0
 '''
 
 
 def main():
     header = HEADER
-    if "--contact" in sys.argv[1:]:
-        header = (HEADER.replace('name = "envelope"', 'name = "envelope_contact"')
+    if "--clock" in sys.argv[1:]:
+        header = (HEADER.replace('name = "envelope"', 'name = "envelope_clock"')
                   .replace("# The locomotion envelope on the MuJoCo plant",
-                           "# The locomotion envelope with measured contact, the swing feed-forward and the\n"
-                           "# swing lead, on the MuJoCo plant") + CONTACT)
+                           "# The locomotion envelope on the gait clock without the swing feed-forward and\n"
+                           "# lead (the defaults before), on the MuJoCo plant") + CLOCK)
     if "--exact" in sys.argv[1:]:
         header = (header.replace('name = "envelope"', 'name = "envelope_exact"')
                   .replace("# The locomotion envelope on the MuJoCo plant",

@@ -9,8 +9,8 @@ import sys
 
 from studylib import aggregate, num, write_report
 
-STACKS = [("default", "today's defaults (the gait clock)"),
-          ("contact", "measured contact, swing feed-forward and lead")]
+STACKS = [("default", "today's defaults (measured contact, swing feed-forward and lead)"),
+          ("clock", "the gait clock without them (the defaults before)")]
 PUSHES = [("left", "200 N left (+y)"), ("right", "200 N right (−y)"),
           ("forward", "300 N forward"), ("backward", "200 N backward")]
 PHASES = 8

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes studies/push_phase.toml: a 0.2 s push on the trunk during the 0.5 m/s trot at each
 of 8 phases of the gait cycle, in four directions, for plain MPC (N = 10) with today's
-defaults and with the measured-contact stack (studies/contact.toml's combination).
+defaults (measured contact, the swing feed-forward and lead) and on the gait clock without
+them (the defaults before).
 
     scripts/push_phase_study.py > studies/push_phase.toml
 """
@@ -16,9 +17,10 @@ HEADER = f'''# Push recovery at every phase of the gait (written by scripts/push
 # FR leg's cycle (k = 0..7; stance is phases 0-3, FR+RL are then on the ground, swing 4-7;
 # t = {FIRST} + k * {PERIOD}/8 s), in four directions: left (+y) and right (-y) at 200 N
 # (40 N s on the A1), forward at 300 N (60 N s) and backward at 200 N, scaled with the
-# robot's mass. Plain MPC, N = 10, with today's defaults (`default`) and with measured
-# contact, the swing feed-forward and lead (`contact`: `gait.contact = "measured"`,
-# `leg_dynamics.swing = true`, `swing.lead = 0.027`). 10 evaluation seeds (0-9) of the
+# robot's mass. Plain MPC, N = 10, with today's defaults (`default`: measured contact, the
+# swing feed-forward and lead) and on the gait clock without them (`clock`:
+# `gait.contact = "schedule"`, `leg_dynamics.swing = false`, `swing.lead = 0`, the defaults
+# before). 10 evaluation seeds (0-9) of the
 # randomised start and observation noise; the base's random push and command jitter are
 # off. Variants are named `<stack>_<direction>_p<k>`; scripts/push_phase_report.py writes
 # the completed fraction per phase.
@@ -36,8 +38,8 @@ DIRECTIONS = [("left", 0.0, 200.0), ("right", 0.0, -200.0),
               ("forward", 300.0, 0.0), ("backward", -200.0, 0.0)]
 
 STACKS = [("default", ""),
-          ("contact", '"gait.contact" = "measured", "leg_dynamics.swing" = true, '
-                      '"swing.lead" = 0.027, ')]
+          ("clock", '"gait.contact" = "schedule", "leg_dynamics.swing" = false, '
+                    '"swing.lead" = 0.0, ')]
 
 
 def main():

@@ -31,11 +31,12 @@ use crate::model::srb::NLEGS;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ContactSource {
-    /// The feet's contact sensors, reconciled with the schedule.
-    Measured,
-    /// The gait schedule alone (the default: `studies/contact.toml` finds measured contact
-    /// no better on the flat trot and worse on steps with today's swing; see the README).
+    /// The feet's contact sensors, reconciled with the schedule (the default, with the
+    /// swing legs' feed-forward and lead: `docs/results/contact.md`, `push_phase.md`).
     #[default]
+    Measured,
+    /// The gait schedule alone (the gait clock; the default until the swing's lead and
+    /// feed-forward made feet land on time).
     Schedule,
 }
 

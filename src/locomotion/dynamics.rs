@@ -34,7 +34,7 @@ pub struct LegDynamicsSettings {
     /// Feed each stance leg's bias, damping and friction torques forward.
     pub compensate: bool,
     /// Also feed swing legs' damping and friction torques forward, at the joint speeds of
-    /// their paths.
+    /// their paths (the default; without it a swing foot lags its path and lands late).
     pub swing: bool,
     /// `ω_fl`: joint speed over which the dry-friction term saturates (rad/s).
     pub friction_velocity: f64,
@@ -50,7 +50,7 @@ impl Default for LegDynamicsSettings {
     fn default() -> Self {
         Self {
             compensate: true,
-            swing: false,
+            swing: true,
             friction_velocity: 0.05,
             joint_damping: 1.0,
         }
@@ -229,15 +229,17 @@ mod tests {
             Vector3::new(0.5, 0.0, 0.0)
         );
         // A swing foot asked to move at (1, 0, 0) under a trunk moving at v: J q̇ = 1 − v = 3.
-        assert_eq!(
-            swing_feedforward(&on, &state, 1, &Vector3::x(), &v, &Vector3::zeros()),
-            Vector3::new(0.5, 0.0, 0.0),
-            "the swing feed-forward is off by default"
-        );
-        let swing = LegDynamicsSettings {
-            swing: true,
+        let off = LegDynamicsSettings {
+            swing: false,
             ..on.clone()
         };
+        assert_eq!(
+            swing_feedforward(&off, &state, 1, &Vector3::x(), &v, &Vector3::zeros()),
+            Vector3::new(0.5, 0.0, 0.0),
+            "the swing feed-forward off gives the bias alone"
+        );
+        assert!(on.swing, "the swing feed-forward is on by default");
+        let swing = on.clone();
         let tau = swing_feedforward(&swing, &state, 1, &Vector3::x(), &v, &Vector3::zeros());
         assert!(
             (tau.x - (0.5 + 3.0 + 0.2 * (60.0f64).tanh())).abs() < 1e-12,

@@ -25,7 +25,8 @@ pub struct SwingSettings {
     pub touchdown_depth: f64,
     /// How far ahead of the clock the swing path is tracked (s): the Cartesian PD follows a
     /// moving target about `kd / kp` behind it, so a path tracked on the clock lands that
-    /// late; led by about that much, the foot reaches the ground on time.
+    /// late; led by about that much, the foot reaches the ground on time (the default 0.027 s
+    /// is the A1's `kd / kp`, scaled to other robots by `√L` as that ratio is).
     pub lead: f64,
     /// Which foot velocity `v` the damping term `K_d (v_d − v)` compares with the path's.
     pub foot_velocity: FootVelocity,
@@ -59,7 +60,7 @@ impl Default for SwingSettings {
             kp: 600.0,
             kd: 16.0,
             touchdown_depth: 0.01,
-            lead: 0.0,
+            lead: 0.027,
             foot_velocity: FootVelocity::World,
             delay_margin: 0.65,
         }

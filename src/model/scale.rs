@@ -15,6 +15,7 @@
 //! | `swing.touchdown_depth` | 0.01 m | × L |
 //! | `swing.kp` | 600 N/m | × M / L (force / length) |
 //! | `swing.kd` | 16 N·s/m | × M / √L (force / speed) |
+//! | `swing.lead` | 0.027 s | × √L (time; as `kd / kp`) |
 //! | `footholds.max_reach` | 0.4 m | × L |
 //! | `footholds.feedback_gain` | 0.16 s | × √H (the capture-point time √(h/g)) |
 //! | `leg_dynamics.joint_damping` | 1 N·m·s/rad | × M·L·√L (torque / angular speed) |
@@ -87,6 +88,8 @@ pub enum Rule {
     Damping,
     /// × √H.
     FallTime,
+    /// × √L (a time of the legs' motion: `kd / kp` scales so).
+    LegTime,
     /// × M·L·√L (a joint damping: torque ∝ m g l over angular speed ∝ √(g/l)).
     JointDamping,
     /// × M·L (a joint stiffness: torque ∝ m g l per radian).
@@ -107,6 +110,7 @@ impl Rule {
             Rule::Stiffness => a1_value * ratios.mass / ratios.length,
             Rule::Damping => a1_value * ratios.mass / ratios.length.sqrt(),
             Rule::FallTime => a1_value * ratios.height.sqrt(),
+            Rule::LegTime => a1_value * ratios.length.sqrt(),
             Rule::JointDamping => a1_value * ratios.mass * ratios.length * ratios.length.sqrt(),
             Rule::JointStiffness => a1_value * ratios.mass * ratios.length,
             Rule::Height => a1_value * ratios.height,

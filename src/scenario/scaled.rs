@@ -47,6 +47,11 @@ const KEYS: &[ScaledKey] = &[
         field: |s| &mut s.swing.kd,
     },
     ScaledKey {
+        key: "swing.lead",
+        rule: Rule::LegTime,
+        field: |s| &mut s.swing.lead,
+    },
+    ScaledKey {
         key: "footholds.max_reach",
         rule: Rule::Length,
         field: |s| &mut s.footholds.max_reach,

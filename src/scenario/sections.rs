@@ -115,10 +115,10 @@ pub struct GaitConfig {
     pub offsets: Option<[f64; 4]>,
     /// When the gait starts (s); the robot stands before.
     pub start: f64,
-    /// Which contacts the force planner plans with: `schedule` (default, the gait clock
-    /// alone) or `measured` (a foot scheduled in stance carries force only once its sensor
-    /// reports contact, and keeps reaching down until then; a swing foot that lands in the
-    /// second half of its swing becomes a stance foot).
+    /// Which contacts the force planner plans with: `measured` (default: the schedule
+    /// reconciled with the feet's sensors; a swing foot that lands in the second half of its
+    /// swing becomes a stance foot, a late one keeps its planned force) or `schedule` (the
+    /// gait clock alone).
     pub contact: ContactSource,
 }
 
@@ -130,7 +130,7 @@ impl Default for GaitConfig {
             duty: None,
             offsets: None,
             start: 0.3,
-            contact: ContactSource::Schedule,
+            contact: ContactSource::Measured,
         }
     }
 }

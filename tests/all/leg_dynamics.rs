@@ -1,7 +1,7 @@
 //! Leg-dynamics compensation (`leg_dynamics.compensate`, on by default): on MuJoCo it removes
 //! most of the trot's pitch bias, which comes from the joints' damping and friction the
-//! planner does not model; the swing feed-forward (`leg_dynamics.swing`, off by default)
-//! halves what is left; on the rigid-body plant (no legs) neither changes anything.
+//! planner does not model; the swing feed-forward (`leg_dynamics.swing`, on by default)
+//! lowers what is left; on the rigid-body plant (no legs) neither changes anything.
 
 use crate::common;
 
@@ -38,8 +38,10 @@ fn compensation_removes_most_of_the_trot_pitch() {
 
 #[test]
 fn the_swing_feedforward_lowers_the_pitch_further() {
-    let (_, stance, _) = run_scenario("trot", &[]);
-    let (_, swing, _) = run_scenario("trot", &["leg_dynamics.swing=true"]);
+    // On the clock and without the lead, so that the feed-forward alone differs.
+    let base = ["gait.contact=\"schedule\"", "swing.lead=0.0"];
+    let (_, stance, _) = run_scenario("trot", &[&base[..], &["leg_dynamics.swing=false"]].concat());
+    let (_, swing, _) = run_scenario("trot", &base);
     assert_completed(&swing, "trot with the swing feed-forward");
     // Measured: 1.34° stance only, 0.72° with the swing legs too.
     assert!(
@@ -49,11 +51,11 @@ fn the_swing_feedforward_lowers_the_pitch_further() {
         stance.rms_pitch_deg
     );
     // Without the compensation the swing switch does nothing.
-    let (_, off, _) = run_scenario("trot", &["leg_dynamics.compensate=false"]);
-    let (_, off_swing, _) = run_scenario(
+    let (_, off, _) = run_scenario(
         "trot",
-        &["leg_dynamics.compensate=false", "leg_dynamics.swing=true"],
+        &["leg_dynamics.compensate=false", "leg_dynamics.swing=false"],
     );
+    let (_, off_swing, _) = run_scenario("trot", &["leg_dynamics.compensate=false"]);
     assert_eq!(
         off.accumulated_running_cost,
         off_swing.accumulated_running_cost

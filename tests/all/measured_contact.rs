@@ -1,20 +1,21 @@
-//! Measured contact in the plan (`gait.contact = "measured"`): a swing foot whose sensor
-//! fires in the second half of its swing carries planned force from then on; with the swing
-//! feed-forward and lead the feet land on time, cross 12 cm steps and recover from pushes.
+//! Measured contact in the plan (`gait.contact = "measured"`, the default): a swing foot
+//! whose sensor fires in the second half of its swing carries planned force from then on;
+//! with the swing feed-forward and lead (also the defaults) the feet land on time, cross
+//! 12 cm steps and recover from pushes.
 
 use crate::common;
 
 use common::run::{assert_completed, run_scenario};
 
-/// Studies/contact.toml's stack: measured contact, the swing feed-forward and lead.
-const ON_TIME: [&str; 3] = [
-    "gait.contact=\"measured\"",
-    "leg_dynamics.swing=true",
-    "swing.lead=0.027",
-];
+/// The default stack: measured contact, the swing feed-forward and lead.
+const ON_TIME: [&str; 0] = [];
+
+/// Without the swing feed-forward and lead (the defaults before them).
+const UNLED: [&str; 2] = ["leg_dynamics.swing=false", "swing.lead=0.0"];
 
 /// A 200 N (40 N·s) sideways push starting when the FR/RL pair is in mid-swing, either way,
-/// is survived (studies/push_phase.toml has every phase; today's default stack falls).
+/// is survived (studies/push_phase.toml has every phase; the gait clock without the swing
+/// feed-forward and lead falls).
 #[test]
 fn a_200_n_sideways_push_in_mid_swing_is_survived() {
     // The trot's gait starts at 0.3 s with a 0.3 s cycle, FR+RL in stance first: at
@@ -38,8 +39,11 @@ fn a_200_n_sideways_push_in_mid_swing_is_survived() {
 
 #[test]
 fn a_late_foot_keeps_its_planned_force_as_on_the_clock() {
-    let (_, clock, _) = run_scenario("trot", &["gait.contact=\"schedule\""]);
-    let (_, measured, _) = run_scenario("trot", &["gait.contact=\"measured\""]);
+    let (_, clock, _) = run_scenario(
+        "trot",
+        &[&UNLED[..], &["gait.contact=\"schedule\""]].concat(),
+    );
+    let (_, measured, _) = run_scenario("trot", &UNLED);
     assert_completed(&clock, "trot on the schedule");
     assert_completed(&measured, "trot with measured contact");
     // A late foot is planned its share of the weight either way (hundreds of N·s over
@@ -66,7 +70,7 @@ fn with_the_swing_feedforward_and_lead_the_feet_land_on_time() {
         s.stance_without_contact_fraction
     );
     // Without the feed-forward and the lead the feet land a fifth of a stance late.
-    let (_, late, _) = run_scenario("trot", &["gait.contact=\"measured\""]);
+    let (_, late, _) = run_scenario("trot", &UNLED);
     assert!(
         late.stance_without_contact_fraction > 0.15,
         "{}",
