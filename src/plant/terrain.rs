@@ -184,6 +184,23 @@ impl Terrain {
         self.kind == TerrainKind::Flat
     }
 
+    /// The terrain as text for a cache key: its settings and, for a resolved rough field,
+    /// a hash of its heights (the field is not among the serialised settings, and two seeds'
+    /// fields under the same settings are different ground).
+    pub fn key(&self) -> String {
+        let settings = serde_json::to_string(self).unwrap_or_default();
+        if self.field.is_empty() {
+            return settings;
+        }
+        // FNV-1a over the heights' bits.
+        let hash = self.field.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, z| {
+            z.to_bits().to_le_bytes().iter().fold(h, |h, b| {
+                (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3)
+            })
+        });
+        format!("{settings}|field:{hash:016x}")
+    }
+
     /// Samples the rough field (seed: `rough_seed`, else `seed`); a no-op for other kinds.
     pub fn resolve(&mut self, seed: u64) {
         if self.kind != TerrainKind::Rough {

@@ -186,3 +186,33 @@ fn an_edited_model_is_compiled_again_not_taken_from_the_cache() {
     std::fs::write(dir.join("a1.xml"), &robot).unwrap();
     assert_eq!(MujocoPlant::load(&path).unwrap().timestep(), 0.002);
 }
+
+/// Two seeds' rough fields under the same settings are different ground, and the cache
+/// compiles each (its key hashes the field's heights): before, every case of a study after
+/// the first walked on the first case's field, so a case fell or completed by its place in
+/// the queue; the same field loaded twice gives the same trajectory.
+#[test]
+fn each_seeds_rough_field_is_its_own_model_in_the_cache() {
+    let mut terrain: quadlab::plant::terrain::Terrain =
+        toml::from_str("kind = \"rough\"\nrough_amplitude = 0.06\nstart = 0.0").unwrap();
+    let path = format!("{MJCF}/scene_flat.xml");
+    let run = |terrain: &quadlab::plant::terrain::Terrain| {
+        let mut plant = MujocoPlant::load_with(&path, &Default::default(), terrain, None).unwrap();
+        for k in 0..1500 {
+            let tau = [if k % 200 < 100 { 3.0 } else { -3.0 }; 12];
+            plant.step_torques(&tau).unwrap();
+        }
+        plant.state().clone()
+    };
+    terrain.resolve(1);
+    let first = run(&terrain);
+    let again = run(&terrain);
+    assert_eq!(again.com_position, first.com_position);
+    assert_eq!(again.joint_positions, first.joint_positions);
+    terrain.resolve(2);
+    let other = run(&terrain);
+    assert_ne!(
+        other.com_position, first.com_position,
+        "seed 2's field is not seed 1's"
+    );
+}

@@ -160,7 +160,7 @@ impl MujocoPlant {
         } else if !path.is_file() {
             return Err(PlantError::FileNotFound { path });
         }
-        let terrain_key = serde_json::to_string(terrain).unwrap_or_default();
+        let terrain_key = terrain.key();
         let key = cache::key(&path, builtin.as_deref(), &terrain_key);
         let model = cache::get_or_compile(&key, || {
             let compiled = if !terrain.is_flat() {
