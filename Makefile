@@ -7,7 +7,7 @@ DEMO_OUT ?= runs
 # The git-ignored Python venv: matplotlib for the study figures, the Python package.
 VENV := .venv
 
-.PHONY: all mujoco build demo test bench lint clean robots ablation critic critic-lr envelope fuzz horizon-long contact latency push-phase envelope-clock mismatch critic-design bound python ppo
+.PHONY: all mujoco build demo test bench bench-page lint clean robots cem ablation critic critic-lr envelope fuzz horizon-long contact latency push-phase envelope-clock mismatch critic-design bound python ppo
 
 all: build
 
@@ -50,6 +50,14 @@ python: $(MUJOCO_LIB) $(VENV)/bin/python
 bench: build
 	$(CARGO) run --release --quiet -- bench
 	$(CARGO) bench
+# The speed page the README cites (docs/results/bench.md): `quadlab bench` and
+# python/bench.py, each with the raw MuJoCo step measured in its own run (about 3 minutes;
+# run it on an idle machine).
+bench-page: build python
+	@{ echo "# Speed on this machine (\`make bench-page\`; $$(nproc) cores)"; echo; \
+	  echo "Every rate is beside the raw MuJoCo step measured in the same run; the machines vary by about 1.5x from day to day, the ratios less."; echo; \
+	  echo "## \`quadlab bench\`"; echo; echo '```'; $(TARGET)/release/quadlab bench; echo '```'; echo; \
+	  echo "## \`python/bench.py\`"; echo; echo '```'; $(VENV)/bin/python python/bench.py; echo '```'; } > docs/results/bench.md
 
 # The report scripts' plotting library (matplotlib, from PyPI) in a git-ignored venv.
 $(VENV)/bin/python:
@@ -117,6 +125,11 @@ ppo: python
 	$(RL_VENV)/bin/pip install --quiet --no-input --force-reinstall --no-deps $$(ls -t $(TARGET)/wheels/quadlab-*manylinux*.whl | head -1)
 	$(RL_VENV)/bin/python -m pytest -q python/tests/test_sb3.py
 	$(RL_VENV)/bin/python examples/python/ppo_terminal.py --out docs/results
+
+# The CEM search over the terminal weights from Python (about a minute):
+# docs/results/cem_terminal.md.
+cem: python
+	$(VENV)/bin/python examples/python/cem_terminal.py --out docs/results
 
 robots: build robot-models
 	python3 scripts/robots.py $(TARGET)/release/quadlab $(DEMO_OUT)/robots docs/results/robots.md

@@ -63,7 +63,7 @@ CELLS = (
     + [("slope", d, f'{cmd()}, "terrain.kind" = "slope", "terrain.slope_deg" = {float(d)}, '
         '"terrain.slope_length" = 1.5') for d in [5, 10, 15, 20, 25]]
     + [("steps", h, f'{cmd()}, "terrain.kind" = "steps", "terrain.steps_height" = {h}, '
-        f'{STAIRS_SWING}') for h in [0.04, 0.08, 0.12]]
+        f'{STAIRS_SWING}') for h in [0.04, 0.08, 0.12, 0.15]]
 )
 
 # (name in the variant, controller.kind, extra settings)

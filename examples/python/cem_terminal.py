@@ -7,12 +7,15 @@ Weights are `w = r ∘ exp(θ)` with `r` the running cost's weights; CEM samples
 Gaussian, scores each candidate by its mean running cost over the training seeds
 (1000-1003), and refits the Gaussian to the best. The result is then evaluated on seeds
 0-19 (never used to choose) beside plain MPC and the frozen 3× weight, with 95 % intervals
-and paired differences. About 2-3 minutes on 2 cores (`make python` first):
+and paired differences. About a minute on 2 cores (`make python` first); `make cem` writes
+the results page docs/results/cem_terminal.md:
 
-    .venv/bin/python examples/python/cem_terminal.py
+    .venv/bin/python examples/python/cem_terminal.py [--out docs/results]
 """
 import math
 import os
+import sys
+import time
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
@@ -50,11 +53,14 @@ def interval(xs):
 
 
 def main():
+    out = sys.argv[sys.argv.index("--out") + 1] if "--out" in sys.argv else None
+    start = time.monotonic()
     probe = quadlab.run(SCENARIO, {"duration": 0.1, "controller.kind": "rql", "controller.critic.learn": False,
                                    "controller.critic.initial_scale": 1.0})
     running = np.array(probe["critic"]["initial_weights"])
     rng = np.random.default_rng(0)
     mean, std = np.zeros(15), np.full(15, 1.0)
+    lines = []
     with ProcessPoolExecutor(os.cpu_count() or 2) as pool:
         for it in range(ITERATIONS):
             thetas = mean + std * rng.standard_normal((POPULATION, 15))
@@ -62,20 +68,48 @@ def main():
             scores = np.array(list(pool.map(cost, jobs))).reshape(POPULATION, len(TRAIN_SEEDS)).mean(axis=1)
             elite = thetas[np.argsort(scores)[:ELITES]]
             mean, std = elite.mean(axis=0), elite.std(axis=0) + 0.05
+            lines.append(f"| {it + 1} | {scores.min():.3f} | {scores.mean():.3f} |")
             print(f"iteration {it + 1}: best training cost {scores.min():.3f}, mean of the population {scores.mean():.3f}")
+        search = time.monotonic() - start
         learned = running * np.exp(mean)
         controllers = [("plain MPC", None), ("frozen 3×", 3 * running), ("CEM weights", learned)]
         results = {name: list(pool.map(cost, [(w, s) for s in EVAL_SEEDS])) for name, w in controllers}
-    print("\nlearned weights / running-cost weights, mean per group:")
-    for g, a, b in GROUPS:
-        print(f"  {g:<17} {np.mean(learned[a:b] / running[a:b]):8.3g}")
-    print(f"\nevaluation (seeds {EVAL_SEEDS[0]}-{EVAL_SEEDS[-1]}, N = {N}): mean running cost per tick, mean ± 95 % CI")
-    for name, _ in controllers:
-        print(f"  {name:<12} {interval(results[name])}")
-    diff = np.array(results["CEM weights"]) - np.array(results["frozen 3×"])
-    print(f"  CEM − frozen 3× (paired): {interval(diff)}")
-    diff = np.array(results["CEM weights"]) - np.array(results["plain MPC"])
-    print(f"  CEM − plain MPC (paired): {interval(diff)}")
+    page = [
+        "# CEM over the 15 diagonal terminal weights (`examples/python/cem_terminal.py`)",
+        "",
+        f"Plain MPC at N = {N} on `{SCENARIO}` with a fixed terminal cost `w = r ∘ exp(θ)` (`r` the "
+        "running cost's weights; the critic frozen at the candidate). CEM: population "
+        f"{POPULATION}, {ELITES} elites, {ITERATIONS} iterations, scored on training seeds "
+        f"{TRAIN_SEEDS[0]}–{TRAIN_SEEDS[-1]} (a fall scores 10× its mean cost); evaluated on "
+        f"seeds {EVAL_SEEDS[0]}–{EVAL_SEEDS[-1]}, never used to choose. Rerun with `make cem`; "
+        f"the search took {search:.0f} s on {os.cpu_count()} cores.",
+        "",
+        "| iteration | best training cost | population mean |",
+        "|---|---|---|",
+        *lines,
+        "",
+        "## Learned weights / running-cost weights (mean per group)",
+        "",
+        "| group | ratio |",
+        "|---|---|",
+        *[f"| {g} | {np.mean(learned[a:b] / running[a:b]):.3g} |" for g, a, b in GROUPS],
+        "",
+        f"## Evaluation (seeds {EVAL_SEEDS[0]}–{EVAL_SEEDS[-1]}, N = {N}; mean running cost per tick, "
+        "mean ± 95 % CI; a fall counts 10× its mean cost)",
+        "",
+        "| controller | cost |",
+        "|---|---|",
+        *[f"| {name} | {interval(results[name])} |" for name, _ in controllers],
+        "| CEM − frozen 3× (paired) | "
+        f"{interval(np.array(results['CEM weights']) - np.array(results['frozen 3×']))} |",
+        "| CEM − plain MPC (paired) | "
+        f"{interval(np.array(results['CEM weights']) - np.array(results['plain MPC']))} |",
+        "",
+    ]
+    print("\n".join(page))
+    if out:
+        with open(os.path.join(out, "cem_terminal.md"), "w") as f:
+            f.write("\n".join(page))
 
 
 if __name__ == "__main__":
