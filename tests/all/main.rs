@@ -28,6 +28,7 @@ mod published_robots;
 mod push_recovery;
 mod qp_solvers;
 mod randomness;
+mod readme_numbers;
 mod recording;
 mod rql_actor;
 mod rql_closed_loop;
