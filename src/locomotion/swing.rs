@@ -30,10 +30,9 @@ pub struct SwingSettings {
     pub lead: f64,
     /// Which foot velocity `v` the damping term `K_d (v_d − v)` compares with the path's.
     pub foot_velocity: FootVelocity,
-    /// How large a compensated actuation delay (`controller.latency_s`) the PD takes at its
-    /// gains, as a fraction `c` of its time constant `kd / kp`: beyond `L₀ = c · kd / kp` the
-    /// gains fall so that the loop's crossover times its delay stays at its value at `L₀`
-    /// ([`SwingSettings::under_delay`]); 0 keeps the gains at any delay.
+    /// `c`: under a compensated actuation delay L (`controller.latency_s`) the PD's gains
+    /// fall smoothly with L / (c · kd / kp) ([`SwingSettings::under_delay`]); 0 keeps the
+    /// gains at any delay.
     pub delay_margin: f64,
 }
 
@@ -62,28 +61,28 @@ impl Default for SwingSettings {
             touchdown_depth: 0.01,
             lead: 0.027,
             foot_velocity: FootVelocity::World,
-            delay_margin: 0.65,
+            delay_margin: 1.5,
         }
     }
 }
 
 impl SwingSettings {
-    /// The settings of a swing PD whose torques act `latency` (s) late. Up to
-    /// `L₀ = delay_margin · kd / kp` they are these; beyond it, with `r = L₀ / latency`,
-    /// `kp · r²` and `kd · r` (a crossover `√(kp/m)` or `kd/m` times the delay stays at its
-    /// value at `L₀`: the phase the delay costs at crossover does not grow) and the lead
-    /// `/ r` (the same fraction of the new `kd / kp`). Chosen on the design seeds 100–109
-    /// of `trot_randomized` at 20 and 30 ms over c ∈ {0.45, 0.56, 0.65, 0.75}
-    /// (`docs/results/latency.md`): at 30 ms the swing PD at full gains makes the
-    /// measured-contact stack fall in 10 of 10 seeds; at c = 0.65 it completes 10 of 10.
+    /// The settings of a swing PD whose torques act `latency` (s) late: with
+    /// `L₁ = delay_margin · kd / kp` and `r = 1 / (1 + latency / L₁)`, `kp · r²` and
+    /// `kd · r` (the PD's crossover, `√(kp/m)` or `kd/m`, falls as `r`, so the phase the
+    /// delay costs at crossover, crossover × delay, levels off at `L₁`'s instead of growing
+    /// with the delay) and the lead `/ r` (the same fraction of the new `kd / kp`); no delay
+    /// keeps them. Chosen on the design seeds 100–109 of `trot_randomized` at 10, 20 and
+    /// 30 ms over c ∈ {1, 1.5, 2, 3} (`docs/results/latency_design.md`). An earlier rule
+    /// kept full gains up to `0.65 · kd / kp` (17 ms on the A1) and cost 1.8× the
+    /// undelayed trot at 10 ms.
     pub fn under_delay(&self, latency: f64) -> Self {
-        let l0 = self.delay_margin * self.kd / self.kp;
+        let l1 = self.delay_margin * self.kd / self.kp;
         // Settings are validated finite; kp = 0 gives no time constant to keep.
-        let within = latency <= l0 || l0.is_nan() || l0 <= 0.0;
-        if self.delay_margin <= 0.0 || within {
+        if self.delay_margin <= 0.0 || latency <= 0.0 || l1.is_nan() || l1 <= 0.0 {
             return self.clone();
         }
-        let r = l0 / latency;
+        let r = 1.0 / (1.0 + latency / l1);
         Self {
             kp: self.kp * r * r,
             kd: self.kd * r,
@@ -196,21 +195,22 @@ mod tests {
     }
 
     #[test]
-    fn a_delay_beyond_the_margin_lowers_the_gains_and_keeps_the_lead_a_fraction_of_kd_over_kp() {
-        let s = SwingSettings {
-            lead: 0.027,
-            ..SwingSettings::default()
-        };
-        let l0 = 0.65 * 16.0 / 600.0;
-        assert_eq!(s.under_delay(0.0), s);
-        assert_eq!(s.under_delay(0.99 * l0), s, "within the margin");
+    fn a_delay_lowers_the_gains_smoothly_and_keeps_the_lead_a_fraction_of_kd_over_kp() {
+        let s = SwingSettings::default();
+        assert_eq!(s.delay_margin, 1.5);
+        let l1 = 1.5 * 16.0 / 600.0;
+        assert_eq!(s.under_delay(0.0), s, "no delay, full gains");
         let d = s.under_delay(0.03);
-        let r: f64 = l0 / 0.03;
+        let r: f64 = 1.0 / (1.0 + 0.03 / l1);
         assert!((d.kp - 600.0 * r * r).abs() < 1e-9 && (d.kd - 16.0 * r).abs() < 1e-12);
-        assert!((d.kp - 200.3).abs() < 0.1, "kp {}", d.kp);
+        assert!((d.kp - 195.9).abs() < 0.1, "kp {}", d.kp);
         assert!((d.lead / (d.kd / d.kp) - 0.027 / (16.0 / 600.0)).abs() < 1e-12);
-        // The crossover of the PD on a unit mass times the delay stays at its value at L₀.
-        assert!(((d.kp).sqrt() * 0.03 - 600f64.sqrt() * l0).abs() < 1e-12);
+        // Crossover (√kp on a unit mass) times the delay grows with the delay but stays
+        // below its value at an infinite one, √600 · L₁.
+        let phase = |l: f64| s.under_delay(l).kp.sqrt() * l;
+        assert!(phase(0.01) < phase(0.03) && phase(0.03) < 600f64.sqrt() * l1);
+        let ten = s.under_delay(0.01);
+        assert!(ten.kp < 0.8 * 600.0, "10 ms already lowers kp: {}", ten.kp);
         let off = SwingSettings {
             delay_margin: 0.0,
             ..s.clone()

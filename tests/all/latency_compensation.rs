@@ -15,12 +15,17 @@ fn compensating_a_20_ms_latency_wins_back_its_cost_and_30_ms_completes() {
         "trot",
         &["mismatch.latency_ticks=10", "controller.latency_s=0.02"],
     );
+    let (_, ten, _) = run_scenario(
+        "trot",
+        &["mismatch.latency_ticks=5", "controller.latency_s=0.01"],
+    );
     let (_, thirty, _) = run_scenario(
         "trot",
         &["mismatch.latency_ticks=15", "controller.latency_s=0.03"],
     );
     for (what, s) in [
         ("no latency", &none),
+        ("10 ms compensated", &ten),
         ("20 ms compensated", &compensated),
         ("30 ms compensated", &thirty),
     ] {
@@ -36,10 +41,17 @@ fn compensating_a_20_ms_latency_wins_back_its_cost_and_30_ms_completes() {
         delayed.status,
         delayed.mean_running_cost
     );
-    // Measured: 0.047 undelayed, a fall at 5.0 s delayed, 0.085 compensated (1.81×; on the
-    // randomised trot's evaluation seeds, `docs/results/latency.md`, the ratio is the
-    // study's), 0.386 at 30 ms (8.2×: on this noise-free trot the swing PD's gains lowered
-    // for the delay cost more than on the randomised trot's seeds).
+    // Measured: 0.047 undelayed, a fall at 5.0 s delayed, 0.041 at 10 ms compensated
+    // (0.88×; the rule that kept full gains up to 17 ms cost 1.8× there on the randomised
+    // trot), 0.086 at 20 ms (1.84×; on the randomised trot's evaluation seeds,
+    // `docs/results/latency.md`, the ratio is the study's), 0.449 at 30 ms (9.6×: on this
+    // noise-free trot the swing PD's gains lowered for the delay cost more than on the
+    // randomised trot's seeds).
+    assert!(
+        ten.mean_running_cost <= 1.5 * base,
+        "10 ms compensated {} vs {base} undelayed",
+        ten.mean_running_cost,
+    );
     assert!(
         compensated.mean_running_cost <= 2.0 * base,
         "compensated {} vs {base} undelayed",
@@ -55,7 +67,7 @@ fn compensating_a_20_ms_latency_wins_back_its_cost_and_30_ms_completes() {
 /// Measured contact with the swing feed-forward and lead (studies/contact.toml's stack)
 /// under 20 ms compensated: a foot predicted on the ground when the command acts counts as
 /// landed, so the stance feet are on the ground for all but a few per cent of their
-/// scheduled steps (0.7 % measured; 37.7 % for the gait clock under the same delay).
+/// scheduled steps (0.9 % measured; 37.7 % for the gait clock under the same delay).
 #[test]
 fn measured_contact_under_a_compensated_20_ms_latency_keeps_its_feet_on_time() {
     let (_, s, _) = run_scenario(
@@ -72,7 +84,7 @@ fn measured_contact_under_a_compensated_20_ms_latency_keeps_its_feet_on_time() {
 }
 
 /// The same stack at 30 ms: the swing PD at full gains rings with 30 ms of dead time in its
-/// loop; with its gains lowered beyond `swing.delay_margin` × kd/kp it completes.
+/// loop; with its gains lowered with the delay (`swing.delay_margin`) it completes.
 #[test]
 fn the_measured_contact_stack_completes_30_ms_with_the_swing_gains_lowered_for_the_delay() {
     let stack = ["mismatch.latency_ticks=15", "controller.latency_s=0.03"];
