@@ -4,6 +4,7 @@
 //! go out as JSON text, which the Python side turns into a dict (so every float is the one
 //! the CLI writes). Every error is a `ValueError` with the CLI's one-line message.
 
+use quadlab::model::legs;
 use std::path::PathBuf;
 
 use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
@@ -347,7 +348,7 @@ impl Simulation {
             .iter()
             .map(|f| {
                 (0..4)
-                    .map(|leg| (0..3).map(|k| f[3 * leg + k]).collect())
+                    .map(|leg| (0..3).map(|k| f[legs::index(leg, k)]).collect())
                     .collect()
             })
             .collect();

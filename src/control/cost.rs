@@ -59,6 +59,7 @@ impl RunningCost {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::legs;
 
     #[test]
     fn zero_when_standing_on_the_reference_with_ideal_forces() {
@@ -66,7 +67,7 @@ mod tests {
         let x = State::from_element(0.3);
         let mut u = Forces::zeros();
         for i in 0..NLEGS {
-            u[3 * i + 2] = 30.0;
+            u[legs::normal(i)] = 30.0;
         }
         assert_eq!(cost.eval(&x, &x, &u), 0.0);
         let mut x2 = x;

@@ -65,6 +65,7 @@ impl DelayCompensator {
 
 #[cfg(test)]
 mod tests {
+    use crate::model::legs;
     use nalgebra::{Matrix3, Vector3};
 
     use super::*;
@@ -103,7 +104,7 @@ mod tests {
         // Forces that carry the weight keep it level.
         let mut u = Forces::zeros();
         for leg in 0..4 {
-            u[3 * leg + 2] = 12.0 * 9.81 / 4.0;
+            u[legs::normal(leg)] = 12.0 * 9.81 / 4.0;
         }
         for _ in 0..10 {
             d.sent(&u);

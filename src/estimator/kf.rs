@@ -22,6 +22,7 @@
 //! touchdown and climbs out over its stance walks the height estimate down by that depth
 //! every step.
 
+use crate::model::legs;
 use crate::range::RangeError;
 use nalgebra::{Cholesky, SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
@@ -152,9 +153,10 @@ impl Kf {
             p[(V + k, V + k)] = 0.25;
         }
         for (i, r) in relative.iter().enumerate() {
-            x.fixed_rows_mut::<3>(F + 3 * i).copy_from(&(p0 + r));
+            x.fixed_rows_mut::<3>(F + legs::start(i))
+                .copy_from(&(p0 + r));
             for k in 0..3 {
-                p[(F + 3 * i + k, F + 3 * i + k)] = 1e-6;
+                p[(F + legs::index(i, k), F + legs::index(i, k))] = 1e-6;
             }
         }
         Self {
@@ -177,7 +179,7 @@ impl Kf {
 
     /// Foot `i`'s position (m).
     pub fn foot(&self, i: usize) -> Vector3<f64> {
-        self.x.fixed_rows::<3>(F + 3 * i).into()
+        self.x.fixed_rows::<3>(F + legs::start(i)).into()
     }
 
     /// Foot trust at time `t` from each leg's progress through its scheduled stance
@@ -232,7 +234,7 @@ impl Kf {
         for (i, t) in trust.iter().enumerate() {
             let q = s.process_foot.powi(2) * dt * (1.0 + (1.0 - t) * s.untrusted_scale);
             for k in 0..3 {
-                self.p[(F + 3 * i + k, F + 3 * i + k)] += q;
+                self.p[(F + legs::index(i, k), F + legs::index(i, k))] += q;
             }
         }
     }
@@ -240,7 +242,7 @@ impl Kf {
     /// Moves each foot's position by `d` (world): a planted foot's centre as it rolls.
     pub fn roll_feet(&mut self, d: &[Vector3<f64>; 4]) {
         for (i, d) in d.iter().enumerate() {
-            let mut f = self.x.fixed_rows_mut::<3>(F + 3 * i);
+            let mut f = self.x.fixed_rows_mut::<3>(F + legs::start(i));
             f += d;
         }
     }
@@ -254,7 +256,7 @@ impl Kf {
                 continue;
             }
             let scale = 1.0 + (1.0 - m.trust) * s.untrusted_scale;
-            let fi = F + 3 * i;
+            let fi = F + legs::start(i);
             // H: rows 0–2 pick fᵢ − p, rows 3–5 pick v, row 6 picks fᵢ,z. P Hᵀ (18 × 7).
             let mut pht = SMatrix::<f64, NS, 7>::zeros();
             for r in 0..NS {

@@ -22,6 +22,7 @@
 //! `−(D_min − D)(q̇ − q̇_ref)` on joints whose nominal damping `D` is below `D_min`
 //! (`joint_damping`; nothing on the A1, whose joints have 1 N·m·s/rad).
 
+use crate::model::legs;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -121,7 +122,7 @@ pub fn swing_feedforward(
 
 /// Whether a joint of `leg` has less nominal damping than `D_min`.
 fn lacks_damping(settings: &LegDynamicsSettings, state: &RobotState, leg: usize) -> bool {
-    (0..3).any(|k| state.joint_damping[3 * leg + k] < settings.joint_damping)
+    (0..3).any(|k| state.joint_damping[legs::index(leg, k)] < settings.joint_damping)
 }
 
 /// The joint speeds of `leg` that move its foot at `v_foot` (world) under a trunk moving at
@@ -148,7 +149,7 @@ fn add_damping_floor(
     qd_ref: &Vector3<f64>,
 ) {
     for k in 0..3 {
-        let j = 3 * leg + k;
+        let j = legs::index(leg, k);
         let missing = settings.joint_damping - state.joint_damping[j];
         if missing > 0.0 {
             tau[k] -= missing * (state.joint_velocities[j] - qd_ref[k]);
@@ -180,7 +181,7 @@ fn at_speeds(
     qd_ref: &Vector3<f64>,
 ) -> Vector3<f64> {
     Vector3::from_fn(|k, _| {
-        let j = 3 * leg + k;
+        let j = legs::index(leg, k);
         state.joint_bias[j]
             + state.joint_damping[j] * qd_ref[k]
             + state.joint_frictionloss[j] * (qd_ref[k] / settings.friction_velocity).tanh()
@@ -189,7 +190,7 @@ fn at_speeds(
 
 /// The bias forces `C(q, q̇)` of `leg` alone (what swing legs get).
 pub fn bias(state: &RobotState, leg: usize) -> Vector3<f64> {
-    Vector3::from_fn(|k, _| state.joint_bias[3 * leg + k])
+    Vector3::from_fn(|k, _| state.joint_bias[legs::index(leg, k)])
 }
 
 #[cfg(test)]

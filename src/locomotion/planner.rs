@@ -2,6 +2,7 @@
 //! per-tick inputs (contact schedule `C(i)`, levers `ϑ(i)`) and, every physics step, into
 //! the legs' joint torques (stance `−Jᵀ f`, swing Cartesian PD).
 
+use crate::model::legs;
 use nalgebra::Vector3;
 
 use super::contact::{ContactSource, ContactTracker, LegContact};
@@ -370,7 +371,10 @@ impl LegPlanner {
             self.was_stance[leg] = scheduled[leg];
             let tau = if command.stance[leg] {
                 let f = leg_force(forces, leg);
-                command.forces.fixed_rows_mut::<3>(3 * leg).copy_from(&f);
+                command
+                    .forces
+                    .fixed_rows_mut::<3>(legs::start(leg))
+                    .copy_from(&f);
                 command.swing_targets[leg] = foot.position;
                 stance_torques(&foot.jacobian, &f)
                     + feedforward(
@@ -393,7 +397,8 @@ impl LegPlanner {
                 let foot_velocity = match self.swing.foot_velocity {
                     FootVelocity::World => foot.velocity,
                     FootVelocity::Encoders => {
-                        let qd = Vector3::from_fn(|k, _| state.joint_velocities[3 * leg + k]);
+                        let qd =
+                            Vector3::from_fn(|k, _| state.joint_velocities[legs::index(leg, k)]);
                         foot.jacobian * qd
                             + plan.velocity_des
                             + plan.omega_des.cross(&(foot.position - state.com_position))
@@ -415,9 +420,9 @@ impl LegPlanner {
                     ),
                 )
             };
-            let limits = &self.torque_limits[3 * leg..3 * leg + 3];
+            let limits = &self.torque_limits[legs::range(leg)];
             let tau = clamp_torques(tau, limits.try_into().expect("three joints per leg"));
-            command.torques[3 * leg..3 * leg + 3].copy_from_slice(tau.as_slice());
+            command.torques[legs::range(leg)].copy_from_slice(tau.as_slice());
         }
         command
     }

@@ -11,6 +11,7 @@
 //! `ϑ = [r₁ … r₄]` world-frame levers from the CoM to the feet and the full rotation
 //! `R = Rz(ψ) Ry(θ) Rx(φ)`. The explicit Euler step is `Φ(δ, x, ϑ, u) = x + δ f(x, ϑ, u)`.
 
+use crate::model::legs;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 use super::params::SrbParams;
@@ -65,7 +66,7 @@ pub fn block(x: &State, offset: usize) -> Vector3<f64> {
 
 /// Force of leg `leg` in `u`.
 pub fn leg_force(u: &Forces, leg: usize) -> Vector3<f64> {
-    u.fixed_rows::<3>(3 * leg).into_owned()
+    u.fixed_rows::<3>(legs::start(leg)).into_owned()
 }
 
 /// Builds a state from its four blocks.
@@ -171,8 +172,9 @@ impl SrbModel {
         let inv_mass = Matrix3::identity() / self.params.mass;
         let i_inv_rt = self.inertia_inv * r.transpose();
         for (i, lever) in levers.iter().enumerate() {
-            dfdu.fixed_view_mut::<3, 3>(V, 3 * i).copy_from(&inv_mass);
-            dfdu.fixed_view_mut::<3, 3>(OMEGA, 3 * i)
+            dfdu.fixed_view_mut::<3, 3>(V, legs::start(i))
+                .copy_from(&inv_mass);
+            dfdu.fixed_view_mut::<3, 3>(OMEGA, legs::start(i))
                 .copy_from(&(i_inv_rt * skew(lever)));
         }
         Linearization {
@@ -305,7 +307,7 @@ mod tests {
         ];
         let mut u = Forces::zeros();
         for i in 0..NLEGS {
-            u[3 * i + 2] = mg4;
+            u[legs::normal(i)] = mg4;
         }
         let x = state(
             Vector3::new(0.0, 0.0, 0.27),

@@ -9,6 +9,7 @@
 use super::visual::{BodyPose, Geom, Shape, Visual};
 use super::{FootState, LegCommand, Plant, PlantError, RobotState};
 use crate::model::friction::project_to_cone;
+use crate::model::legs;
 use crate::model::params::SrbParams;
 use crate::model::rotation::rotation_zyx;
 use crate::model::srb::{self, leg_force, Forces, SrbModel, State, NLEGS};
@@ -104,7 +105,7 @@ impl RigidBodyPlant {
         for leg in 0..NLEGS {
             if stance[leg] {
                 let f = self.project(leg_force(forces, leg));
-                u.fixed_rows_mut::<3>(3 * leg).copy_from(&f);
+                u.fixed_rows_mut::<3>(legs::start(leg)).copy_from(&f);
             }
         }
         self.previous_feet = self.feet;

@@ -275,6 +275,7 @@ fn median(v: &mut [f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::legs;
 
     #[test]
     fn the_learning_tick_learns_and_the_frozen_one_does_not() {
@@ -295,7 +296,7 @@ mod tests {
             assert_eq!(l.updates, before.1.updates + 3, "{model:?} learning");
             assert!(l.parameter_change > 0.0, "{model:?} learning");
             // The plan supports the body: total vertical force within 30 % of m g.
-            let fz: f64 = (0..4).map(|leg| out.forces[0][3 * leg + 2]).sum();
+            let fz: f64 = (0..4).map(|leg| out.forces[0][legs::normal(leg)]).sum();
             let mg = a1_params().mass * 9.81;
             assert!((fz / mg - 1.0).abs() < 0.3, "{model:?}: Σ fz = {fz}");
         }

@@ -1,5 +1,6 @@
 //! Run metrics, accumulated per MPC tick, and the summary a run writes.
 
+use crate::model::legs;
 use serde::{Deserialize, Serialize};
 
 use crate::locomotion::reference::Command;
@@ -307,7 +308,7 @@ impl Metrics {
     ) {
         for leg in 0..4 {
             if stance[leg] && !sensed[leg] {
-                self.force_without_contact += forces[3 * leg + 2].max(0.0) * dt;
+                self.force_without_contact += forces[legs::normal(leg)].max(0.0) * dt;
             }
         }
     }

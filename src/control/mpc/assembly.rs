@@ -5,6 +5,7 @@
 //! foot the friction rows (pyramid: `±f_x − μ f_z ≤ 0`, `±f_y − μ f_z ≤ 0`) and
 //! `f_z ≤ f_max`, then (cone model) one second-order cone `(μ f_z, f_x, f_y)` per stance foot.
 
+use crate::model::legs;
 use nalgebra::Vector3;
 
 use super::settings::{FrictionModel, MpcSettings};
@@ -107,7 +108,7 @@ pub(super) fn walk_a(
                 for r in 0..NX {
                     for k in 0..3 {
                         if input_jacobian_mask(r, k) {
-                            sink(row0 + r, col + k, -l.dfdu[(r, 3 * leg + k)]);
+                            sink(row0 + r, col + k, -l.dfdu[(r, legs::index(leg, k))]);
                         }
                     }
                 }

@@ -30,6 +30,7 @@ mod stages;
 mod terminal;
 mod warm_start;
 
+use crate::model::legs;
 use std::collections::HashMap;
 use std::rc::Rc;
 use std::time::Instant;
@@ -333,7 +334,9 @@ impl Mpc {
                     let f =
                         project_force(Vector3::new(z[col], z[col + 1], z[col + 2]), &self.settings);
                     step = step.max((f - leg_force(&forces[i], leg)).abs().max());
-                    forces[i].fixed_rows_mut::<3>(3 * leg).copy_from(&f);
+                    forces[i]
+                        .fixed_rows_mut::<3>(legs::start(leg))
+                        .copy_from(&f);
                 }
             }
         }

@@ -9,6 +9,7 @@ use super::stages::fill_stages;
 use super::{Mpc, MpcError};
 use crate::control::qp::{QpSettings, QpSolver, QpStatus};
 use crate::control::riccati::{RiccatiSettings, RiccatiStatus};
+use crate::model::legs;
 use crate::model::srb::{Forces, State, NX};
 
 impl Mpc {
@@ -77,7 +78,7 @@ impl Mpc {
         for (i, u) in self.riccati.forces().iter().enumerate() {
             for (leg, col) in layout.force_col[i].iter().enumerate() {
                 if let Some(col) = *col {
-                    self.z[col..col + 3].copy_from_slice(&u.as_slice()[3 * leg..3 * leg + 3]);
+                    self.z[col..col + 3].copy_from_slice(&u.as_slice()[legs::range(leg)]);
                 }
             }
         }

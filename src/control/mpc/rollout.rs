@@ -1,6 +1,7 @@
 //! Open-loop rollouts of the SRB model and the static force split.
 
 use super::*;
+use crate::model::legs;
 
 /// Forces that split `m g` equally among the stance feet.
 pub fn static_forces(contacts: &[bool; NLEGS], weight: f64) -> Forces {
@@ -9,7 +10,7 @@ pub fn static_forces(contacts: &[bool; NLEGS], weight: f64) -> Forces {
     if n > 0 {
         for leg in 0..NLEGS {
             if contacts[leg] {
-                u[3 * leg + 2] = weight / n as f64;
+                u[legs::normal(leg)] = weight / n as f64;
             }
         }
     }

@@ -6,6 +6,7 @@
 
 use super::assembly::Layout;
 use crate::control::riccati::Stage;
+use crate::model::legs;
 use crate::model::srb::{Forces, Linearization, State, NX};
 
 /// For each force column of the sparse layout: its step and its entry in that step's
@@ -23,7 +24,7 @@ impl ForceOwners {
             for (leg, col) in row.iter().enumerate() {
                 if let Some(col) = *col {
                     for k in 0..3 {
-                        owner[col - off + k] = (i, 3 * leg + k);
+                        owner[col - off + k] = (i, legs::index(leg, k));
                     }
                 }
             }
@@ -69,7 +70,7 @@ pub(super) fn fill_stages(
         for (leg, col) in layout.force_col[i].iter().enumerate() {
             if let Some(col) = *col {
                 for k in 0..3 {
-                    st.r_lin[3 * leg + k] = q[col + k];
+                    st.r_lin[legs::index(leg, k)] = q[col + k];
                 }
             }
         }

@@ -2,6 +2,7 @@
 //! it keeps for the next tick.
 
 use super::{rollout_into, static_forces, Mpc, MpcInput, MpcOutput};
+use crate::model::legs;
 use crate::model::srb::NLEGS;
 
 impl Mpc {
@@ -31,7 +32,7 @@ impl Mpc {
             };
             for leg in 0..NLEGS {
                 if !contacts[i][leg] {
-                    u.fixed_rows_mut::<3>(3 * leg).fill(0.0);
+                    u.fixed_rows_mut::<3>(legs::start(leg)).fill(0.0);
                 }
             }
             u

@@ -4,6 +4,7 @@
 //! number of stance-force entries.
 
 use super::*;
+use crate::model::legs;
 
 /// A stage in its compact form, built once per solve.
 #[derive(Clone, Debug)]
@@ -52,7 +53,7 @@ impl Compact {
         for leg in 0..NLEGS {
             if st.stance[leg] {
                 for k in 0..3 {
-                    self.cols[self.nu] = 3 * leg + k;
+                    self.cols[self.nu] = legs::index(leg, k);
                     self.nu += 1;
                 }
             }

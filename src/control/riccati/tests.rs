@@ -1,6 +1,7 @@
 //! The solver against closed-form answers and the Clarabel formulation.
 
 use super::*;
+use crate::model::legs;
 
 /// One stage, one foot, `x = u` (A unused, B picks the foot's force): the QP is
 /// `min ½‖u − t‖²` over the pyramid, whose answer is known in closed form.
@@ -135,7 +136,7 @@ fn two_feet() -> Stage {
     st.stance[3] = true;
     let feet = [(0, [0.2, 0.1, -0.3]), (3, [-0.2, -0.1, -0.3])];
     for (leg, r) in feet {
-        let o = 3 * leg;
+        let o = legs::start(leg);
         for k in 0..3 {
             st.b[(k, o + k)] = 1.0;
         }

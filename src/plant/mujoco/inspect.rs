@@ -1,6 +1,7 @@
 //! The model's facts for `quadlab inspect` and tests: bodies and masses, joints, actuators,
 //! feet, contacts.
 
+use crate::model::legs;
 use std::path::PathBuf;
 
 use mujoco_rs::mujoco_c::mjtJoint;
@@ -108,8 +109,8 @@ impl MujocoPlant {
                 (
                     name_of(MjtObjBase::mjOBJ_ACTUATOR, a),
                     format!("{}_{}", LEG_NAMES[leg], JOINT_SUFFIXES[k]),
-                    self.actuator_kinds[3 * leg + k],
-                    self.torque_limits[3 * leg + k],
+                    self.actuator_kinds[legs::index(leg, k)],
+                    self.torque_limits[legs::index(leg, k)],
                 )
             })
             .collect();

@@ -12,6 +12,7 @@
 //! mismatch, [`state`] extracts the plain state, [`inspect`] lists the model's facts,
 //! [`geometry`] gives the drawing geometry and body poses.
 
+use crate::model::legs;
 use std::path::{Path, PathBuf};
 
 use mujoco_rs::mujoco_c::{mjtJoint, mjtTrn};
@@ -224,7 +225,7 @@ impl MujocoPlant {
                         message: format!("joint `{name}` is not a hinge"),
                     });
                 }
-                joint_ids[3 * leg + k] = joint;
+                joint_ids[legs::index(leg, k)] = joint;
                 qpos[k] = model.jnt_qposadr()[joint] as usize;
                 dof[k] = model.jnt_dofadr()[joint] as usize;
                 let act = (0..model.ffi().nu as usize)
@@ -237,11 +238,16 @@ impl MujocoPlant {
                         message: format!("no actuator drives joint `{name}`"),
                     })?;
                 let (kind, [lo, hi]) = actuators::torque_source(&mut model, act, &name, &path)?;
-                actuator_kinds[3 * leg + k] = kind;
-                torque_limits[3 * leg + k] = [lo, hi];
+                actuator_kinds[legs::index(leg, k)] = kind;
+                torque_limits[legs::index(leg, k)] = [lo, hi];
                 actuator[k] = act;
             }
-            let foot = feet::find(&model, leg_name, joint_ids[3 * leg + 2], &path)?;
+            let foot = feet::find(
+                &model,
+                leg_name,
+                joint_ids[legs::index(leg, legs::KNEE)],
+                &path,
+            )?;
             legs.push(LegBinding {
                 qpos,
                 dof,
@@ -356,7 +362,7 @@ impl MujocoPlant {
         let ctrl = self.data.ctrl_mut();
         for (leg, binding) in self.legs.iter().enumerate() {
             for k in 0..3 {
-                let j = 3 * leg + k;
+                let j = legs::index(leg, k);
                 let [lo, hi] = speed_limited(self.torque_limits[j], qd[j], self.motor_speed_limit);
                 ctrl[binding.actuator[k]] = torques[j].clamp(lo, hi);
             }
@@ -450,7 +456,7 @@ impl MujocoPlant {
         qpos[free + 3..free + 7].copy_from_slice(quaternion);
         for (leg, binding) in self.legs.iter().enumerate() {
             for k in 0..3 {
-                qpos[binding.qpos[k]] = joints[3 * leg + k];
+                qpos[binding.qpos[k]] = joints[legs::index(leg, k)];
             }
         }
     }

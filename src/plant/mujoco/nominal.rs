@@ -4,6 +4,7 @@
 //! `mj_comPos`, `mj_comVel`, `mj_rne`), so on the nominal plant and the true state it gives
 //! bit-identical numbers.
 
+use crate::model::legs;
 use std::path::Path;
 
 use super::MujocoPlant;
@@ -34,7 +35,7 @@ impl RobotModel for NominalModel {
         qvel[dof + 3..dof + 6].copy_from_slice(base.omega_body.as_slice());
         for (leg, b) in m.legs.iter().enumerate() {
             for k in 0..3 {
-                qvel[b.dof[k]] = base.joint_velocities[3 * leg + k];
+                qvel[b.dof[k]] = base.joint_velocities[legs::index(leg, k)];
             }
         }
         // SAFETY: model and data belong together and are valid; these are the stages of

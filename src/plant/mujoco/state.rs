@@ -1,5 +1,6 @@
 //! State extraction: the plain [`RobotState`] read from `mjData` after every step.
 
+use crate::model::legs;
 use nalgebra::{Matrix3, Vector3};
 
 use super::feet::FootPoint;
@@ -68,11 +69,11 @@ impl MujocoPlant {
         };
         for (leg, b) in self.legs.iter().enumerate() {
             for k in 0..3 {
-                state.joint_positions[3 * leg + k] = qpos[b.qpos[k]];
-                state.joint_velocities[3 * leg + k] = qvel[b.dof[k]];
-                state.joint_bias[3 * leg + k] = bias[b.dof[k]];
-                state.joint_damping[3 * leg + k] = damping[b.dof[k]];
-                state.joint_frictionloss[3 * leg + k] = frictionloss[b.dof[k]];
+                state.joint_positions[legs::index(leg, k)] = qpos[b.qpos[k]];
+                state.joint_velocities[legs::index(leg, k)] = qvel[b.dof[k]];
+                state.joint_bias[legs::index(leg, k)] = bias[b.dof[k]];
+                state.joint_damping[legs::index(leg, k)] = damping[b.dof[k]];
+                state.joint_frictionloss[legs::index(leg, k)] = frictionloss[b.dof[k]];
             }
         }
         for (leg, b) in self.legs.iter().enumerate() {

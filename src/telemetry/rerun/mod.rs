@@ -23,6 +23,7 @@ mod estimate;
 mod read;
 mod statics;
 
+use crate::model::legs;
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
@@ -378,7 +379,7 @@ impl RerunSink {
                 self.scalar(
                     format!("plots/torques/{name}_{joint}"),
                     t,
-                    r.torques[3 * leg + k],
+                    r.torques[legs::index(leg, k)],
                 );
             }
         }
