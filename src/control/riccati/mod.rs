@@ -200,24 +200,62 @@ impl RiccatiSolver {
         u_start: &[Forces],
         settings: &RiccatiSettings,
     ) -> RiccatiOutcome {
-        let n = stages.len();
-        self.resize(n);
+        self.resize(stages.len());
         let (mu, d) = (settings.mu, d_bounds(settings.f_max));
+        let m = self.start(stages, u_start, settings, &d);
+        let mut status = RiccatiStatus::MaxIterations;
+        let mut iterations = 0;
+        for _ in 0..settings.max_iterations {
+            self.rollout(stages);
+            let (gap, verdict) = self.check(stages, settings, &d, m);
+            if let Some(verdict) = verdict {
+                status = verdict;
+                break;
+            }
+            iterations += 1;
+            if !self.factor(stages, mu) {
+                status = RiccatiStatus::NumericalError;
+                break;
+            }
+            self.newton_step(mu, settings.barrier, gap, m);
+        }
+        if status != RiccatiStatus::Solved {
+            self.rollout(stages);
+        }
+        for i in 0..stages.len() {
+            let c = &self.compact[i];
+            self.forces[i].as_mut_slice().fill(0.0);
+            for j in 0..c.nu {
+                self.forces[i][c.cols[j]] = self.u[i][j];
+            }
+        }
+        RiccatiOutcome { status, iterations }
+    }
+
+    /// The start: each stage's compact columns, its forces from `u_start` and strictly
+    /// interior slacks and multipliers; returns the number of inequality rows `m`.
+    fn start(
+        &mut self,
+        stages: &[Stage],
+        u_start: &[Forces],
+        settings: &RiccatiSettings,
+        d: &[f64; ROWS_PER_FOOT],
+    ) -> usize {
         let start_complementarity = if settings.barrier > 0.0 {
             settings.barrier.min(1.0)
         } else {
             1.0
         };
         let mut m = 0usize;
-        for i in 0..n {
-            self.compact[i].build(&stages[i]);
+        for (i, stage) in stages.iter().enumerate() {
+            self.compact[i].build(stage);
             let c = &self.compact[i];
             for j in 0..c.nu {
                 self.u[i][j] = u_start[i][c.cols[j]];
             }
             for f in 0..c.nu / 3 {
                 m += ROWS_PER_FOOT;
-                let df = d_times(&self.u[i][3 * f..3 * f + 3], mu);
+                let df = d_times(&self.u[i][3 * f..3 * f + 3], settings.mu);
                 for (j, row) in foot_rows(f).enumerate() {
                     // A strictly interior slack and unit complementarity `s λ = 1` (this
                     // start took 13 % fewer iterations than λ = 1 on the test problems).
@@ -229,94 +267,88 @@ impl RiccatiSolver {
                 }
             }
         }
+        m
+    }
+
+    /// The residuals at the current iterate (after its rollout): the mean complementarity
+    /// `gap`, and `Solved` or `NumericalError` when the iteration is to stop.
+    fn check(
+        &mut self,
+        stages: &[Stage],
+        settings: &RiccatiSettings,
+        d: &[f64; ROWS_PER_FOOT],
+        m: usize,
+    ) -> (f64, Option<RiccatiStatus>) {
+        let (grad_scale, objective) = self.dual_residual(stages, settings.mu);
+        let (rp_max, gap) = self.primal_residual_and_gap(settings.mu, d, m);
+        let rd_max = self
+            .rd
+            .iter()
+            .flat_map(|r| r.iter())
+            .fold(0.0f64, |a, v| a.max(v.abs()));
+        if !(rd_max.is_finite() && rp_max.is_finite() && gap.is_finite()) {
+            return (gap, Some(RiccatiStatus::NumericalError));
+        }
+        let tol = settings.tolerance;
+        // Clarabel's tests: residuals relative to their scale, and the duality gap
+        // `sᵀλ` absolute or relative to the objective.
+        let total_gap = gap * m as f64;
+        let gap_ok = if settings.barrier > 0.0 {
+            self.centred(settings.barrier, 0.1)
+        } else {
+            total_gap <= tol || total_gap <= tol * objective.abs()
+        };
         let scale_d = settings.f_max.max(1.0);
-        let mut status = RiccatiStatus::MaxIterations;
-        let mut iterations = 0;
-        for _ in 0..settings.max_iterations {
-            self.rollout(stages);
-            let (grad_scale, objective) = self.dual_residual(stages, mu);
-            let (rp_max, gap) = self.primal_residual_and_gap(mu, &d, m);
-            let rd_max = self
-                .rd
-                .iter()
-                .flat_map(|r| r.iter())
-                .fold(0.0f64, |a, v| a.max(v.abs()));
-            if !(rd_max.is_finite() && rp_max.is_finite() && gap.is_finite()) {
-                status = RiccatiStatus::NumericalError;
-                break;
-            }
-            let tol = settings.tolerance;
-            // Clarabel's tests: residuals relative to their scale, and the duality gap
-            // `sᵀλ` absolute or relative to the objective.
-            let total_gap = gap * m as f64;
-            let gap_ok = if settings.barrier > 0.0 {
-                self.centred(settings.barrier, 0.1)
-            } else {
-                total_gap <= tol || total_gap <= tol * objective.abs()
-            };
-            if rd_max <= tol * (1.0 + grad_scale) && rp_max <= tol * scale_d && gap_ok {
-                status = RiccatiStatus::Solved;
-                break;
-            }
-            iterations += 1;
-            if !self.factor(stages, mu) {
-                status = RiccatiStatus::NumericalError;
-                break;
-            }
-            let tau = settings.barrier;
-            if tau > 0.0 && gap < 10.0 * tau {
-                // Near the barrier's point of the central path: plain Newton centring on
-                // `s λ = τ` (no predictor), which converges quadratically there.
-                self.affine.iter_mut().for_each(|r| *r = Rows::default());
-                let affine = std::mem::take(&mut self.affine);
-                self.direction(mu, Some((&affine, tau)));
-                self.affine = affine;
-            } else {
-                // Predictor: the affine-scaling direction (target complementarity 0).
-                self.direction(mu, None);
-                let alpha_aff = self.step_to_boundary(1.0);
-                let mut mu_aff = 0.0;
-                for i in 0..n {
-                    let (r, dr) = (&self.rows[i], &self.drows[i]);
-                    for j in 0..ROWS_PER_FOOT * self.compact[i].nu / 3 {
-                        mu_aff += (r.s[j] + alpha_aff * dr.s[j])
-                            * (r.lambda[j] + alpha_aff * dr.lambda[j]);
-                    }
-                }
-                let sigma = if m > 0 {
-                    (mu_aff / m as f64 / gap).clamp(0.0, 1.0).powi(3)
-                } else {
-                    0.0
-                };
-                // Corrector: centring plus the second-order term of the predictor.
-                let mut affine = std::mem::take(&mut self.affine);
-                affine.copy_from_slice(&self.drows);
-                self.direction(mu, Some((&affine, (sigma * gap).max(tau))));
-                self.affine = affine;
-            }
-            let alpha = self.step_to_boundary(0.99);
+        let solved = rd_max <= tol * (1.0 + grad_scale) && rp_max <= tol * scale_d && gap_ok;
+        (gap, solved.then_some(RiccatiStatus::Solved))
+    }
+
+    /// One interior-point step from the factored KKT system: Mehrotra's predictor and
+    /// corrector (plain Newton centring on `s λ = τ` near the barrier `tau`'s point of the
+    /// central path), then the step to 0.99 of the boundary.
+    fn newton_step(&mut self, mu: f64, tau: f64, gap: f64, m: usize) {
+        let n = self.compact.len();
+        if tau > 0.0 && gap < 10.0 * tau {
+            // Near the barrier's point of the central path: plain Newton centring on
+            // `s λ = τ` (no predictor), which converges quadratically there.
+            self.affine.iter_mut().for_each(|r| *r = Rows::default());
+            let affine = std::mem::take(&mut self.affine);
+            self.direction(mu, Some((&affine, tau)));
+            self.affine = affine;
+        } else {
+            // Predictor: the affine-scaling direction (target complementarity 0).
+            self.direction(mu, None);
+            let alpha_aff = self.step_to_boundary(1.0);
+            let mut mu_aff = 0.0;
             for i in 0..n {
-                let nu = self.compact[i].nu;
-                for j in 0..nu {
-                    self.u[i][j] += alpha * self.du[i][j];
-                }
-                for j in 0..ROWS_PER_FOOT * nu / 3 {
-                    self.rows[i].s[j] += alpha * self.drows[i].s[j];
-                    self.rows[i].lambda[j] += alpha * self.drows[i].lambda[j];
+                let (r, dr) = (&self.rows[i], &self.drows[i]);
+                for j in 0..ROWS_PER_FOOT * self.compact[i].nu / 3 {
+                    mu_aff +=
+                        (r.s[j] + alpha_aff * dr.s[j]) * (r.lambda[j] + alpha_aff * dr.lambda[j]);
                 }
             }
+            let sigma = if m > 0 {
+                (mu_aff / m as f64 / gap).clamp(0.0, 1.0).powi(3)
+            } else {
+                0.0
+            };
+            // Corrector: centring plus the second-order term of the predictor.
+            let mut affine = std::mem::take(&mut self.affine);
+            affine.copy_from_slice(&self.drows);
+            self.direction(mu, Some((&affine, (sigma * gap).max(tau))));
+            self.affine = affine;
         }
-        if status != RiccatiStatus::Solved {
-            self.rollout(stages);
-        }
+        let alpha = self.step_to_boundary(0.99);
         for i in 0..n {
-            let c = &self.compact[i];
-            self.forces[i].as_mut_slice().fill(0.0);
-            for j in 0..c.nu {
-                self.forces[i][c.cols[j]] = self.u[i][j];
+            let nu = self.compact[i].nu;
+            for j in 0..nu {
+                self.u[i][j] += alpha * self.du[i][j];
+            }
+            for j in 0..ROWS_PER_FOOT * nu / 3 {
+                self.rows[i].s[j] += alpha * self.drows[i].s[j];
+                self.rows[i].lambda[j] += alpha * self.drows[i].lambda[j];
             }
         }
-        RiccatiOutcome { status, iterations }
     }
 
     /// `xᵢ` from the forces, exactly on the dynamics.

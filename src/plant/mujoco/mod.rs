@@ -120,6 +120,95 @@ pub struct MujocoPlant {
     scale: RobotScale,
 }
 
+/// The trunk body (`trunk`, Unitree's A1/Go1 naming, else `base`, Go2's), its free
+/// joint's first degree of freedom and first `qpos` entry.
+fn find_trunk(model: &MjModel, path: &Path) -> Result<(usize, usize, usize), PlantError> {
+    let trunk = model
+        .name_to_id(MjtObjBase::mjOBJ_BODY, TRUNK)
+        .or_else(|| model.name_to_id(MjtObjBase::mjOBJ_BODY, "base"))
+        .ok_or_else(|| missing(path, "body", TRUNK))?;
+    let trunk_joint = (0..model.ffi().njnt as usize)
+        .find(|&j| {
+            model.jnt_bodyid()[j] as usize == trunk && model.jnt_type()[j] == mjtJoint::mjJNT_FREE
+        })
+        .ok_or_else(|| PlantError::BadObject {
+            path: path.to_path_buf(),
+            message: format!("body `{TRUNK}` has no free joint"),
+        })?;
+    Ok((
+        trunk,
+        model.jnt_dofadr()[trunk_joint] as usize,
+        model.jnt_qposadr()[trunk_joint] as usize,
+    ))
+}
+
+/// What binding the legs finds: each leg's joints, actuators and foot, and per joint (in
+/// leg-major order) its id, its actuator's kind and its torque limits.
+struct BoundLegs {
+    legs: [LegBinding; 4],
+    joint_ids: [usize; NJOINTS],
+    actuator_kinds: [ActuatorKind; NJOINTS],
+    torque_limits: [[f64; 2]; NJOINTS],
+}
+
+/// Finds each leg's hinge joints `{leg}_{suffix}`, the actuator driving each (a position or
+/// velocity servo becomes a torque source, `actuators::torque_source`) and the foot.
+fn bind_legs(model: &mut MjModel, path: &Path) -> Result<BoundLegs, PlantError> {
+    let mut torque_limits = [[0.0; 2]; NJOINTS];
+    let mut actuator_kinds = [ActuatorKind::Motor; NJOINTS];
+    let mut joint_ids = [0; NJOINTS];
+    let mut bound = Vec::with_capacity(4);
+    for (leg, leg_name) in LEG_NAMES.iter().enumerate() {
+        let mut qpos = [0; 3];
+        let mut dof = [0; 3];
+        let mut actuator = [0; 3];
+        for (k, suffix) in JOINT_SUFFIXES.iter().enumerate() {
+            let name = format!("{leg_name}_{suffix}");
+            let joint = model
+                .name_to_id(MjtObjBase::mjOBJ_JOINT, &name)
+                .ok_or_else(|| missing(path, "joint", &name))?;
+            if model.jnt_type()[joint] != mjtJoint::mjJNT_HINGE {
+                return Err(PlantError::BadObject {
+                    path: path.to_path_buf(),
+                    message: format!("joint `{name}` is not a hinge"),
+                });
+            }
+            joint_ids[legs::index(leg, k)] = joint;
+            qpos[k] = model.jnt_qposadr()[joint] as usize;
+            dof[k] = model.jnt_dofadr()[joint] as usize;
+            let act = (0..model.ffi().nu as usize)
+                .find(|&a| {
+                    model.actuator_trntype()[a] == mjtTrn::mjTRN_JOINT
+                        && model.actuator_trnid()[a][0] as usize == joint
+                })
+                .ok_or_else(|| PlantError::BadObject {
+                    path: path.to_path_buf(),
+                    message: format!("no actuator drives joint `{name}`"),
+                })?;
+            let (kind, [lo, hi]) = actuators::torque_source(model, act, &name, path)?;
+            actuator_kinds[legs::index(leg, k)] = kind;
+            torque_limits[legs::index(leg, k)] = [lo, hi];
+            actuator[k] = act;
+        }
+        let knee = joint_ids[legs::index(leg, legs::KNEE)];
+        let foot = feet::find(model, leg_name, knee, path)?;
+        bound.push(LegBinding {
+            qpos,
+            dof,
+            actuator,
+            foot: foot.point,
+            foot_geom: foot.geom,
+            foot_rule: foot.rule,
+        });
+    }
+    Ok(BoundLegs {
+        legs: bound.try_into().expect("four legs were bound"),
+        joint_ids,
+        actuator_kinds,
+        torque_limits,
+    })
+}
+
 fn missing(path: &Path, kind: &'static str, name: &str) -> PlantError {
     PlantError::MissingObject {
         path: path.to_path_buf(),
@@ -188,76 +277,14 @@ impl MujocoPlant {
                 message: format!("option timestep = {timestep} s must be in (0, 0.1]"),
             });
         }
-        // `trunk` (Unitree's A1/Go1 naming), else `base` (Go2's).
-        let trunk = model
-            .name_to_id(MjtObjBase::mjOBJ_BODY, TRUNK)
-            .or_else(|| model.name_to_id(MjtObjBase::mjOBJ_BODY, "base"))
-            .ok_or_else(|| missing(&path, "body", TRUNK))?;
-        let trunk_joint = (0..model.ffi().njnt as usize)
-            .find(|&j| {
-                model.jnt_bodyid()[j] as usize == trunk
-                    && model.jnt_type()[j] == mjtJoint::mjJNT_FREE
-            })
-            .ok_or_else(|| PlantError::BadObject {
-                path: path.clone(),
-                message: format!("body `{TRUNK}` has no free joint"),
-            })?;
-        let trunk_dof = model.jnt_dofadr()[trunk_joint] as usize;
-        let free_qpos = model.jnt_qposadr()[trunk_joint] as usize;
+        let (trunk, trunk_dof, free_qpos) = find_trunk(&model, &path)?;
         let (key, key_name) = keyframe::choose(&model, keyframe, &path)?;
-
-        let mut torque_limits = [[0.0; 2]; NJOINTS];
-        let mut actuator_kinds = [ActuatorKind::Motor; NJOINTS];
-        let mut joint_ids = [0; NJOINTS];
-        let mut legs = Vec::with_capacity(4);
-        for (leg, leg_name) in LEG_NAMES.iter().enumerate() {
-            let mut qpos = [0; 3];
-            let mut dof = [0; 3];
-            let mut actuator = [0; 3];
-            for (k, suffix) in JOINT_SUFFIXES.iter().enumerate() {
-                let name = format!("{leg_name}_{suffix}");
-                let joint = model
-                    .name_to_id(MjtObjBase::mjOBJ_JOINT, &name)
-                    .ok_or_else(|| missing(&path, "joint", &name))?;
-                if model.jnt_type()[joint] != mjtJoint::mjJNT_HINGE {
-                    return Err(PlantError::BadObject {
-                        path: path.clone(),
-                        message: format!("joint `{name}` is not a hinge"),
-                    });
-                }
-                joint_ids[legs::index(leg, k)] = joint;
-                qpos[k] = model.jnt_qposadr()[joint] as usize;
-                dof[k] = model.jnt_dofadr()[joint] as usize;
-                let act = (0..model.ffi().nu as usize)
-                    .find(|&a| {
-                        model.actuator_trntype()[a] == mjtTrn::mjTRN_JOINT
-                            && model.actuator_trnid()[a][0] as usize == joint
-                    })
-                    .ok_or_else(|| PlantError::BadObject {
-                        path: path.clone(),
-                        message: format!("no actuator drives joint `{name}`"),
-                    })?;
-                let (kind, [lo, hi]) = actuators::torque_source(&mut model, act, &name, &path)?;
-                actuator_kinds[legs::index(leg, k)] = kind;
-                torque_limits[legs::index(leg, k)] = [lo, hi];
-                actuator[k] = act;
-            }
-            let foot = feet::find(
-                &model,
-                leg_name,
-                joint_ids[legs::index(leg, legs::KNEE)],
-                &path,
-            )?;
-            legs.push(LegBinding {
-                qpos,
-                dof,
-                actuator,
-                foot: foot.point,
-                foot_geom: foot.geom,
-                foot_rule: foot.rule,
-            });
-        }
-        let legs: [LegBinding; 4] = legs.try_into().expect("four legs were bound");
+        let BoundLegs {
+            legs,
+            joint_ids,
+            actuator_kinds,
+            torque_limits,
+        } = bind_legs(&mut model, &path)?;
         let sensor_binding = sensors::bind(&model, trunk, &legs, &joint_ids);
         let data = MjData::new(Box::new(model));
         let mut plant = Self {
