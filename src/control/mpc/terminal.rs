@@ -6,6 +6,9 @@ use super::*;
 /// Entries of the Q-function's argument `z = [x̂_N − x_des,N; Σ f_N − m g]`.
 pub const NZ: usize = NX + 3;
 
+/// Where `Σ f − m g` (x, y, z) starts in `z`, after the state error.
+pub const Z_FORCE: usize = NX;
+
 /// `z = [x − x_des; Σ f − m g]`, the terminal cost's argument (`weight` = m g).
 pub fn z_vector(x: &State, x_des: &State, u: &Forces, weight: f64) -> [f64; NZ] {
     let total: Vector3<f64> = (0..NLEGS).map(|i| leg_force(u, i)).sum();
@@ -13,9 +16,9 @@ pub fn z_vector(x: &State, x_des: &State, u: &Forces, weight: f64) -> [f64; NZ] 
     for k in 0..NX {
         z[k] = x[k] - x_des[k];
     }
-    z[NX] = total.x;
-    z[NX + 1] = total.y;
-    z[NX + 2] = total.z - weight;
+    z[Z_FORCE] = total.x;
+    z[Z_FORCE + 1] = total.y;
+    z[Z_FORCE + legs::Z] = total.z - weight;
     z
 }
 

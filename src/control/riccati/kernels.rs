@@ -14,7 +14,7 @@ pub(super) struct Compact {
     /// Full force index of each compact entry.
     pub(super) cols: [usize; NU],
     /// `B` restricted to the stance columns: `b[row][j]`.
-    pub(super) b: Mat12,
+    pub(super) b: XbyU,
     /// Rows of `B` that are not zero.
     pub(super) brows: [usize; NX],
     pub(super) nbrows: usize,
@@ -22,12 +22,12 @@ pub(super) struct Compact {
     /// (a vector whose capacity is kept between solves: no allocation after the first).
     pub(super) e: Vec<(usize, usize, f64)>,
     /// `R` and `r` on the stance entries.
-    pub(super) r: Mat12,
-    pub(super) r_lin: Vec12,
+    pub(super) r: UbyU,
+    pub(super) r_lin: UVec,
     /// `diag(Q)` when `Q` is diagonal (the running cost and the diagonal critic).
-    pub(super) q_diag: Option<Vec12>,
+    pub(super) q_diag: Option<XVec>,
     /// `S` on the stance columns, `s[row][j]`, when it is not zero.
-    pub(super) s: Option<Mat12>,
+    pub(super) s: Option<XbyU>,
 }
 
 impl Default for Compact {
@@ -35,12 +35,12 @@ impl Default for Compact {
         Self {
             nu: 0,
             cols: [0; NU],
-            b: [[0.0; NX]; NX],
+            b: [[0.0; NU]; NX],
             brows: [0; NX],
             nbrows: 0,
             e: Vec::new(),
-            r: [[0.0; NX]; NX],
-            r_lin: [0.0; NX],
+            r: [[0.0; NU]; NU],
+            r_lin: ZERO_U,
             q_diag: None,
             s: None,
         }
@@ -83,7 +83,7 @@ impl Compact {
         }
         let any_s = (0..nu).any(|j| (0..NX).any(|r| st.s[(r, self.cols[j])] != 0.0));
         self.s = any_s.then(|| {
-            let mut s = [[0.0; NX]; NX];
+            let mut s: XbyU = [[0.0; NU]; NX];
             for (r, row) in s.iter_mut().enumerate() {
                 for j in 0..nu {
                     row[j] = st.s[(r, self.cols[j])];
@@ -102,7 +102,7 @@ impl Compact {
     }
 
     /// `y = A x`.
-    pub(super) fn a_times(&self, x: &Vec12) -> Vec12 {
+    pub(super) fn a_times(&self, x: &XVec) -> XVec {
         let mut y = *x;
         for &(r, c, v) in &self.e {
             y[r] += v * x[c];
@@ -111,7 +111,7 @@ impl Compact {
     }
 
     /// `y = Aᵀ x`.
-    pub(super) fn at_times(&self, x: &Vec12) -> Vec12 {
+    pub(super) fn at_times(&self, x: &XVec) -> XVec {
         let mut y = *x;
         for &(r, c, v) in &self.e {
             y[c] += v * x[r];
@@ -120,7 +120,7 @@ impl Compact {
     }
 
     /// `y = B u` (compact `u`).
-    pub(super) fn b_times(&self, u: &Vec12) -> Vec12 {
+    pub(super) fn b_times(&self, u: &UVec) -> XVec {
         let mut y = [0.0; NX];
         for &row in &self.brows[..self.nbrows] {
             y[row] = (0..self.nu).map(|j| self.b[row][j] * u[j]).sum();
@@ -129,8 +129,8 @@ impl Compact {
     }
 
     /// `y = Bᵀ x` (compact `y`).
-    pub(super) fn bt_times(&self, x: &Vec12) -> Vec12 {
-        let mut y = [0.0; NX];
+    pub(super) fn bt_times(&self, x: &XVec) -> UVec {
+        let mut y = ZERO_U;
         for &row in &self.brows[..self.nbrows] {
             for j in 0..self.nu {
                 y[j] += self.b[row][j] * x[row];
@@ -162,21 +162,21 @@ impl Default for Rows {
 /// `K Δx = −L⁻ᵀ (Y Δx)`, `Kᵀ h = −Yᵀ (L⁻¹ h)` and `Kᵀ H_ux = −Yᵀ Y`.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Factor {
-    pub(super) l: Mat12,
-    pub(super) y: Mat12,
+    pub(super) l: UbyU,
+    pub(super) y: UbyX,
 }
 
 impl Default for Factor {
     fn default() -> Self {
         Self {
-            l: [[0.0; NX]; NX],
-            y: [[0.0; NX]; NX],
+            l: [[0.0; NU]; NU],
+            y: [[0.0; NX]; NU],
         }
     }
 }
 
 /// In-place Cholesky `H = L Lᵀ` of the leading `n × n` block; false if not positive definite.
-pub(super) fn cholesky(h: &mut Mat12, n: usize) -> bool {
+pub(super) fn cholesky(h: &mut UbyU, n: usize) -> bool {
     for j in 0..n {
         let mut d = h[j][j];
         for k in 0..j {
@@ -199,7 +199,7 @@ pub(super) fn cholesky(h: &mut Mat12, n: usize) -> bool {
 }
 
 /// Solves `L x = b` in place on the first `n` entries.
-pub(super) fn lower_solve(l: &Mat12, n: usize, x: &mut Vec12) {
+pub(super) fn lower_solve(l: &UbyU, n: usize, x: &mut UVec) {
     for i in 0..n {
         let mut v = x[i];
         for k in 0..i {
@@ -210,7 +210,7 @@ pub(super) fn lower_solve(l: &Mat12, n: usize, x: &mut Vec12) {
 }
 
 /// Solves `Lᵀ x = b` in place on the first `n` entries.
-pub(super) fn upper_solve(l: &Mat12, n: usize, x: &mut Vec12) {
+pub(super) fn upper_solve(l: &UbyU, n: usize, x: &mut UVec) {
     for i in (0..n).rev() {
         let mut v = x[i];
         for k in i + 1..n {
@@ -225,12 +225,12 @@ pub(super) fn upper_solve(l: &Mat12, n: usize, x: &mut Vec12) {
 pub(super) fn back_stage<const NU: usize>(
     c: &Compact,
     f: &Factor,
-    rho: &Vec12,
-    p: &mut Vec12,
+    rho: &UVec,
+    p: &mut XVec,
     first: bool,
-) -> Vec12 {
+) -> UVec {
     let btp = c.bt_times(p);
-    let mut half: Vec12 = [0.0; NX];
+    let mut half = ZERO_U;
     for j in 0..NU {
         half[j] = rho[j] + btp[j];
     }
@@ -257,15 +257,15 @@ pub(super) fn back_stage<const NU: usize>(
 pub(super) fn forward_stage<const NU: usize>(
     c: &Compact,
     f: &Factor,
-    du: &mut Vec12,
-    dx: &mut Vec12,
+    du: &mut UVec,
+    dx: &mut XVec,
     first: bool,
 ) {
     if first {
         *dx = c.b_times(du);
         return;
     }
-    let mut fb: Vec12 = [0.0; NX];
+    let mut fb = ZERO_U;
     for j in 0..NU {
         fb[j] = (0..NX).map(|col| f.y[j][col] * dx[col]).sum::<f64>();
     }
@@ -285,11 +285,11 @@ pub(super) fn forward_stage<const NU: usize>(
 /// replaces `p` by `Q_{i−1} + Aᵀ P A − Yᵀ Y` (unless this is the first stage; `q_prev` is
 /// `Q_{i−1}` with its diagonal when it is diagonal).
 pub(super) fn factor_stage<const NU: usize>(
-    p: &mut Mat12,
+    p: &mut XbyX,
     c: &Compact,
     rows: &Rows,
     f: &mut Factor,
-    q_prev: Option<(&Mat, Option<&Vec12>)>,
+    q_prev: Option<(&Mat, Option<&XVec>)>,
     mu: f64,
 ) -> bool {
     debug_assert_eq!(c.nu, NU);
@@ -387,7 +387,7 @@ pub(super) fn factor_stage<const NU: usize>(
     }
     let y = &mut f.y;
     for j in 0..NU {
-        let mut row: Vec12 = std::array::from_fn(|col| hux[col][j]);
+        let mut row: XVec = std::array::from_fn(|col| hux[col][j]);
         for k in 0..j {
             let l = f.l[j][k];
             for col in 0..NX {
@@ -407,7 +407,7 @@ pub(super) fn factor_stage<const NU: usize>(
             atp[col][c2] += e * p[t][c2];
         }
     }
-    let pa: Mat12 = std::array::from_fn(|r| std::array::from_fn(|c2| atp[c2][r]));
+    let pa: XbyX = std::array::from_fn(|r| std::array::from_fn(|c2| atp[c2][r]));
     let mut next = pa;
     for &(t, col, e) in &c.e {
         for c2 in 0..NX {

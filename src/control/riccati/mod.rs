@@ -114,11 +114,18 @@ pub struct RiccatiOutcome {
     pub iterations: u32,
 }
 
-/// A 12-vector and a 12 × 12 matrix (row-major) of plain arrays: the inner loops run on
-/// the stage's actual sizes (`nu` stance-force entries, the nonzero rows of `B`, the
-/// nonzeros of `A − I`), which nalgebra's fixed 12 × 12 products cannot skip.
-type Vec12 = [f64; NX];
-type Mat12 = [[f64; NX]; NX];
+/// Plain arrays, row-major: a state-sized vector (`NX`) and a stage's compact force vector
+/// (its first `nu` of `NU` entries), and the matrices between them, named rows × columns.
+/// The inner loops run on the stage's actual sizes (`nu` stance-force entries, the nonzero
+/// rows of `B`, the nonzeros of `A − I`), which nalgebra's fixed products cannot skip.
+type XVec = [f64; NX];
+type UVec = [f64; NU];
+type XbyX = [[f64; NX]; NX];
+type XbyU = [[f64; NU]; NX];
+type UbyX = [[f64; NX]; NU];
+type UbyU = [[f64; NU]; NU];
+/// A zero compact force vector (in the kernels, `NU` is the stage's own count).
+const ZERO_U: UVec = [0.0; NU];
 
 /// Maximal constraint rows of one stage.
 const MAX_ROWS: usize = ROWS_PER_FOOT * NLEGS;
@@ -128,14 +135,14 @@ const MAX_ROWS: usize = ROWS_PER_FOOT * NLEGS;
 #[derive(Debug, Default)]
 pub struct RiccatiSolver {
     compact: Vec<Compact>,
-    u: Vec<Vec12>,
+    u: Vec<UVec>,
     x: Vec<State>,
     rows: Vec<Rows>,
-    du: Vec<Vec12>,
+    du: Vec<UVec>,
     drows: Vec<Rows>,
     affine: Vec<Rows>,
-    rho: Vec<Vec12>,
-    rd: Vec<Vec12>,
+    rho: Vec<UVec>,
+    rd: Vec<UVec>,
     /// `D u + s − d` per row at the current iterate.
     rp: Vec<[f64; MAX_ROWS]>,
     factors: Vec<Factor>,
@@ -180,14 +187,14 @@ impl RiccatiSolver {
 
     fn resize(&mut self, n: usize) {
         self.compact.resize_with(n, Compact::default);
-        self.u.resize(n, [0.0; NX]);
+        self.u.resize(n, ZERO_U);
         self.x.resize(n, State::zeros());
         self.rows.resize(n, Rows::default());
-        self.du.resize(n, [0.0; NX]);
+        self.du.resize(n, ZERO_U);
         self.drows.resize(n, Rows::default());
         self.affine.resize(n, Rows::default());
-        self.rho.resize(n, [0.0; NX]);
-        self.rd.resize(n, [0.0; NX]);
+        self.rho.resize(n, ZERO_U);
+        self.rd.resize(n, ZERO_U);
         self.rp.resize(n, [0.0; MAX_ROWS]);
         self.factors.resize(n, Factor::default());
         self.forces.resize(n, Forces::zeros());
@@ -353,7 +360,7 @@ impl RiccatiSolver {
 
     /// `xᵢ` from the forces, exactly on the dynamics.
     fn rollout(&mut self, stages: &[Stage]) {
-        let mut x: Vec12 = [0.0; NX];
+        let mut x: XVec = [0.0; NX];
         for (i, st) in stages.iter().enumerate() {
             let c = &self.compact[i];
             let ax = if i == 0 { [0.0; NX] } else { c.a_times(&x) };
@@ -369,7 +376,7 @@ impl RiccatiSolver {
     /// and the objective.
     fn dual_residual(&mut self, stages: &[Stage], mu: f64) -> (f64, f64) {
         let n = stages.len();
-        let mut costate: Vec12 = [0.0; NX];
+        let mut costate: XVec = [0.0; NX];
         let mut scale: f64 = 0.0;
         let mut objective = 0.0;
         for i in (0..n).rev() {
@@ -447,7 +454,7 @@ impl RiccatiSolver {
     /// Riccati factorisation with `R̃ = R + Dᵀ Λ S⁻¹ D`; false if not positive definite.
     fn factor(&mut self, stages: &[Stage], mu: f64) -> bool {
         let n = stages.len();
-        let mut p: Mat12 = [[0.0; NX]; NX];
+        let mut p: XbyX = [[0.0; NX]; NX];
         for (r, row) in p.iter_mut().enumerate() {
             for (c, v) in row.iter_mut().enumerate() {
                 *v = stages[n - 1].q[(r, c)];
@@ -497,12 +504,12 @@ impl RiccatiSolver {
             self.rho[i] = rho;
         }
         // Backward: k_i and p; forward: Δu, Δx.
-        let mut p: Vec12 = [0.0; NX];
+        let mut p: XVec = [0.0; NX];
         for i in (0..n).rev() {
             let (c, f) = (&self.compact[i], &self.factors[i]);
             self.du[i] = by_nu!(c.nu, back_stage(c, f, &self.rho[i], &mut p, i == 0));
         }
-        let mut dx: Vec12 = [0.0; NX];
+        let mut dx: XVec = [0.0; NX];
         for i in 0..n {
             let (c, f) = (&self.compact[i], &self.factors[i]);
             by_nu!(c.nu, forward_stage(c, f, &mut self.du[i], &mut dx, i == 0));
