@@ -4,17 +4,21 @@
 //! batch of columns), so memory stays flat with run length and a killed process leaves a
 //! readable stream up to its last flush. The footer that indexes the recording is written at
 //! the end — deterministically: Rerun's encoder builds the footer's Sorbet schema from a
-//! `HashMap`, so its field order changes from process to process. A second, "shadow" encoder
-//! therefore sees the same messages and writes only byte counts, then its footer into a small
-//! capture; that footer is read back, its schema fields sorted by name (the schema's SHA-256
-//! is defined over the sorted fields, so nothing else changes) and written after the streamed
-//! messages. The same run gives the same file, byte for byte.
+//! `HashMap`, so its field order changes from process to process. The encoder therefore
+//! writes through a [`Diverter`], which passes the messages on to the file but keeps the
+//! encoder's own footer in memory; that footer is read back, its schema fields sorted by name
+//! (the schema's SHA-256 is defined over the sorted fields, so nothing else changes) and
+//! written where the encoder's would have gone, framed as the encoder frames it (an `End`
+//! message header, the footer, the stream footer with its offset and checksum). The same run
+//! gives the same file, byte for byte.
 
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use re_log_encoding::{Encoder, EncodingOptions};
+use re_log_encoding::{
+    Encodable, Encoder, EncodingOptions, MessageHeader, MessageKind, StreamFooter, ToTransport,
+};
 use rerun::external::re_log_types::{LogMsg, StoreKind};
 
 /// Polls a future that never waits (in-memory reads) to completion.
@@ -31,9 +35,10 @@ fn block_on<F: std::future::Future>(future: F) -> F::Output {
 /// Bytes kept of the stream's start (its header).
 const HEAD: usize = 64;
 
-/// A writer that counts bytes, keeps the first [`HEAD`] of them, and keeps everything
-/// written while `capture` is set (the footer).
-struct Shadow {
+/// A writer that passes bytes on to `W`, counts them, keeps the first [`HEAD`], and keeps
+/// what is written while `capture` is set (the encoder's footer) instead of passing it on.
+struct Diverter<W: Write> {
+    out: W,
     written: u64,
     head: Vec<u8>,
     capture: Arc<AtomicBool>,
@@ -41,7 +46,7 @@ struct Shadow {
     tail: Vec<u8>,
 }
 
-impl Write for Shadow {
+impl<W: Write> Write for Diverter<W> {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
         if self.head.len() < HEAD {
             let n = (HEAD - self.head.len()).min(buf.len());
@@ -52,20 +57,21 @@ impl Write for Shadow {
                 self.tail_start = self.written;
             }
             self.tail.extend_from_slice(buf);
+        } else {
+            self.out.write_all(buf)?;
         }
         self.written += buf.len() as u64;
         Ok(buf.len())
     }
 
     fn flush(&mut self) -> std::io::Result<()> {
-        Ok(())
+        self.out.flush()
     }
 }
 
 /// An RRD stream being written to `W`, message by message, with a deterministic footer.
 pub(super) struct StreamWriter<W: Write> {
-    out: Encoder<W>,
-    shadow: Encoder<Shadow>,
+    out: Encoder<Diverter<W>>,
     capture: Arc<AtomicBool>,
 }
 
@@ -94,30 +100,22 @@ impl<W: Write> StreamWriter<W> {
         let version = rerun::external::re_build_info::CrateVersion::LOCAL;
         let options = EncodingOptions::PROTOBUF_COMPRESSED;
         let capture = Arc::new(AtomicBool::new(false));
-        let shadow = Shadow {
+        let diverter = Diverter {
+            out,
             written: 0,
             head: Vec::with_capacity(HEAD),
             capture: capture.clone(),
             tail_start: 0,
             tail: Vec::new(),
         };
-        let mut out =
-            Encoder::new_eager(version, options, out).map_err(at("starting the stream"))?;
-        out.do_not_emit_footer();
-        Ok(Self {
-            out,
-            shadow: Encoder::new_eager(version, options, shadow)
-                .map_err(at("starting the footer's shadow"))?,
-            capture,
-        })
+        let out =
+            Encoder::new_eager(version, options, diverter).map_err(at("starting the stream"))?;
+        Ok(Self { out, capture })
     }
 
     /// Appends one message.
     pub(super) fn append(&mut self, msg: &LogMsg) -> Result<(), StreamError> {
         self.out.append(msg).map_err(at("appending a message"))?;
-        self.shadow
-            .append(msg)
-            .map_err(at("appending to the footer's shadow"))?;
         Ok(())
     }
 
@@ -129,19 +127,21 @@ impl<W: Write> StreamWriter<W> {
     /// Writes the footer (sorted as described above) and returns the writer.
     pub(super) fn finish(mut self) -> Result<W, StreamError> {
         self.capture.store(true, Ordering::Relaxed);
-        self.shadow
-            .finish()
-            .map_err(at("finishing the footer's shadow"))?;
-        let shadow = self
-            .shadow
-            .into_inner()
-            .map_err(at("closing the footer's shadow"))?;
-        // The shadow stream as a sparse image: its header and its footer at their offsets,
-        // zeros (untouched, zero-allocated pages) between.
-        let mut image = vec![0u8; shadow.written as usize];
-        image[..shadow.head.len()].copy_from_slice(&shadow.head);
-        let start = shadow.tail_start as usize;
-        image[start..start + shadow.tail.len()].copy_from_slice(&shadow.tail);
+        self.out.finish().map_err(at("finishing the stream"))?;
+        let Diverter {
+            mut out,
+            written,
+            head,
+            tail_start,
+            tail,
+            ..
+        } = self.out.into_inner().map_err(at("closing the stream"))?;
+        // The stream as the reader sees it, sparsely: its header and the encoder's footer at
+        // their offsets, zeros (untouched, zero-allocated pages) between.
+        let mut image = vec![0u8; written as usize];
+        image[..head.len()].copy_from_slice(&head);
+        let start = tail_start as usize;
+        image[start..start + tail.len()].copy_from_slice(&tail);
         let mut footer = block_on(re_log_encoding::read_rrd_footer(&bytes::Bytes::from(image)))
             .map_err(at("reading the footer"))?
             .ok_or_else(|| at("reading the footer")("the encoder wrote no footer"))?;
@@ -159,15 +159,29 @@ impl<W: Write> StreamWriter<W> {
                 schema.metadata().clone(),
             );
         }
-        // SAFETY (in the encoder's sense: the footer must describe the stream): the shadow
-        // encoder computed this footer for exactly the messages the output encoder wrote,
-        // encoded identically; only the order of its schema fields changed.
-        unsafe {
-            self.out
-                .finish_with_custom_footer(&footer)
-                .map_err(at("writing the footer"))?;
-        }
-        self.out.flush_blocking().map_err(at("flushing"))?;
-        self.out.into_inner().map_err(at("closing the stream"))
+        // Framed where the encoder's footer would have gone: the `End` message's header, the
+        // footer, then the stream footer locating the footer (from the stream's start,
+        // excluding the header) with its checksum.
+        let transport = footer.to_transport(()).map_err(at("encoding the footer"))?;
+        let mut payload = Vec::new();
+        transport
+            .to_rrd_bytes(&mut payload)
+            .map_err(at("encoding the footer"))?;
+        let mut bytes = Vec::with_capacity(payload.len() + 2 * MessageHeader::ENCODED_SIZE_BYTES);
+        let header = MessageHeader {
+            kind: MessageKind::End,
+            len: payload.len() as u64,
+        };
+        header
+            .to_rrd_bytes(&mut bytes)
+            .map_err(at("encoding the footer"))?;
+        let offset = tail_start + bytes.len() as u64;
+        bytes.extend_from_slice(&payload);
+        StreamFooter::from_rrd_footer_bytes(offset, &payload)
+            .to_rrd_bytes(&mut bytes)
+            .map_err(at("encoding the footer"))?;
+        out.write_all(&bytes).map_err(at("writing the footer"))?;
+        out.flush().map_err(at("flushing"))?;
+        Ok(out)
     }
 }
