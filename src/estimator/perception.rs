@@ -5,7 +5,7 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
 use super::kf::{FootMeasurement, Kf};
 use super::{complete, of_truth, Accuracy, EstimatorKind, EstimatorSettings};
-use crate::model::rotation::unwrap_near;
+use crate::model::rotation::{euler_zyx, unwrap_near};
 use crate::plant::terrain::Terrain;
 use crate::plant::{BaseState, Plant, PlantError, RobotModel, RobotState};
 
@@ -88,6 +88,13 @@ impl Perception {
     ) -> Result<&RobotState, PlantError> {
         match (&mut self.model, self.settings.kind) {
             (None, _) => self.view.clone_from(truth),
+            // The nominal model is the plant's own robot: its state at the true base and
+            // joints is the truth, with the Euler angles of its own rotation (the truth's yaw
+            // comes unwrapped), so evaluating it would give these very numbers.
+            (Some(model), EstimatorKind::GroundTruth) if model.matches_plant() => {
+                self.view.clone_from(truth);
+                self.view.euler = euler_zyx(&truth.rotation);
+            }
             (Some(model), EstimatorKind::GroundTruth) => {
                 of_truth(model.as_mut(), truth, &mut self.view)
             }

@@ -48,4 +48,10 @@ pub trait RobotModel {
     fn evaluate(&mut self, base: &BaseState) -> &RobotState;
     /// Each foot's radius: how far its centre stands above the ground (m).
     fn foot_radii(&self) -> [f64; 4];
+    /// Whether this model is the plant's own robot, parameter for parameter (no mismatch):
+    /// then its state at the true base and joints is the plant's state, bit for bit, and
+    /// need not be evaluated.
+    fn matches_plant(&self) -> bool {
+        false
+    }
 }

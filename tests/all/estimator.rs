@@ -95,6 +95,49 @@ fn the_nominal_model_reproduces_the_nominal_plant_bit_for_bit() {
 }
 
 #[test]
+fn the_nominal_model_knows_when_it_is_the_plant_and_then_its_state_is_the_truth() {
+    use quadlab::plant::mismatch::Mismatch;
+    use quadlab::plant::Plant;
+    let path = format!("{MJCF}/scene_flat.xml");
+    let mut plant = MujocoPlant::load(&path).unwrap();
+    for _ in 0..50 {
+        plant.step_torques(&[1.0; 12]).unwrap();
+    }
+    let mut model = plant.nominal_model().unwrap().unwrap();
+    assert!(
+        model.matches_plant(),
+        "no mismatch: the nominal model is the plant's robot"
+    );
+    // What ground-truth perception may then take without evaluating the model: the whole
+    // state, bit for bit, but the feet's sensors (the plant's, never the model's).
+    let truth = plant.state().clone();
+    let mut seen = model.evaluate(&BaseState::of(&truth)).clone();
+    for (s, t) in seen.feet.iter_mut().zip(&truth.feet) {
+        s.contact = t.contact;
+        s.force = t.force;
+    }
+    assert_eq!(seen, truth);
+    for mismatch in [
+        Mismatch {
+            payload_mass: 2.0,
+            ..Default::default()
+        },
+        Mismatch {
+            link_mass_scale: 1.5,
+            ..Default::default()
+        },
+        Mismatch {
+            joint_damping_scale: 2.0,
+            ..Default::default()
+        },
+    ] {
+        let other = MujocoPlant::load_with(&path, &mismatch, &Default::default(), None).unwrap();
+        let model = other.nominal_model().unwrap().unwrap();
+        assert!(!model.matches_plant(), "{mismatch:?} changes the robot");
+    }
+}
+
+#[test]
 fn the_kf_tracks_the_trot_within_its_targets() {
     let (_, s, _) = run_scenario("trot", &["estimator.kind=\"kf\""]);
     assert_completed(&s, "trot with the kf");

@@ -28,6 +28,7 @@ mod inspect;
 mod keyframe;
 mod measure;
 mod nominal;
+mod parameters;
 mod sensors;
 pub mod shipped;
 mod stand_pose;
@@ -521,10 +522,7 @@ impl Plant for MujocoPlant {
     }
 
     fn nominal_model(&self) -> Result<Option<Box<dyn RobotModel>>, PlantError> {
-        Ok(Some(Box::new(NominalModel::load(
-            &self.path,
-            Some(&self.key_name),
-        )?)))
+        Ok(Some(Box::new(NominalModel::of(self)?)))
     }
 
     fn step(&mut self, command: &LegCommand) -> Result<(), PlantError> {

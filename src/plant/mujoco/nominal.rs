@@ -13,6 +13,8 @@ use crate::plant::{BaseState, PlantError, RobotModel, RobotState};
 /// The nominal robot, evaluated on demand.
 pub struct NominalModel {
     model: MujocoPlant,
+    /// Whether its parameters are the plant's ([`RobotModel::matches_plant`]).
+    matches: bool,
 }
 
 impl NominalModel {
@@ -21,7 +23,18 @@ impl NominalModel {
     pub fn load(path: &Path, keyframe: Option<&str>) -> Result<Self, PlantError> {
         Ok(Self {
             model: MujocoPlant::load_keyed(path, &Default::default(), keyframe)?,
+            matches: false,
         })
+    }
+
+    /// The nominal model of `plant`, which it matches when their parameters agree bit for
+    /// bit ([`MujocoPlant::parameters`]).
+    pub fn of(plant: &MujocoPlant) -> Result<Self, PlantError> {
+        let mut nominal = Self::load(&plant.path, Some(&plant.key_name))?;
+        let (a, b) = (nominal.model.parameters(), plant.parameters());
+        nominal.matches =
+            a.len() == b.len() && a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits());
+        Ok(nominal)
     }
 }
 
@@ -61,5 +74,9 @@ impl RobotModel for NominalModel {
             .legs
             .each_ref()
             .map(|b| model.geom_size()[b.foot_geom][0])
+    }
+
+    fn matches_plant(&self) -> bool {
+        self.matches
     }
 }
