@@ -70,15 +70,16 @@ impl SwingSettings {
     /// The settings of a swing PD whose torques act `latency` (s) late: with
     /// `L₁ = delay_margin · kd / kp` and `r = 1 / (1 + latency / L₁)`, `kp · r²` and
     /// `kd · r` (the PD's crossover, `√(kp/m)` or `kd/m`, falls as `r`, so the phase the
-    /// delay costs at crossover, crossover × delay, levels off at `L₁`'s instead of growing
-    /// with the delay) and the lead `/ r` (the same fraction of the new `kd / kp`); no delay
+    /// delay costs at crossover, crossover × delay, tends to the full gains' crossover × `L₁`
+    /// instead of growing with the delay) and the lead `/ r` (the same fraction of the new `kd / kp`); no delay
     /// keeps them. Chosen on the design seeds 100–109 of `trot_randomized` at 10, 20 and
     /// 30 ms over c ∈ {1, 1.5, 2, 3} (`docs/results/latency_design.md`). An earlier rule
     /// kept full gains up to `0.65 · kd / kp` (17 ms on the A1) and cost 1.8× the
     /// undelayed trot at 10 ms.
     pub fn under_delay(&self, latency: f64) -> Self {
         let l1 = self.delay_margin * self.kd / self.kp;
-        // Settings are validated finite; kp = 0 gives no time constant to keep.
+        // Settings are validated finite; kp = 0 makes L₁ infinite (r = 1, gains kept), and
+        // kd = 0 leaves no time constant to scale by.
         if self.delay_margin <= 0.0 || latency <= 0.0 || l1.is_nan() || l1 <= 0.0 {
             return self.clone();
         }

@@ -1,7 +1,8 @@
-//! Where each leg's three entries sit in the robot's leg-major 12-long vectors: the joints
-//! (hip abduction, hip flexion, knee) of the joint positions, velocities, torques and
-//! limits, and the ground reaction force's components (x, y, z) in the SRB input `u`. Leg
-//! `leg`'s entry `k` is at `3 · leg + k`; these helpers name that arithmetic once.
+//! Where each leg's three entries sit in the robot's leg-major vectors: the joints (hip
+//! abduction, hip flexion, knee) of the joint positions, velocities, torques and limits, the
+//! ground reaction force's components (x, y, z) in the SRB input `u`, and any other per-leg
+//! block of three (the Kalman filter's foot positions, after its trunk states). Leg `leg`'s
+//! entry `k` is at `3 · leg + k` of the block; these helpers name that arithmetic once.
 
 use std::ops::Range;
 

@@ -9,7 +9,7 @@ use crate::model::legs;
 use nalgebra::Vector3;
 
 use super::settings::{FrictionModel, MpcSettings};
-use super::{Terminal, NZ, Z_FORCE};
+use super::{Terminal, NZ, SUM_F};
 use crate::control::cost::RunningCost;
 use crate::control::qp::{Cone, Pattern, QpStructure};
 use crate::model::friction::project_to_cone;
@@ -176,7 +176,7 @@ pub(super) fn walk_p(
         for (a, &ca) in cols.iter().enumerate() {
             for k in 0..3 {
                 let w = match q_weights {
-                    Some(w) => w[Z_FORCE + k],
+                    Some(w) => w[SUM_F + k],
                     None => discount * cost.force_weights[k],
                 };
                 sink(ca + k, ca + k, 2.0 * w);
@@ -185,7 +185,7 @@ pub(super) fn walk_p(
                 // (Σ f − m g)ᵀ W (Σ f − m g) couples every pair of stance feet.
                 for &cb in &cols[a + 1..] {
                     for k in 0..3 {
-                        sink(ca + k, cb + k, 2.0 * w[Z_FORCE + k]);
+                        sink(ca + k, cb + k, 2.0 * w[SUM_F + k]);
                     }
                 }
             }
@@ -214,20 +214,20 @@ fn walk_quadratic_terminal(
     for a in 0..NX {
         for &col in cols {
             for k in 0..3 {
-                sink(x + a, col + k, 2.0 * m[(a, Z_FORCE + k)]);
+                sink(x + a, col + k, 2.0 * m[(a, SUM_F + k)]);
             }
         }
     }
     for (ia, &ca) in cols.iter().enumerate() {
         for k in 0..3 {
             for k2 in k..3 {
-                sink(ca + k, ca + k2, 2.0 * m[(Z_FORCE + k, Z_FORCE + k2)]);
+                sink(ca + k, ca + k2, 2.0 * m[(SUM_F + k, SUM_F + k2)]);
             }
         }
         for &cb in &cols[ia + 1..] {
             for k in 0..3 {
                 for k2 in 0..3 {
-                    sink(ca + k, cb + k2, 2.0 * m[(Z_FORCE + k, Z_FORCE + k2)]);
+                    sink(ca + k, cb + k2, 2.0 * m[(SUM_F + k, SUM_F + k2)]);
                 }
             }
         }

@@ -415,14 +415,14 @@ impl Mpc {
                 // zᵀ M z + gᵀ z with z = G y − z_ref: linear term Gᵀ (g − 2 M z_ref).
                 let mut z_ref = SVector::<f64, NZ>::zeros();
                 z_ref.fixed_rows_mut::<NX>(0).copy_from(&input.x_des[i]);
-                z_ref[Z_FORCE + legs::Z] = mg;
+                z_ref[SUM_F + legs::Z] = mg;
                 let lin = g - 2.0 * m * z_ref;
                 for k in 0..NX {
                     self.q[layout.x_col(i) + k] = lin[k];
                 }
                 for col in layout.force_col[i].iter().flatten() {
                     for k in 0..3 {
-                        self.q[col + k] = lin[Z_FORCE + k];
+                        self.q[col + k] = lin[SUM_F + k];
                     }
                 }
                 continue;
@@ -439,7 +439,7 @@ impl Mpc {
             for col in layout.force_col[i].iter().flatten() {
                 for k in 0..3 {
                     self.q[col + k] = match q_weights {
-                        Some(w) => -2.0 * w[Z_FORCE + k] * if k == legs::Z { mg } else { 0.0 },
+                        Some(w) => -2.0 * w[SUM_F + k] * if k == legs::Z { mg } else { 0.0 },
                         None => {
                             -2.0 * discount
                                 * self.cost.force_weights[k]

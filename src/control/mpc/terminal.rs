@@ -7,7 +7,7 @@ use super::*;
 pub const NZ: usize = NX + 3;
 
 /// Where `Σ f − m g` (x, y, z) starts in `z`, after the state error.
-pub const Z_FORCE: usize = NX;
+pub const SUM_F: usize = NX;
 
 /// `z = [x − x_des; Σ f − m g]`, the terminal cost's argument (`weight` = m g).
 pub fn z_vector(x: &State, x_des: &State, u: &Forces, weight: f64) -> [f64; NZ] {
@@ -16,9 +16,9 @@ pub fn z_vector(x: &State, x_des: &State, u: &Forces, weight: f64) -> [f64; NZ] 
     for k in 0..NX {
         z[k] = x[k] - x_des[k];
     }
-    z[Z_FORCE] = total.x;
-    z[Z_FORCE + 1] = total.y;
-    z[Z_FORCE + legs::Z] = total.z - weight;
+    z[SUM_F] = total.x;
+    z[SUM_F + 1] = total.y;
+    z[SUM_F + legs::Z] = total.z - weight;
     z
 }
 

@@ -124,7 +124,8 @@ type XbyX = [[f64; NX]; NX];
 type XbyU = [[f64; NU]; NX];
 type UbyX = [[f64; NX]; NU];
 type UbyU = [[f64; NU]; NU];
-/// A zero compact force vector (in the kernels, `NU` is the stage's own count).
+/// A zero compact force vector (12 long; the kernels' const generic `NU` is the stage's
+/// own count of stance-force entries, which uses the first `NU`).
 const ZERO_U: UVec = [0.0; NU];
 
 /// Maximal constraint rows of one stage.

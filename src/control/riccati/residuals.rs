@@ -5,8 +5,9 @@
 use super::*;
 
 impl RiccatiSolver {
-    /// The residuals at the current iterate (after its rollout): the mean complementarity
-    /// `gap`, and `Solved` or `NumericalError` when the iteration is to stop.
+    /// The residuals at the current iterate (after its rollout), left in `rd` and `rp` for
+    /// the Newton step that follows; returns the mean complementarity `gap`, and `Solved` or
+    /// `NumericalError` when the iteration is to stop.
     pub(super) fn check(
         &mut self,
         stages: &[Stage],

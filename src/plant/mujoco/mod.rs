@@ -124,9 +124,9 @@ pub struct MujocoPlant {
 /// The trunk body (`trunk`, Unitree's A1/Go1 naming, else `base`, Go2's), its free
 /// joint's first degree of freedom and first `qpos` entry.
 fn find_trunk(model: &MjModel, path: &Path) -> Result<(usize, usize, usize), PlantError> {
-    let trunk = model
-        .name_to_id(MjtObjBase::mjOBJ_BODY, TRUNK)
-        .or_else(|| model.name_to_id(MjtObjBase::mjOBJ_BODY, "base"))
+    let (trunk, name) = [TRUNK, "base"]
+        .into_iter()
+        .find_map(|name| Some((model.name_to_id(MjtObjBase::mjOBJ_BODY, name)?, name)))
         .ok_or_else(|| missing(path, "body", TRUNK))?;
     let trunk_joint = (0..model.ffi().njnt as usize)
         .find(|&j| {
@@ -134,7 +134,7 @@ fn find_trunk(model: &MjModel, path: &Path) -> Result<(usize, usize, usize), Pla
         })
         .ok_or_else(|| PlantError::BadObject {
             path: path.to_path_buf(),
-            message: format!("body `{TRUNK}` has no free joint"),
+            message: format!("body `{name}` has no free joint"),
         })?;
     Ok((
         trunk,

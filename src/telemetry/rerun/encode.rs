@@ -70,9 +70,18 @@ impl<W: Write> Write for Diverter<W> {
 }
 
 /// An RRD stream being written to `W`, message by message, with a deterministic footer.
+/// Dropped without [`StreamWriter::finish`] (an error path), the file keeps no footer, as a
+/// killed run's does: the encoder's own footer, which it writes when dropped, is diverted.
 pub(super) struct StreamWriter<W: Write> {
-    out: Encoder<Diverter<W>>,
+    /// The encoder (taken by `finish`).
+    out: Option<Encoder<Diverter<W>>>,
     capture: Arc<AtomicBool>,
+}
+
+impl<W: Write> Drop for StreamWriter<W> {
+    fn drop(&mut self) {
+        self.capture.store(true, Ordering::Relaxed);
+    }
 }
 
 /// A stream-encoding step that failed, with the encoder's error as its source.
@@ -110,24 +119,40 @@ impl<W: Write> StreamWriter<W> {
         };
         let out =
             Encoder::new_eager(version, options, diverter).map_err(at("starting the stream"))?;
-        Ok(Self { out, capture })
+        Ok(Self {
+            out: Some(out),
+            capture,
+        })
     }
 
     /// Appends one message.
     pub(super) fn append(&mut self, msg: &LogMsg) -> Result<(), StreamError> {
-        self.out.append(msg).map_err(at("appending a message"))?;
+        self.encoder()?
+            .append(msg)
+            .map_err(at("appending a message"))?;
         Ok(())
+    }
+
+    /// The encoder, until `finish` takes it.
+    fn encoder(&mut self) -> Result<&mut Encoder<Diverter<W>>, StreamError> {
+        self.out
+            .as_mut()
+            .ok_or_else(|| at("writing")("the stream is finished"))
     }
 
     /// Pushes what was appended to the writer's destination.
     pub(super) fn flush(&mut self) -> Result<(), StreamError> {
-        self.out.flush_blocking().map_err(at("flushing"))
+        self.encoder()?.flush_blocking().map_err(at("flushing"))
     }
 
     /// Writes the footer (sorted as described above) and returns the writer.
     pub(super) fn finish(mut self) -> Result<W, StreamError> {
         self.capture.store(true, Ordering::Relaxed);
-        self.out.finish().map_err(at("finishing the stream"))?;
+        let mut encoder = self
+            .out
+            .take()
+            .ok_or_else(|| at("finishing the stream")("it is finished already"))?;
+        encoder.finish().map_err(at("finishing the stream"))?;
         let Diverter {
             mut out,
             written,
@@ -135,7 +160,7 @@ impl<W: Write> StreamWriter<W> {
             tail_start,
             tail,
             ..
-        } = self.out.into_inner().map_err(at("closing the stream"))?;
+        } = encoder.into_inner().map_err(at("closing the stream"))?;
         // The stream as the reader sees it, sparsely: its header and the encoder's footer at
         // their offsets, zeros (untouched, zero-allocated pages) between.
         let mut image = vec![0u8; written as usize];
@@ -160,14 +185,16 @@ impl<W: Write> StreamWriter<W> {
             );
         }
         // Framed where the encoder's footer would have gone: the `End` message's header, the
-        // footer, then the stream footer locating the footer (from the stream's start,
-        // excluding the header) with its checksum.
+        // footer, then the stream footer with the footer's checksum and its offset from the
+        // start of the file (past the `End` message's own header).
         let transport = footer.to_transport(()).map_err(at("encoding the footer"))?;
         let mut payload = Vec::new();
         transport
             .to_rrd_bytes(&mut payload)
             .map_err(at("encoding the footer"))?;
-        let mut bytes = Vec::with_capacity(payload.len() + 2 * MessageHeader::ENCODED_SIZE_BYTES);
+        let mut bytes = Vec::with_capacity(
+            MessageHeader::ENCODED_SIZE_BYTES + payload.len() + StreamFooter::ENCODED_SIZE_BYTES,
+        );
         let header = MessageHeader {
             kind: MessageKind::End,
             len: payload.len() as u64,
@@ -183,5 +210,53 @@ impl<W: Write> StreamWriter<W> {
         out.write_all(&bytes).map_err(at("writing the footer"))?;
         out.flush().map_err(at("flushing"))?;
         Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::cell::RefCell;
+    use std::rc::Rc;
+
+    /// A writer whose bytes stay readable after it is dropped.
+    #[derive(Clone, Default)]
+    struct Shared(Rc<RefCell<Vec<u8>>>);
+
+    impl Write for Shared {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            self.0.borrow_mut().extend_from_slice(buf);
+            Ok(buf.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_finished_stream_ends_in_its_footer_and_a_dropped_one_keeps_none() {
+        let finished = Shared::default();
+        StreamWriter::new(finished.clone())
+            .unwrap()
+            .finish()
+            .unwrap();
+        let dropped = Shared::default();
+        drop(StreamWriter::new(dropped.clone()).unwrap());
+        let (finished, dropped) = (finished.0.borrow(), dropped.0.borrow());
+        // Both begin with the same stream header; only the finished one has more.
+        assert!(!dropped.is_empty());
+        assert_eq!(finished[..dropped.len()], dropped[..]);
+        assert!(
+            finished.len() >= dropped.len() + 2 * MessageHeader::ENCODED_SIZE_BYTES,
+            "{} vs {} bytes",
+            finished.len(),
+            dropped.len()
+        );
+        // The footer is framed as the encoder frames it: a reader finds it.
+        let footer = block_on(re_log_encoding::read_rrd_footer(&bytes::Bytes::from(
+            finished.to_vec(),
+        )))
+        .unwrap();
+        assert!(footer.is_some());
     }
 }
