@@ -2,6 +2,7 @@
 //! unnamed geom at the end of the calf, a keyframe with the feet below the floor, knees that
 //! bend the other way. Each is authored here as a variant of `mjcf/a1.xml`.
 
+use quadlab::model::legs;
 use std::path::{Path, PathBuf};
 
 use quadlab::plant::mujoco::{FootRule, MujocoPlant};
@@ -200,7 +201,7 @@ fn a_keyframe_that_cannot_be_stood_on_is_replaced_by_a_stand_pose_from_the_model
     // Knees clamped into the range, each foot under its thigh joint, the soles on the floor.
     let state = plant.state();
     for (leg, foot) in state.feet.iter().enumerate() {
-        assert!((state.joint_positions[3 * leg + 2] + 0.9163).abs() < 1e-9);
+        assert!((state.joint_positions[legs::index(leg, legs::KNEE)] + 0.9163).abs() < 1e-9);
         assert!((foot.position.z - 0.02).abs() < 1e-9, "{}", foot.position.z);
     }
     let (stand, sink) = run_on(&scene, "stand", &["duration=3.0"]);

@@ -1,6 +1,7 @@
 //! Each leg's 3×3 foot Jacobian matches central finite differences of the foot position.
 
 use nalgebra::Vector3;
+use quadlab::model::legs;
 use quadlab::plant::mujoco::MujocoPlant;
 
 const SCENE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/mjcf/scene_flat.xml");
@@ -25,8 +26,8 @@ fn foot_jacobians_match_finite_differences() {
         for k in 0..3 {
             let mut qp = q0;
             let mut qm = q0;
-            qp[3 * leg + k] += h;
-            qm[3 * leg + k] -= h;
+            qp[legs::index(leg, k)] += h;
+            qm[legs::index(leg, k)] -= h;
             plant.set_configuration(base, quat, &qp);
             let fp = plant.state().feet[leg].position;
             plant.set_configuration(base, quat, &qm);
@@ -39,7 +40,7 @@ fn foot_jacobians_match_finite_differences() {
             let at_q0 = plant.state().feet[leg].position;
             let other = (leg + 1) % 4;
             let mut q = q0;
-            q[3 * other + k] += 0.1;
+            q[legs::index(other, k)] += 0.1;
             plant.set_configuration(base, quat, &q);
             let moved = (plant.state().feet[leg].position - at_q0).norm();
             assert!(

@@ -2,6 +2,7 @@
 //! 10 s and trots 15 s at 0.5 m/s without falling, at N = 4 and N = 10.
 
 use crate::common;
+use quadlab::model::legs;
 
 use common::run::{assert_completed, run_scenario};
 
@@ -105,7 +106,7 @@ fn the_critic_pairs_a_state_with_the_force_that_led_to_it() {
     let mut sink = ();
     let mut sim = Simulation::new(&scenario, &SimOptions::default(), &mut sink).unwrap();
     let total = |f: &quadlab::model::srb::Forces| -> [f64; 3] {
-        std::array::from_fn(|k| (0..4).map(|leg| f[3 * leg + k]).sum())
+        std::array::from_fn(|k| (0..4).map(|leg| f[legs::index(leg, k)]).sum())
     };
     let (mut last_time, mut previous) = (f64::NAN, None::<[f64; 3]>);
     let (mut ticks, mut differs_from_current) = (0, 0);
