@@ -3,7 +3,7 @@
 //! benches run without `LD_LIBRARY_PATH`. The folder comes from `MUJOCO_DYNAMIC_LINK_DIR`, which
 //! `.cargo/config.toml` points at `.mujoco/lib` (filled by `scripts/fetch-mujoco.sh`).
 
-#[path = "src/sim/fnv.rs"]
+#[path = "src/fnv.rs"]
 mod fnv;
 
 fn main() {

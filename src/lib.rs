@@ -11,6 +11,7 @@
 
 pub mod control;
 pub mod estimator;
+mod fnv;
 pub mod locomotion;
 pub mod model;
 pub mod plant;

@@ -192,11 +192,8 @@ impl Terrain {
         if self.field.is_empty() {
             return settings;
         }
-        // FNV-1a over the heights' bits.
-        let hash = self.field.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, z| {
-            z.to_bits().to_le_bytes().iter().fold(h, |h, b| {
-                (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3)
-            })
+        let hash = self.field.iter().fold(crate::fnv::START, |h, z| {
+            crate::fnv::extend(h, &z.to_bits().to_le_bytes())
         });
         format!("{settings}|field:{hash:016x}")
     }

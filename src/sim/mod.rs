@@ -8,7 +8,6 @@ pub mod critic_bench;
 pub mod disturbance;
 mod ending;
 mod error;
-mod fnv;
 pub mod histogram;
 mod lookahead;
 pub mod metrics;

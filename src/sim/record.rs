@@ -226,11 +226,11 @@ fn input_digests(scenario: &Scenario) -> BTreeMap<String, String> {
     inputs
 }
 
-/// The digest of the file at `path` (see [`super::fnv`]), or `unreadable` when it cannot
+/// The digest of the file at `path` (see [`crate::fnv`]), or `unreadable` when it cannot
 /// be read.
 fn digest(path: &Path) -> String {
     match std::fs::read(path) {
-        Ok(bytes) => super::fnv::text(super::fnv::extend(super::fnv::START, &bytes)),
+        Ok(bytes) => crate::fnv::text(crate::fnv::extend(crate::fnv::START, &bytes)),
         Err(_) => "unreadable".into(),
     }
 }

@@ -31,9 +31,8 @@ impl NominalModel {
     /// bit ([`MujocoPlant::parameters`]).
     pub fn of(plant: &MujocoPlant) -> Result<Self, PlantError> {
         let mut nominal = Self::load(&plant.path, Some(&plant.key_name))?;
-        let (a, b) = (nominal.model.parameters(), plant.parameters());
-        nominal.matches =
-            a.len() == b.len() && a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits());
+        let bits = |p: Vec<f64>| p.into_iter().map(f64::to_bits).collect::<Vec<_>>();
+        nominal.matches = bits(nominal.model.parameters()) == bits(plant.parameters());
         Ok(nominal)
     }
 }

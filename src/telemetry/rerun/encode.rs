@@ -170,47 +170,57 @@ impl<W: Write> StreamWriter<W> {
         let mut footer = block_on(re_log_encoding::read_rrd_footer(&bytes::Bytes::from(image)))
             .map_err(at("reading the footer"))?
             .ok_or_else(|| at("reading the footer")("the encoder wrote no footer"))?;
-        // One manifest only (the recording's): with two, the footer's order of manifests
-        // would come from a HashMap again. The blueprint is small and read in full anyway.
-        footer
-            .manifests
-            .retain(|store, _| store.kind() == StoreKind::Recording);
-        for manifest in footer.manifests.values_mut() {
-            let schema = &manifest.sorbet_schema;
-            let mut fields: Vec<_> = schema.fields().iter().cloned().collect();
-            fields.sort_by(|a, b| a.name().cmp(b.name()));
-            manifest.sorbet_schema = rerun::external::arrow::datatypes::Schema::new_with_metadata(
-                fields,
-                schema.metadata().clone(),
-            );
-        }
-        // Framed where the encoder's footer would have gone: the `End` message's header, the
-        // footer, then the stream footer with the footer's checksum and its offset from the
-        // start of the file (past the `End` message's own header).
-        let transport = footer.to_transport(()).map_err(at("encoding the footer"))?;
-        let mut payload = Vec::new();
-        transport
-            .to_rrd_bytes(&mut payload)
-            .map_err(at("encoding the footer"))?;
-        let mut bytes = Vec::with_capacity(
-            MessageHeader::ENCODED_SIZE_BYTES + payload.len() + StreamFooter::ENCODED_SIZE_BYTES,
-        );
-        let header = MessageHeader {
-            kind: MessageKind::End,
-            len: payload.len() as u64,
-        };
-        header
-            .to_rrd_bytes(&mut bytes)
-            .map_err(at("encoding the footer"))?;
-        let offset = tail_start + bytes.len() as u64;
-        bytes.extend_from_slice(&payload);
-        StreamFooter::from_rrd_footer_bytes(offset, &payload)
-            .to_rrd_bytes(&mut bytes)
-            .map_err(at("encoding the footer"))?;
+        sort_schemas(&mut footer);
+        let bytes = framed(&footer, tail_start)?;
         out.write_all(&bytes).map_err(at("writing the footer"))?;
         out.flush().map_err(at("flushing"))?;
         Ok(out)
     }
+}
+
+/// Keeps the recording's manifest only (with two, the footer's order of manifests would come
+/// from a HashMap again; the blueprint is small and read in full anyway) and sorts its
+/// schema's fields by name.
+fn sort_schemas(footer: &mut re_log_encoding::RrdFooter) {
+    footer
+        .manifests
+        .retain(|store, _| store.kind() == StoreKind::Recording);
+    for manifest in footer.manifests.values_mut() {
+        let schema = &manifest.sorbet_schema;
+        let mut fields: Vec<_> = schema.fields().iter().cloned().collect();
+        fields.sort_by(|a, b| a.name().cmp(b.name()));
+        manifest.sorbet_schema = rerun::external::arrow::datatypes::Schema::new_with_metadata(
+            fields,
+            schema.metadata().clone(),
+        );
+    }
+}
+
+/// `footer` framed as the encoder frames its own at byte `start` of the stream: the `End`
+/// message's header, the footer, then the stream footer with the footer's checksum and its
+/// offset from the start of the file (past the `End` message's own header).
+fn framed(footer: &re_log_encoding::RrdFooter, start: u64) -> Result<Vec<u8>, StreamError> {
+    let transport = footer.to_transport(()).map_err(at("encoding the footer"))?;
+    let mut payload = Vec::new();
+    transport
+        .to_rrd_bytes(&mut payload)
+        .map_err(at("encoding the footer"))?;
+    let mut bytes = Vec::with_capacity(
+        MessageHeader::ENCODED_SIZE_BYTES + payload.len() + StreamFooter::ENCODED_SIZE_BYTES,
+    );
+    let header = MessageHeader {
+        kind: MessageKind::End,
+        len: payload.len() as u64,
+    };
+    header
+        .to_rrd_bytes(&mut bytes)
+        .map_err(at("encoding the footer"))?;
+    let offset = start + bytes.len() as u64;
+    bytes.extend_from_slice(&payload);
+    StreamFooter::from_rrd_footer_bytes(offset, &payload)
+        .to_rrd_bytes(&mut bytes)
+        .map_err(at("encoding the footer"))?;
+    Ok(bytes)
 }
 
 #[cfg(test)]

@@ -1,6 +1,6 @@
-//! 64-bit FNV-1a: the digest of the files a run reads (stored in its record) and of the
-//! sources a build is made from (`build.rs` includes this file), for change detection, not
-//! security.
+//! 64-bit FNV-1a: the digest of the files a run reads (stored in its record), of the
+//! sources a build is made from (`build.rs` includes this file) and of a rough field's
+//! heights in the model cache's key, for change detection, not security.
 
 /// The digest of no bytes.
 pub const START: u64 = 0xcbf2_9ce4_8422_2325;
