@@ -1,8 +1,15 @@
 //! Footholds by the Raibert heuristic:
 //!
 //! ```text
-//! p_foot = p_hip(t_td) + v_hip T_stance / 2 + k (v − v_des),   |p_foot − p_hip|_xy ≤ reach
+//! p_foot = p_hip(t_td) + v_hip T_stance / 2 + k e + k_e (|e| − d)⁺ e/|e|,
+//! |p_foot − p_hip|_xy ≤ reach
 //! ```
+//!
+//! with `e = v − v_des` (horizontal), the error against the reference (which follows the
+//! robot after a push, within `reference.max_velocity_lead` per axis, so `|e|` stays below
+//! about 0.57 m/s): the capture-point term `k e`, and a second gain `k_e` on the part of the
+//! error beyond a dead band `d` — a push's error, which the estimate's noise seldom reaches,
+//! steps further without feeding that noise into every step.
 //!
 //! with the hip's position predicted at touchdown from the reference (CoM moving with
 //! `v_des`, heading turning with `ω_z`), `v_hip = v + ω × r_hip` the hip's velocity, and the
@@ -20,6 +27,10 @@ use crate::model::rotation::rot_z;
 pub struct FootholdSettings {
     /// Velocity-error feedback gain `k` (s).
     pub feedback_gain: f64,
+    /// Extra gain `k_e` on the velocity error beyond `error_deadband` (s).
+    pub error_gain: f64,
+    /// The dead band `d` of `error_gain` (m/s).
+    pub error_deadband: f64,
     /// Largest horizontal distance of a foothold from its hip (m).
     pub max_reach: f64,
     /// Ground height (m).
@@ -33,6 +44,8 @@ impl Default for FootholdSettings {
         Self {
             // √(h/g) at h ≈ 0.25 m: the capture-point gain.
             feedback_gain: 0.16,
+            error_gain: 0.0,
+            error_deadband: 0.3,
             max_reach: 0.4,
             ground_height: 0.0,
             foot_radius: 0.02,
@@ -69,9 +82,14 @@ pub fn raibert(
     let hip = body.com + body.velocity_des * time_to_touchdown + offset;
     let omega = Vector3::new(0.0, 0.0, body.yaw_rate_des);
     let v_hip = body.velocity + omega.cross(&offset);
-    let mut step =
-        v_hip * (stance_time / 2.0) + (body.velocity - body.velocity_des) * settings.feedback_gain;
+    let error = body.velocity - body.velocity_des;
+    let mut step = v_hip * (stance_time / 2.0) + error * settings.feedback_gain;
     step.z = 0.0;
+    let error = Vector3::new(error.x, error.y, 0.0);
+    let excess = error.norm() - settings.error_deadband;
+    if settings.error_gain > 0.0 && excess > 0.0 {
+        step += error * (settings.error_gain * excess / error.norm());
+    }
     if step.norm() > settings.max_reach {
         step *= settings.max_reach / step.norm();
     }

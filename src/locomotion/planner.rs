@@ -60,13 +60,22 @@ struct Stage {
     now: f64,
 }
 
-fn body_motion(state: &RobotState, x_des_now: &State) -> BodyMotion {
+/// What the body is asked to do over one planner tick.
+#[derive(Clone, Copy, Debug)]
+pub struct Desired<'a> {
+    /// The desired state now (i = 0).
+    pub now: &'a State,
+    /// The desired states of the horizon (i = 1..n).
+    pub horizon: &'a [State],
+}
+
+fn body_motion(state: &RobotState, desired: &Desired) -> BodyMotion {
     BodyMotion {
         com: state.com_position,
         velocity: state.com_velocity,
-        velocity_des: srb::block(x_des_now, V),
+        velocity_des: srb::block(desired.now, V),
         yaw: state.euler.z,
-        yaw_rate_des: x_des_now[srb::OMEGA + 2],
+        yaw_rate_des: desired.now[srb::OMEGA + 2],
     }
 }
 
@@ -240,24 +249,22 @@ impl LegPlanner {
     }
 
     /// The MPC's contact schedule and levers over `n` steps of `delta` from time `t`, for the
-    /// desired states `x_des` (i = 1..n) and the desired state now `x_des_now`, into
-    /// `schedule` and `levers` (reused). Also re-plans the touchdown targets of the
-    /// swinging legs.
-    #[allow(clippy::too_many_arguments)]
+    /// `desired` motion, into `schedule` and `levers` (reused). Also re-plans the touchdown
+    /// targets of the swinging legs.
     pub fn horizon(
         &mut self,
         state: &RobotState,
-        x_des_now: &State,
-        x_des: &[State],
+        desired: &Desired,
         t: f64,
         delta: f64,
         schedule: &mut Vec<[bool; NLEGS]>,
         levers: &mut Vec<Levers>,
     ) -> LegPlan {
         self.advance_gait(t);
+        let x_des = desired.horizon;
         let n = x_des.len();
         let tg = t - self.gait_start;
-        let body = body_motion(state, x_des_now);
+        let body = body_motion(state, desired);
         for leg in 0..NLEGS {
             if !self.gait.in_stance(leg, tg) {
                 let ttd = self.gait.time_to_touchdown(leg, tg);
@@ -298,8 +305,8 @@ impl LegPlanner {
             })
         }));
         LegPlan {
-            velocity_des: srb::block(x_des_now, V),
-            omega_des: state.rotation * srb::block(x_des_now, srb::OMEGA),
+            velocity_des: srb::block(desired.now, V),
+            omega_des: state.rotation * srb::block(desired.now, srb::OMEGA),
             touchdown: self.touchdown,
         }
     }
@@ -477,15 +484,11 @@ mod tests {
             .find(|&t| gait.swing_progress(swing_leg, t).is_some_and(|s| s < 0.05))
             .unwrap();
         let (mut schedule, mut levers) = (Vec::new(), Vec::new());
-        let plan = legs.horizon(
-            &state,
-            &x_des,
-            &[x_des; 4],
-            t0,
-            0.03,
-            &mut schedule,
-            &mut levers,
-        );
+        let desired = Desired {
+            now: &x_des,
+            horizon: &[x_des; 4],
+        };
+        let plan = legs.horizon(&state, &desired, t0, 0.03, &mut schedule, &mut levers);
         let forces = Forces::zeros();
         let t_end = t0 + gait.swing_time();
         let mut t = t0;

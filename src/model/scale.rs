@@ -10,7 +10,7 @@
 //! | key | A1 value | rule |
 //! |---|---|---|
 //! | `controller.f_max` | 150 N | × M (force) |
-//! | `plant.contact_threshold` | 15 N | × M (force) |
+//! | `plant.contact_threshold` | 6 N | × M (force) |
 //! | `swing.height` | 0.08 m | × L (length) |
 //! | `swing.touchdown_depth` | 0.01 m | × L |
 //! | `swing.kp` | 600 N/m | × M / L (force / length) |
@@ -18,6 +18,8 @@
 //! | `swing.lead` | 0.027 s | × √L (time; as `kd / kp`) |
 //! | `footholds.max_reach` | 0.4 m | × L |
 //! | `footholds.feedback_gain` | 0.16 s | × √H (the capture-point time √(h/g)) |
+//! | `footholds.error_gain` | 0 s | × √H |
+//! | `footholds.error_deadband` | 0.3 m/s | × √H (a speed: √(g h)) |
 //! | `leg_dynamics.joint_damping` | 1 N·m·s/rad | × M·L·√L (torque / angular speed) |
 //! | `footholds.foot_radius` | 0.02 m | the model's foot radius |
 //! | `reference.max_lead`, `reference.max_lateral_lead` | 0.05 m | × L (the leash) |
@@ -88,6 +90,8 @@ pub enum Rule {
     Damping,
     /// × √H.
     FallTime,
+    /// × √H (a speed of the body: √(g h)).
+    Speed,
     /// × √L (a time of the legs' motion: `kd / kp` scales so).
     LegTime,
     /// × M·L·√L (a joint damping: torque ∝ m g l over angular speed ∝ √(g/l)).
@@ -110,6 +114,7 @@ impl Rule {
             Rule::Stiffness => a1_value * ratios.mass / ratios.length,
             Rule::Damping => a1_value * ratios.mass / ratios.length.sqrt(),
             Rule::FallTime => a1_value * ratios.height.sqrt(),
+            Rule::Speed => a1_value * ratios.height.sqrt(),
             Rule::LegTime => a1_value * ratios.length.sqrt(),
             Rule::JointDamping => a1_value * ratios.mass * ratios.length * ratios.length.sqrt(),
             Rule::JointStiffness => a1_value * ratios.mass * ratios.length,

@@ -62,6 +62,16 @@ const KEYS: &[ScaledKey] = &[
         field: |s| &mut s.footholds.feedback_gain,
     },
     ScaledKey {
+        key: "footholds.error_gain",
+        rule: Rule::FallTime,
+        field: |s| &mut s.footholds.error_gain,
+    },
+    ScaledKey {
+        key: "footholds.error_deadband",
+        rule: Rule::Speed,
+        field: |s| &mut s.footholds.error_deadband,
+    },
+    ScaledKey {
         key: "footholds.foot_radius",
         rule: Rule::FootRadius,
         field: |s| &mut s.footholds.foot_radius,
@@ -175,7 +185,7 @@ mod tests {
         assert_eq!(big.swing.kp, 500.0, "set by an override");
         assert_eq!(big.swing.height, 0.16);
         assert_eq!(big.swing.kd, 16.0 * 4.0 / 2f64.sqrt());
-        assert_eq!(big.plant.contact_threshold, 60.0);
+        assert_eq!(big.plant.contact_threshold, 24.0);
         assert_eq!(big.termination.min_height, 0.24);
         assert_eq!(big.footholds.foot_radius, 0.03);
         assert_eq!(

@@ -33,9 +33,11 @@ pub struct PlantConfig {
     pub rigid_body_friction: f64,
     /// The feet's contact sensor (N): a foot is in contact while the vertical ground
     /// reaction force on it exceeds this (MuJoCo plant; the rigid-body plant's feet touch
-    /// when they are on its flat ground). Default 15 N, an eighth of the A1's weight: above
-    /// what a swinging foot brushing the ground gives, below half of the ~60 N a trotting
-    /// stance foot carries.
+    /// when they are on its flat ground). Default 6 N (× M), three standard deviations of
+    /// the 2 N foot-force noise (`noise.foot_force`), so a swinging foot's noise alone seldom
+    /// fires it; chosen on design seeds against 15, 10 and 5 N
+    /// (`docs/results/contact_threshold.md`): at 15 N a lightly loaded stance foot (the walk's
+    /// third foot, a trot foot under 30 ms of delay) read as off the ground.
     pub contact_threshold: f64,
     /// The keyframe the robot starts from (unset: `stand`, else the model's only or first
     /// keyframe; the run's start event names it).
@@ -49,7 +51,7 @@ impl Default for PlantConfig {
             kind: PlantKind::Mujoco,
             mjcf: crate::plant::mujoco::shipped::default_scene(),
             rigid_body_friction: 0.8,
-            contact_threshold: 15.0,
+            contact_threshold: 6.0,
             keyframe: None,
         }
     }

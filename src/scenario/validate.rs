@@ -159,7 +159,7 @@ impl Scenario {
         }
         let (r, f, w) = (&self.reference, &self.footholds, &self.swing);
         // (key, value, low, high, low excluded, the range as printed); high is included.
-        let rows: [(&str, f64, f64, f64, bool, &str); 20] = [
+        let rows: [(&str, f64, f64, f64, bool, &str); 22] = [
             (
                 "reference.max_acceleration",
                 r.max_acceleration,
@@ -223,6 +223,22 @@ impl Scenario {
                 2.0,
                 false,
                 "[0, 2] s",
+            ),
+            (
+                "footholds.error_gain",
+                f.error_gain,
+                0.0,
+                2.0,
+                false,
+                "[0, 2] s",
+            ),
+            (
+                "footholds.error_deadband",
+                f.error_deadband,
+                0.0,
+                10.0,
+                false,
+                "[0, 10] m/s",
             ),
             (
                 "footholds.max_reach",

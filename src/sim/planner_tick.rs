@@ -5,6 +5,7 @@ use super::simulation::{RunError, Simulation};
 use crate::control::mpc::{MpcInput, Outcome};
 use crate::control::Sample;
 use crate::locomotion::gait::Gait;
+use crate::locomotion::planner::Desired;
 use crate::locomotion::reference::Command;
 use crate::plant::RobotState;
 use crate::telemetry::Event;
@@ -45,10 +46,13 @@ impl Simulation<'_> {
         let tick = &mut self.tick;
         self.reference
             .horizon_into(self.delta, self.horizon, &mut tick.x_des);
+        let desired = Desired {
+            now: &x_des_now,
+            horizon: &tick.x_des,
+        };
         tick.legs = self.legs.horizon(
             ahead,
-            &x_des_now,
-            &tick.x_des,
+            &desired,
             t,
             self.delta,
             &mut self.contacts,

@@ -89,3 +89,23 @@ fn with_the_swing_feedforward_and_lead_the_feet_land_on_time() {
     assert_completed(&s, "12 cm steps");
     assert!(s.final_position[0] > 5.5, "x = {}", s.final_position[0]);
 }
+
+/// On every shipped scenario the feet the plan stands on are on the ground: at most 5 % of
+/// the scheduled stance steps without a sensed contact (measured at the 6 N default: gaits
+/// 4.5 %, push 3.9 %, the rest ≤ 2.4 %; at 15 N gaits read 10.8 %, the walk's lightly
+/// loaded third foot).
+#[test]
+fn every_shipped_scenario_stands_on_sensed_feet() {
+    for name in quadlab::scenario::shipped::SCENARIOS
+        .iter()
+        .map(|(n, _)| n.trim_end_matches(".toml"))
+    {
+        let (_, s, _) = run_scenario(name, &ON_TIME);
+        assert_completed(&s, name);
+        assert!(
+            s.stance_without_contact_fraction <= 0.05,
+            "{name}: stance without contact {}",
+            s.stance_without_contact_fraction
+        );
+    }
+}

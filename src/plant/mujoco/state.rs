@@ -12,7 +12,7 @@ use crate::plant::{FootState, RobotState};
 
 /// The feet's contact sensor threshold until [`MujocoPlant::set_contact_threshold`] (N; the
 /// scenario default, `plant.contact_threshold`).
-pub const CONTACT_THRESHOLD: f64 = 15.0;
+pub const CONTACT_THRESHOLD: f64 = 6.0;
 
 impl MujocoPlant {
     /// The feet's contact sensor: a foot reports contact while the vertical ground force on

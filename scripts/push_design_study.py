@@ -1,0 +1,69 @@
+#!/usr/bin/env python3
+"""Writes the design studies of two choices below the MPC, on design seeds 100-109 of the
+0.5 m/s randomised trot (MPC, N = 10): a 0.2 s push at each of 8 phases of the gait in four
+directions (left/right 200 N, forward 300 N, backward 200 N, scaled with the mass; the base's
+random push and command jitter off), its flat run (random push on), 20 and 30 ms of
+compensated delay and 12/15 cm steps.
+
+    scripts/push_design_study.py threshold > studies/contact_threshold.toml
+    scripts/push_design_study.py error_gain > studies/push_design.toml
+"""
+import sys
+
+PERIOD = 0.3    # the trot's cycle (s)
+FIRST = 5.1     # the first push: phase 0 of FR's stance, as in studies/push_phase.toml
+PHASES = 8
+DIRECTIONS = [("left", 0.0, 200.0), ("right", 0.0, -200.0),
+              ("forward", 300.0, 0.0), ("backward", -200.0, 0.0)]
+
+STUDIES = {
+    "threshold": ("contact_threshold", '''# The feet's contact sensor threshold (`plant.contact_threshold`, scaled with the mass):
+# 15 N (the default before), 10, 6 (three standard deviations of the 2 N foot-force noise)
+# and 5 N, with measured contact (the default). Written by scripts/push_design_study.py.
+# Read: completed fraction, mean_running_cost, stance_without_contact_fraction; the shipped
+# `gaits` and `push` scenarios are studies/contact_threshold_gaits.toml and _push.toml.''',
+        '"plant.contact_threshold" = [15.0, 10.0, 6.0, 5.0]', True),
+    "error_gain": ("push_design", '''# The footholds' extra gain on the velocity error beyond a 0.3 m/s dead band
+# (`footholds.error_gain`, 0 = off, the default) against pushes at every phase.
+# Written by scripts/push_design_study.py. Read the completed fraction per direction and
+# phase (scripts/push_phase_report.py) and the flat run's mean_running_cost.''',
+        '"footholds.error_gain" = [0.0, 0.3, 0.35, 0.4]\n"footholds.error_deadband" = [0.3]',
+        False),
+}
+
+
+def main():
+    name, comment, grid, extra = STUDIES[sys.argv[1]]
+    out = [f'''{comment}
+name = "{name}"
+base = "../scenarios/trot_randomized.toml"
+seeds = [100, 101, 102, 103, 104, 105, 106, 107, 108, 109]
+
+[set]
+"controller.kind" = "mpc"
+
+[grid]
+{grid}
+''']
+    variants = [("flat", "")]
+    if extra:
+        variants += [
+            ("delay20ms", '"mismatch.latency_ticks" = 10, "controller.latency_s" = 0.02'),
+            ("delay30ms", '"mismatch.latency_ticks" = 15, "controller.latency_s" = 0.03'),
+            ("steps0.12", '"terrain.kind" = "steps", "terrain.steps_height" = 0.12'),
+            ("steps0.15", '"terrain.kind" = "steps", "terrain.steps_height" = 0.15'),
+        ]
+    for direction, fx, fy in DIRECTIONS:
+        for k in range(PHASES):
+            t = round(FIRST + k * PERIOD / PHASES, 4)
+            variants.append((f"{direction}_p{k}",
+                             '"randomize.pushes" = [], "randomize.command" = {}, '
+                             f'"pushes" = [{{ t = {t}, duration = 0.2, force = [{fx}, {fy}, 0.0], '
+                             'scale_with_mass = true }]'))
+    for v, s in variants:
+        out.append(f'[[variants]]\nname = "{v}"\nset = {{ {s} }}\n')
+    print("\n".join(out))
+
+
+if __name__ == "__main__":
+    main()
