@@ -7,6 +7,7 @@ compensated delay and 12/15 cm steps.
 
     scripts/push_design_study.py threshold > studies/contact_threshold.toml
     scripts/push_design_study.py error_gain > studies/push_design.toml
+    scripts/push_design_study.py f_max > studies/f_max_design.toml
 """
 import sys
 
@@ -19,21 +20,27 @@ DIRECTIONS = [("left", 0.0, 200.0), ("right", 0.0, -200.0),
 STUDIES = {
     "threshold": ("contact_threshold", '''# The feet's contact sensor threshold (`plant.contact_threshold`, scaled with the mass):
 # 15 N (the default before), 10, 6 (three standard deviations of the 2 N foot-force noise)
-# and 5 N, with measured contact (the default). Written by scripts/push_design_study.py.
+# and 5 N, with measured contact (the default). Chosen before the force bound: at the
+# bound of the time, `controller.f_max` = 150 N. Written by scripts/push_design_study.py.
 # Read: completed fraction, mean_running_cost, stance_without_contact_fraction; the shipped
 # `gaits` and `push` scenarios are studies/contact_threshold_gaits.toml and _push.toml.''',
-        '"plant.contact_threshold" = [15.0, 10.0, 6.0, 5.0]', True),
+        '"plant.contact_threshold" = [15.0, 10.0, 6.0, 5.0]', True, '"controller.f_max" = 150.0\n'),
     "error_gain": ("push_design", '''# The footholds' extra gain on the velocity error beyond a 0.3 m/s dead band
 # (`footholds.error_gain`, 0 = off, the default) against pushes at every phase.
 # Written by scripts/push_design_study.py. Read the completed fraction per direction and
 # phase (scripts/push_phase_report.py) and the flat run's mean_running_cost.''',
         '"footholds.error_gain" = [0.0, 0.3, 0.35, 0.4]\n"footholds.error_deadband" = [0.3]',
-        False),
+        False, ""),
+    "f_max": ("f_max_design", '''# The planner's normal force bound per foot (`controller.f_max`, scaled with the mass):
+# 150 N (the paper's code, the default before), 175, 200 and 225 N. The A1's knee reaches
+# its 33.5 N m limit at about 215 N of vertical foot force at the stand pose, so a larger
+# bound plans forces the legs cannot give. Written by scripts/push_design_study.py.''',
+        '"controller.f_max" = [150.0, 175.0, 200.0, 225.0]', True, ""),
 }
 
 
 def main():
-    name, comment, grid, extra = STUDIES[sys.argv[1]]
+    name, comment, grid, extra, pinned = STUDIES[sys.argv[1]]
     out = [f'''{comment}
 name = "{name}"
 base = "../scenarios/trot_randomized.toml"
@@ -41,7 +48,7 @@ seeds = [100, 101, 102, 103, 104, 105, 106, 107, 108, 109]
 
 [set]
 "controller.kind" = "mpc"
-
+{pinned}
 [grid]
 {grid}
 ''']

@@ -9,7 +9,7 @@
 //!
 //! | key | A1 value | rule |
 //! |---|---|---|
-//! | `controller.f_max` | 150 N | × M (force) |
+//! | `controller.f_max` | 200 N | × M (force) |
 //! | `plant.contact_threshold` | 6 N | × M (force) |
 //! | `swing.height` | 0.08 m | × L (length) |
 //! | `swing.touchdown_depth` | 0.01 m | × L |

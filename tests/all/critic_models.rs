@@ -345,11 +345,15 @@ fn sqp_iterations_relinearise_the_mlp_at_each_predicted_terminal_state() {
     use quadlab::model::srb::{self, THETA};
 
     let n = 6;
+    // At the 150 N force bound this case converges; at 200 N (the default since) the
+    // undamped SQP's iterates alternate between two plans (a constant 0.112 step) under
+    // this perturbed model: the SQP has no step control (the default is one iteration).
     let settings = MpcSettings {
         horizon: n,
         sqp_iterations: 20,
         sqp_tolerance: 1e-7,
         qp_tolerance: 1e-10,
+        f_max: 150.0,
         ..MpcSettings::default()
     };
     let mut mpc = Mpc::new(a1_params(), settings.clone()).unwrap();

@@ -88,7 +88,11 @@ impl Default for MpcSettings {
             horizon: 10,
             delta: 0.03,
             mu: 0.3,
-            f_max: 150.0,
+            // The paper's code bounded forces at 150 N; 200 N is below the ~215 N of vertical
+            // foot force at which the A1's knee meets its 33.5 N·m limit at the stand pose,
+            // and survives 300 N forward pushes that 150 N does not
+            // (docs/results/f_max_design.md).
+            f_max: 200.0,
             gamma: 1.0,
             friction: FrictionModel::Pyramid,
             // p: x, y, z; Θ: roll, pitch, yaw; v; ω_B.
