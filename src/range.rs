@@ -32,9 +32,92 @@ impl RangeError {
     }
 }
 
+/// Whether an interval's end belongs to it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum End {
+    /// The end is allowed (`[` or `]`).
+    Closed,
+    /// The end is excluded (`(` or `)`).
+    Open,
+}
+
+/// The allowed values of a real key: an interval of finite numbers.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    lo: f64,
+    hi: f64,
+    lo_end: End,
+    hi_end: End,
+}
+
+impl Bounds {
+    /// `lo .. hi` with the given ends.
+    pub const fn new(lo: f64, hi: f64, lo_end: End, hi_end: End) -> Self {
+        Self {
+            lo,
+            hi,
+            lo_end,
+            hi_end,
+        }
+    }
+
+    /// Whether `v` is finite and inside (NaN is not).
+    pub fn contains(&self, v: f64) -> bool {
+        let above = match self.lo_end {
+            End::Closed => v >= self.lo,
+            End::Open => v > self.lo,
+        };
+        let below = match self.hi_end {
+            End::Closed => v <= self.hi,
+            End::Open => v < self.hi,
+        };
+        v.is_finite() && above && below
+    }
+
+    /// The interval as written: `(0, 100]`, `[0, π]`.
+    pub fn interval(&self) -> String {
+        let number = |x: f64| {
+            if x == std::f64::consts::PI {
+                "π".to_string()
+            } else {
+                x.to_string()
+            }
+        };
+        let open = if self.lo_end == End::Open { '(' } else { '[' };
+        let close = if self.hi_end == End::Open { ')' } else { ']' };
+        format!("{open}{}, {}{close}", number(self.lo), number(self.hi))
+    }
+
+    /// `v` against these bounds, for the key `field` in `unit` (`—`: none).
+    pub fn check(&self, field: &str, unit: &str, v: f64) -> Result<(), RangeError> {
+        if self.contains(v) {
+            return Ok(());
+        }
+        let range = match unit {
+            "—" | "" => self.interval(),
+            unit => format!("{} {unit}", self.interval()),
+        };
+        Err(RangeError::new(field, range, v))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn bounds_print_their_ends_and_reject_nan() {
+        let b = Bounds::new(0.0, std::f64::consts::PI, End::Open, End::Closed);
+        assert_eq!(b.interval(), "(0, π]");
+        assert!(!b.contains(0.0) && b.contains(1.0) && !b.contains(f64::NAN));
+        let e = Bounds::new(0.0, 10.0, End::Closed, End::Closed)
+            .check("swing.kd", "N·s/m", 11.0)
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "`swing.kd` = 11 is out of range (allowed: [0, 10] N·s/m)"
+        );
+    }
 
     #[test]
     fn names_the_key_path_the_value_and_the_range() {

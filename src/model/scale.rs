@@ -105,6 +105,22 @@ pub enum Rule {
 }
 
 impl Rule {
+    /// The rule as the scenario docs print it (`× M/√L`); `None` for the model's own value.
+    pub fn factor(self) -> Option<&'static str> {
+        Some(match self {
+            Rule::Force => "× M",
+            Rule::Length => "× L",
+            Rule::Stiffness => "× M/L",
+            Rule::Damping => "× M/√L",
+            Rule::FallTime | Rule::Speed => "× √H",
+            Rule::LegTime => "× √L",
+            Rule::JointDamping => "× M·L^1.5",
+            Rule::JointStiffness => "× M·L",
+            Rule::Height => "× H",
+            Rule::FootRadius => return None,
+        })
+    }
+
     /// The value for a robot with `ratios` and `scale`, from the A1's `a1_value`.
     pub fn apply(self, a1_value: f64, ratios: &Ratios, scale: &RobotScale) -> f64 {
         // On the A1 every ratio is exactly 1, and `x · 1 / √1 = x` in floating point.

@@ -6,6 +6,7 @@
 //! any scenario value can be changed from the command line.
 
 mod error;
+pub mod keys;
 mod overrides;
 pub mod randomize;
 mod scaled;

@@ -98,6 +98,11 @@ const KEYS: &[ScaledKey] = &[
     },
 ];
 
+/// The scale rule of the key `path`, if its default is a robot number.
+pub(super) fn rule_of(path: &str) -> Option<Rule> {
+    KEYS.iter().find(|k| k.key == path).map(|k| k.rule)
+}
+
 /// The dotted names of every leaf value in `table` (`controller.f_max`, …; arrays and
 /// arrays of tables count as one leaf each).
 pub(super) fn keys_of(table: &toml::Table) -> BTreeSet<String> {

@@ -29,9 +29,7 @@ impl Scenario {
 
     /// Checks every range the types do not.
     pub fn validate(&self) -> Result<(), ScenarioError> {
-        if !(self.duration > 0.0 && self.duration <= 3600.0) {
-            return Err(self.range("duration", self.duration, "(0, 3600] s"));
-        }
+        super::keys::check(self).map_err(|e| self.out_of_range(e))?;
         self.controller.mpc.validate().map_err(|e| match e {
             crate::control::mpc::MpcError::Setting(e) => self.out_of_range(e.under("controller")),
             other => ScenarioError::Invalid {
@@ -81,9 +79,12 @@ impl Scenario {
                 return Err(self.range("gait.period", g.period, "[0.05, 10] s"));
             }
         }
-        if !(non_negative(self.gait.start) && self.gait.start <= 3600.0) {
-            return Err(self.range("gait.start", self.gait.start, "[0, 3600] s"));
-        }
+        self.check_commands()?;
+        self.check_pushes()
+    }
+
+    /// The command timeline's values and order.
+    fn check_commands(&self) -> Result<(), ScenarioError> {
         for (i, c) in self.commands.iter().enumerate() {
             let field = |name: &str| format!("commands[{i}].{name}");
             if !(non_negative(c.t) && c.t <= 3600.0) {
@@ -120,6 +121,11 @@ impl Scenario {
                 return Err(self.range(&field("t"), c.t, "sorted by time"));
             }
         }
+        Ok(())
+    }
+
+    /// The pushes' times, forces and points.
+    fn check_pushes(&self) -> Result<(), ScenarioError> {
         for (i, p) in self.pushes.iter().enumerate() {
             if !(non_negative(p.t) && positive(p.duration)) {
                 return Err(self.range(
@@ -142,188 +148,6 @@ impl Scenario {
                     "each finite, within ±1 m",
                 ));
             }
-        }
-        if !(non_negative(self.termination.min_height) && self.termination.min_height <= 1.0) {
-            return Err(self.range(
-                "termination.min_height",
-                self.termination.min_height,
-                "[0, 1] m",
-            ));
-        }
-        if !(self.termination.max_tilt_deg > 0.0 && self.termination.max_tilt_deg <= 180.0) {
-            return Err(self.range(
-                "termination.max_tilt_deg",
-                self.termination.max_tilt_deg,
-                "(0, 180]",
-            ));
-        }
-        let (r, f, w) = (&self.reference, &self.footholds, &self.swing);
-        // (key, value, low, high, low excluded, the range as printed); high is included.
-        let rows: [(&str, f64, f64, f64, bool, &str); 22] = [
-            (
-                "reference.max_acceleration",
-                r.max_acceleration,
-                0.0,
-                100.0,
-                true,
-                "(0, 100] m/s²",
-            ),
-            (
-                "reference.max_yaw_acceleration",
-                r.max_yaw_acceleration,
-                0.0,
-                100.0,
-                true,
-                "(0, 100] rad/s²",
-            ),
-            (
-                "reference.max_height_rate",
-                r.max_height_rate,
-                0.0,
-                10.0,
-                true,
-                "(0, 10] m/s",
-            ),
-            (
-                "reference.max_lead",
-                r.max_lead,
-                0.0,
-                10.0,
-                true,
-                "(0, 10] m",
-            ),
-            (
-                "reference.max_lateral_lead",
-                r.max_lateral_lead,
-                0.0,
-                10.0,
-                true,
-                "(0, 10] m",
-            ),
-            (
-                "reference.max_yaw_lead",
-                r.max_yaw_lead,
-                0.0,
-                std::f64::consts::PI,
-                true,
-                "(0, π] rad",
-            ),
-            (
-                "reference.max_velocity_lead",
-                r.max_velocity_lead,
-                0.0,
-                100.0,
-                true,
-                "(0, 100] m/s",
-            ),
-            (
-                "footholds.feedback_gain",
-                f.feedback_gain,
-                0.0,
-                2.0,
-                false,
-                "[0, 2] s",
-            ),
-            (
-                "footholds.error_gain",
-                f.error_gain,
-                0.0,
-                2.0,
-                false,
-                "[0, 2] s",
-            ),
-            (
-                "footholds.error_deadband",
-                f.error_deadband,
-                0.0,
-                10.0,
-                false,
-                "[0, 10] m/s",
-            ),
-            (
-                "footholds.max_reach",
-                f.max_reach,
-                0.0,
-                1.0,
-                true,
-                "(0, 1] m",
-            ),
-            (
-                "footholds.ground_height",
-                f.ground_height,
-                -1.0,
-                1.0,
-                false,
-                "[-1, 1] m",
-            ),
-            (
-                "footholds.foot_radius",
-                f.foot_radius,
-                0.0,
-                0.1,
-                false,
-                "[0, 0.1] m",
-            ),
-            ("swing.height", w.height, 0.0, 0.3, false, "[0, 0.3] m"),
-            ("swing.kp", w.kp, 0.0, 1e4, false, "[0, 10000] N/m"),
-            ("swing.kd", w.kd, 0.0, 1e3, false, "[0, 1000] N s/m"),
-            (
-                "swing.touchdown_depth",
-                w.touchdown_depth,
-                0.0,
-                0.1,
-                false,
-                "[0, 0.1] m",
-            ),
-            ("swing.lead", w.lead, 0.0, 0.1, false, "[0, 0.1] s"),
-            (
-                "swing.delay_margin",
-                w.delay_margin,
-                0.0,
-                10.0,
-                false,
-                "[0, 10]",
-            ),
-            (
-                "plant.contact_threshold",
-                self.plant.contact_threshold,
-                0.0,
-                1000.0,
-                true,
-                "(0, 1000] N",
-            ),
-            (
-                "leg_dynamics.friction_velocity",
-                self.leg_dynamics.friction_velocity,
-                0.0,
-                10.0,
-                true,
-                "(0, 10] rad/s",
-            ),
-            (
-                "leg_dynamics.joint_damping",
-                self.leg_dynamics.joint_damping,
-                0.0,
-                1000.0,
-                false,
-                "[0, 1000] N m s/rad",
-            ),
-        ];
-        for (key, v, lo, hi, lo_excluded, range) in rows {
-            let above = if lo_excluded { v > lo } else { v >= lo };
-            if !(v.is_finite() && above && v <= hi) {
-                return Err(self.range(key, v, range));
-            }
-        }
-        if !(positive(self.output.frame_rate) && self.output.frame_rate <= 1000.0) {
-            return Err(self.range("output.frame_rate", self.output.frame_rate, "(0, 1000] Hz"));
-        }
-        if !(positive(self.plant.rigid_body_friction) && self.plant.rigid_body_friction <= 10.0) {
-            return Err(self.range(
-                "plant.rigid_body_friction",
-                self.plant.rigid_body_friction,
-                "(0, 10]",
-            ));
         }
         Ok(())
     }

@@ -47,7 +47,7 @@ fn out_of_range_and_non_finite_values_name_their_key() {
         ("pushes=[{t = 1.0, duration = 0.2, force = [1.0, 0.0, 0.0], point = [inf, 0.0, 0.0]}]", "`pushes[0].point` = [inf, 0.0, 0.0] is out of range (allowed: each finite, within ±1 m)"),
         ("footholds.feedback_gain=nan", "`footholds.feedback_gain` = NaN is out of range (allowed: [0, 2] s)"),
         ("footholds.max_reach=0", "`footholds.max_reach` = 0 is out of range (allowed: (0, 1] m)"),
-        ("leg_dynamics.joint_damping=-1", "`leg_dynamics.joint_damping` = -1 is out of range (allowed: [0, 1000] N m s/rad)"),
+        ("leg_dynamics.joint_damping=-1", "`leg_dynamics.joint_damping` = -1 is out of range (allowed: [0, 1000] N·m·s/rad)"),
         ("swing.kp=-3", "`swing.kp` = -3 is out of range (allowed: [0, 10000] N/m)"),
         ("gait.period=1e-9", "`gait.period` = 0.000000001 is out of range (allowed: [0.05, 10] s)"),
         ("controller.sqp_iterations=0", "`controller.sqp_iterations` = 0 is out of range (allowed: 1..=100)"),

@@ -33,6 +33,7 @@ mod recording;
 mod rql_actor;
 mod rql_closed_loop;
 mod scenario_files;
+mod scenario_keys;
 mod simulation;
 mod speed_tracking;
 mod standing_mpc;

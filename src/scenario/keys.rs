@@ -1,0 +1,512 @@
+//! Every scenario key of the sections below, declared once: its unit, its doc, and either
+//! its range and the value it is read from (a real number; the default is the default
+//! scenario's, scaled where [`super::scaled`] has a rule for it) or its default as written (a
+//! value its type checks: a name, a flag, a path). [`check`] checks the ranges;
+//! [`tables`] writes the key tables of `scenarios/README.md` (a test fails when that file
+//! is stale; `QUADLAB_BLESS=1` rewrites it). The other sections (controller, estimator,
+//! commands, pushes, randomize, terrain, mismatch) keep their tables and checks by their
+//! types.
+
+use super::scaled::rule_of;
+use super::Scenario;
+use crate::range::{Bounds, End, RangeError};
+
+/// One scenario key.
+pub struct Key {
+    /// Its dotted path (`swing.kp`).
+    pub path: &'static str,
+    /// Its unit (`—`: none).
+    pub unit: &'static str,
+    /// What it does.
+    pub doc: &'static str,
+    /// Its value.
+    pub value: Value,
+}
+
+/// What kind of value a key holds.
+pub enum Value {
+    /// A real number inside `bounds`, read by `get`; `required` keys have no default.
+    Real {
+        /// The key's value in a scenario.
+        get: fn(&Scenario) -> f64,
+        /// Its allowed values.
+        bounds: Bounds,
+        /// Whether a scenario must set it.
+        required: bool,
+    },
+    /// A value its type checks; the default as the docs give it.
+    Typed {
+        /// The default, as written.
+        default: &'static str,
+    },
+}
+
+/// The sections whose keys are declared here: their path prefix and their title in
+/// `scenarios/README.md`.
+pub const SECTIONS: [(&str, &str); 9] = [
+    ("", "Top level"),
+    ("plant", "`[plant]`"),
+    ("gait", "`[gait]`"),
+    ("termination", "`[termination]`"),
+    ("reference", "`[reference]`"),
+    ("footholds", "`[footholds]`"),
+    ("swing", "`[swing]`"),
+    ("leg_dynamics", "`[leg_dynamics]`"),
+    ("output", "`[output]`"),
+];
+
+/// Every key of [`SECTIONS`], in the order of the docs.
+pub const KEYS: &[Key] = &[
+    Key {
+        path: "duration",
+        unit: "s",
+        doc: "simulated time",
+        value: Value::Real {
+            get: |s| s.duration,
+            bounds: Bounds::new(0.0, 3600.0, End::Open, End::Closed),
+            required: true,
+        },
+    },
+    Key {
+        path: "name",
+        unit: "—",
+        doc: "name in summaries and recordings",
+        value: Value::Typed { default: "file stem" },
+    },
+    Key {
+        path: "seed",
+        unit: "—",
+        doc: "drives everything `[randomize]` turns on (same seed → byte-identical outputs); also in the recording id",
+        value: Value::Typed { default: "0" },
+    },
+    Key {
+        path: "plant.kind",
+        unit: "—",
+        doc: "`\"mujoco\"` (full legs) or `\"rigid_body\"` (the SRB model itself, RK4)",
+        value: Value::Typed { default: "`\"mujoco\"`" },
+    },
+    Key {
+        path: "plant.mjcf",
+        unit: "path",
+        doc: "the MuJoCo scene; also the source of the SRB mass/inertia and start pose for `rigid_body`",
+        value: Value::Typed { default: "`\"<shipped>/scene_flat.xml\"`" },
+    },
+    Key {
+        path: "plant.rigid_body_friction",
+        unit: "—",
+        doc: "ground friction of the rigid-body plant",
+        value: Value::Real {
+            get: |s| s.plant.rigid_body_friction,
+            bounds: Bounds::new(0.0, 10.0, End::Open, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "plant.contact_threshold",
+        unit: "N",
+        doc: "the feet's contact sensor: a MuJoCo foot is in contact while the vertical ground force on it exceeds this",
+        value: Value::Real {
+            get: |s| s.plant.contact_threshold,
+            bounds: Bounds::new(0.0, 1000.0, End::Open, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "plant.keyframe",
+        unit: "—",
+        doc: "the MJCF keyframe the robot starts from; unset: `stand`, else the model's only or first keyframe (the start event names it)",
+        value: Value::Typed { default: "unset" },
+    },
+    Key {
+        path: "gait.name",
+        unit: "—",
+        doc: "`stand`, `trot`, `pace`, `bound`, `walk`, `pronk`, or a custom name (then `period`, `duty`, `offsets` are required)",
+        value: Value::Typed { default: "`\"stand\"`" },
+    },
+    Key {
+        path: "gait.period",
+        unit: "s",
+        doc: "cycle period override (> 0)",
+        value: Value::Typed { default: "per gait (trot 0.3)" },
+    },
+    Key {
+        path: "gait.duty",
+        unit: "—",
+        doc: "stance fraction override, (0, 1]",
+        value: Value::Typed { default: "per gait (trot 0.5)" },
+    },
+    Key {
+        path: "gait.offsets",
+        unit: "—",
+        doc: "phase offsets of FR, FL, RR, RL, each in [0, 1)",
+        value: Value::Typed { default: "per gait" },
+    },
+    Key {
+        path: "gait.start",
+        unit: "s",
+        doc: "the robot stands until then",
+        value: Value::Real {
+            get: |s| s.gait.start,
+            bounds: Bounds::new(0.0, 3600.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "gait.contact",
+        unit: "—",
+        doc: "which contacts the planner plans with: `\"measured\"` (the feet's sensors reconciled with the schedule: a foot that lands in the second half of its swing becomes a stance foot; a late one keeps its planned force) or `\"schedule\"` (the clock alone, the default before)",
+        value: Value::Typed { default: "`\"measured\"`" },
+    },
+    Key {
+        path: "termination.min_height",
+        unit: "m",
+        doc: "CoM height below which the run ends as `fell`",
+        value: Value::Real {
+            get: |s| s.termination.min_height,
+            bounds: Bounds::new(0.0, 1.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "termination.max_tilt_deg",
+        unit: "°",
+        doc: "roll or pitch beyond which the run ends as `fell`",
+        value: Value::Real {
+            get: |s| s.termination.max_tilt_deg,
+            bounds: Bounds::new(0.0, 180.0, End::Open, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "reference.max_acceleration",
+        unit: "m/s²",
+        doc: "rate limit of the commanded speeds",
+        value: Value::Real {
+            get: |s| s.reference.max_acceleration,
+            bounds: Bounds::new(0.0, 100.0, End::Open, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "reference.max_yaw_acceleration",
+        unit: "rad/s²",
+        doc: "rate limit of the yaw rate",
+        value: Value::Real {
+            get: |s| s.reference.max_yaw_acceleration,
+            bounds: Bounds::new(0.0, 100.0, End::Open, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "reference.max_height_rate",
+        unit: "m/s",
+        doc: "rate limit of the height",
+        value: Value::Real {
+            get: |s| s.reference.max_height_rate,
+            bounds: Bounds::new(0.0, 10.0, End::Open, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "reference.max_lead",
+        unit: "m",
+        doc: "how far the reference pose may lead the CoM along the heading",
+        value: Value::Real {
+            get: |s| s.reference.max_lead,
+            bounds: Bounds::new(0.0, 10.0, End::Open, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "reference.max_lateral_lead",
+        unit: "m",
+        doc: "… across the heading",
+        value: Value::Real {
+            get: |s| s.reference.max_lateral_lead,
+            bounds: Bounds::new(0.0, 10.0, End::Open, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "reference.max_yaw_lead",
+        unit: "rad",
+        doc: "… in yaw",
+        value: Value::Real {
+            get: |s| s.reference.max_yaw_lead,
+            bounds: Bounds::new(0.0, std::f64::consts::PI, End::Open, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "reference.max_velocity_lead",
+        unit: "m/s",
+        doc: "how far the reference velocity may differ from the measured one, per axis of the heading frame: after a push the reference starts near the robot's velocity and returns to the command at `max_acceleration`",
+        value: Value::Real {
+            get: |s| s.reference.max_velocity_lead,
+            bounds: Bounds::new(0.0, 100.0, End::Open, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "footholds.feedback_gain",
+        unit: "s",
+        doc: "Raibert velocity-error gain k (√(h/g))",
+        value: Value::Real {
+            get: |s| s.footholds.feedback_gain,
+            bounds: Bounds::new(0.0, 2.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "footholds.error_gain",
+        unit: "s",
+        doc: "extra gain on the velocity error beyond `error_deadband`",
+        value: Value::Real {
+            get: |s| s.footholds.error_gain,
+            bounds: Bounds::new(0.0, 2.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "footholds.error_deadband",
+        unit: "m/s",
+        doc: "the dead band of `error_gain`",
+        value: Value::Real {
+            get: |s| s.footholds.error_deadband,
+            bounds: Bounds::new(0.0, 10.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "footholds.max_reach",
+        unit: "m",
+        doc: "largest horizontal step from the hip",
+        value: Value::Real {
+            get: |s| s.footholds.max_reach,
+            bounds: Bounds::new(0.0, 1.0, End::Open, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "footholds.ground_height",
+        unit: "m",
+        doc: "ground height",
+        value: Value::Real {
+            get: |s| s.footholds.ground_height,
+            bounds: Bounds::new(-1.0, 1.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "footholds.foot_radius",
+        unit: "m",
+        doc: "foot sphere radius (the foot site is its centre)",
+        value: Value::Real {
+            get: |s| s.footholds.foot_radius,
+            bounds: Bounds::new(0.0, 0.1, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "swing.height",
+        unit: "m",
+        doc: "apex above the lift-off–touchdown line",
+        value: Value::Real {
+            get: |s| s.swing.height,
+            bounds: Bounds::new(0.0, 0.3, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "swing.kp",
+        unit: "N/m",
+        doc: "Cartesian stiffness",
+        value: Value::Real {
+            get: |s| s.swing.kp,
+            bounds: Bounds::new(0.0, 10000.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "swing.kd",
+        unit: "N·s/m",
+        doc: "Cartesian damping",
+        value: Value::Real {
+            get: |s| s.swing.kd,
+            bounds: Bounds::new(0.0, 1000.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "swing.touchdown_depth",
+        unit: "m",
+        doc: "the path ends this far below the foothold",
+        value: Value::Real {
+            get: |s| s.swing.touchdown_depth,
+            bounds: Bounds::new(0.0, 0.1, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "swing.foot_velocity",
+        unit: "—",
+        doc: "the foot velocity the damping acts on: `world` (the state's, which carries the trunk velocity estimate) or `encoders` (`J q̇` plus the reference trunk's motion: no base-velocity estimate in it)",
+        value: Value::Typed { default: "`world`" },
+    },
+    Key {
+        path: "swing.lead",
+        unit: "s",
+        doc: "track the swing path this far ahead of the clock (the PD follows about kd/kp behind)",
+        value: Value::Real {
+            get: |s| s.swing.lead,
+            bounds: Bounds::new(0.0, 0.1, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "swing.delay_margin",
+        unit: "—",
+        doc: "c: under a compensated delay L (`controller.latency_s`) the PD runs at kp·r², kd·r and the lead at lead/r, r = 1 / (1 + L / (c · kd/kp)), so the delay costs the loop a bounded phase; 0 = full gains at any delay",
+        value: Value::Real {
+            get: |s| s.swing.delay_margin,
+            bounds: Bounds::new(0.0, 10.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "leg_dynamics.compensate",
+        unit: "—",
+        doc: "stance legs in contact add `C(q, q̇) + D q̇_ref + τ_fl tanh(q̇_ref / ω_fl)` to `−Jᵀ f`: the leg's bias forces and its joints' damping and dry friction at the joint speeds the reference needs (MuJoCo's own model; nothing on the rigid-body plant); a stance leg not yet in contact gets its bias forces only",
+        value: Value::Typed { default: "true" },
+    },
+    Key {
+        path: "leg_dynamics.swing",
+        unit: "—",
+        doc: "with `compensate`, swing legs also get the damping and friction at their path's joint speeds (relative to the reference trunk)",
+        value: Value::Typed { default: "true" },
+    },
+    Key {
+        path: "leg_dynamics.friction_velocity",
+        unit: "rad/s",
+        doc: "`ω_fl`",
+        value: Value::Real {
+            get: |s| s.leg_dynamics.friction_velocity,
+            bounds: Bounds::new(0.0, 10.0, End::Open, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "leg_dynamics.joint_damping",
+        unit: "N·m·s/rad",
+        doc: "`D_min`: a planted leg's joint whose nominal damping is lower gets the difference as damping about its reference speed (the A1's joints have 1: nothing added)",
+        value: Value::Real {
+            get: |s| s.leg_dynamics.joint_damping,
+            bounds: Bounds::new(0.0, 1000.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "output.rrd",
+        unit: "path",
+        doc: "write a Rerun recording here (`--rrd` overrides)",
+        value: Value::Typed { default: "unset" },
+    },
+    Key {
+        path: "output.record",
+        unit: "—",
+        doc: "with `--out DIR`, also write `DIR/recording.rrd`",
+        value: Value::Typed { default: "true" },
+    },
+    Key {
+        path: "output.frame_rate",
+        unit: "Hz",
+        doc: "rate of the robot's 3D poses in the recording",
+        value: Value::Real {
+            get: |s| s.output.frame_rate,
+            bounds: Bounds::new(0.0, 1000.0, End::Open, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "output.solve_times",
+        unit: "—",
+        doc: "also record wall-clock solve times (makes the file differ run to run)",
+        value: Value::Typed { default: "false" },
+    },
+    Key {
+        path: "output.timeseries",
+        unit: "—",
+        doc: "with `--out DIR`, also write `DIR/timeseries.csv` (one row per planner tick)",
+        value: Value::Typed { default: "false" },
+    },
+];
+
+/// Checks every real key's range: the first out of its range, as a [`RangeError`].
+pub fn check(s: &Scenario) -> Result<(), RangeError> {
+    for key in KEYS {
+        if let Value::Real { get, bounds, .. } = &key.value {
+            bounds.check(key.path, key.unit, get(s))?;
+        }
+    }
+    Ok(())
+}
+
+/// The section of `path`: its prefix before the last dot (`""` at the top level).
+fn section_of(path: &str) -> &str {
+    path.rsplit_once('.').map_or("", |(section, _)| section)
+}
+
+/// The key table of `section` (markdown: key, unit, default, meaning).
+pub fn table(section: &str) -> String {
+    // Every key but `duration` has a default.
+    let defaults: Scenario = toml::from_str("duration = 1.0").expect("the defaults parse");
+    let mut out = String::from("| key | unit | default | meaning |\n|---|---|---|---|\n");
+    for key in KEYS.iter().filter(|k| section_of(k.path) == section) {
+        let name = key.path.rsplit('.').next().unwrap_or(key.path);
+        let (default, meaning) = match &key.value {
+            Value::Typed { default } => (default.to_string(), key.doc.to_string()),
+            Value::Real {
+                get,
+                bounds,
+                required,
+            } => {
+                let value = get(&defaults);
+                let default = match (required, rule_of(key.path)) {
+                    (true, _) => "required".to_string(),
+                    (false, None) => value.to_string(),
+                    (false, Some(rule)) => match rule.factor() {
+                        Some(factor) => format!("{value}, scaled {factor}"),
+                        None => format!("the model's (A1: {value})"),
+                    },
+                };
+                (default, format!("{}, {}", key.doc, bounds.interval()))
+            }
+        };
+        out += &format!("| `{name}` | {} | {default} | {meaning} |\n", key.unit);
+    }
+    out
+}
+
+/// `readme` with the table after each `<!-- keys: SECTION -->` marker (up to the next blank
+/// line or the end) replaced by [`table`] of that section (`top level` for the keys outside
+/// any section).
+pub fn tables(readme: &str) -> String {
+    let mut out = String::new();
+    let mut lines = readme.split_inclusive('\n');
+    while let Some(line) = lines.next() {
+        out += line;
+        let Some(section) = line
+            .trim()
+            .strip_prefix("<!-- keys: ")
+            .and_then(|rest| rest.strip_suffix(" -->"))
+        else {
+            continue;
+        };
+        let section = if section == "top level" { "" } else { section };
+        out += &table(section);
+        if let Some(blank) = lines.by_ref().find(|l| l.trim().is_empty()) {
+            out += blank;
+        }
+    }
+    out
+}

@@ -1,0 +1,109 @@
+//! The scenario keys declared once (`quadlab::scenario::keys`): the key tables of
+//! `scenarios/README.md` are generated from the declarations, every key of those sections
+//! is declared, and every real key's range is checked with the error naming it.
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+use quadlab::scenario::keys::{tables, Value, KEYS, SECTIONS};
+use quadlab::scenario::Scenario;
+
+const README: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/README.md");
+
+#[test]
+fn the_readme_key_tables_are_the_declarations() {
+    let text = std::fs::read_to_string(README).unwrap();
+    let generated = tables(&text);
+    if std::env::var_os("QUADLAB_BLESS").is_some() {
+        std::fs::write(README, &generated).unwrap();
+        return;
+    }
+    assert!(
+        generated == text,
+        "scenarios/README.md's key tables are stale: rerun this test with QUADLAB_BLESS=1"
+    );
+    for (section, _) in SECTIONS {
+        assert!(
+            text.contains(&format!(
+                "<!-- keys: {} -->",
+                if section.is_empty() {
+                    "top level"
+                } else {
+                    section
+                }
+            )),
+            "no table marker for {section:?}"
+        );
+    }
+}
+
+/// The dotted leaf keys of a TOML table.
+fn leaves(prefix: &str, table: &toml::Table, out: &mut BTreeSet<String>) {
+    for (k, v) in table {
+        let key = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match v {
+            toml::Value::Table(t) => leaves(&key, t, out),
+            _ => {
+                out.insert(key);
+            }
+        }
+    }
+}
+
+#[test]
+fn every_key_of_the_declared_sections_is_declared() {
+    let s = Scenario::parse("duration = 1.0", Path::new("defaults.toml"), &[]).unwrap();
+    let table = toml::Table::try_from(&s).unwrap();
+    let mut keys = BTreeSet::new();
+    leaves("", &table, &mut keys);
+    let declared: BTreeSet<&str> = KEYS.iter().map(|k| k.path).collect();
+    let sections: BTreeSet<&str> = SECTIONS.iter().map(|(s, _)| *s).collect();
+    // Tables of their own (`[[commands]]`, `[[pushes]]`), not top-level keys.
+    let arrays = ["commands", "pushes"];
+    for key in keys.iter().filter(|k| !arrays.contains(&k.as_str())) {
+        let section = key.rsplit_once('.').map_or("", |(s, _)| s);
+        if sections.contains(section) {
+            assert!(declared.contains(key.as_str()), "`{key}` is not declared");
+        }
+    }
+    // And every declared key is one the parser knows.
+    for key in &declared {
+        let section = key.rsplit_once('.').map_or("", |(s, _)| s);
+        assert!(
+            sections.contains(section),
+            "`{key}` is outside the sections"
+        );
+    }
+}
+
+#[test]
+fn every_real_key_rejects_nan_naming_itself_and_its_range() {
+    let mut checked = 0;
+    for key in KEYS {
+        let Value::Real { bounds, .. } = &key.value else {
+            continue;
+        };
+        let set = format!("{}=nan", key.path);
+        let err = Scenario::parse("duration = 1.0", Path::new("s.toml"), &[set])
+            .unwrap_err()
+            .to_string();
+        let range = match key.unit {
+            "—" => bounds.interval(),
+            unit => format!("{} {unit}", bounds.interval()),
+        };
+        assert!(
+            err.contains(&format!(
+                "`{}` = NaN is out of range (allowed: {range})",
+                key.path
+            )),
+            "{}: {err}",
+            key.path
+        );
+        checked += 1;
+    }
+    assert!(checked >= 28, "{checked} real keys");
+}
