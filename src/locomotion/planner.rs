@@ -16,8 +16,10 @@ use crate::plant::terrain::Terrain;
 use crate::plant::{LegCommand, RobotState, NJOINTS};
 
 /// What one planner tick decides for the legs until the next: the reference's motion the
-/// leg-dynamics feed-forward plans the joints' speeds for, and the feet's touchdown targets.
-/// [`LegPlanner::horizon`] returns it; [`LegPlanner::command`] and the telemetry take it.
+/// leg-dynamics feed-forward plans the joints' speeds for, the feet's touchdown targets, and
+/// where each foot's swing starts. [`LegPlanner::horizon`] makes it from the last one;
+/// [`LegPlanner::command`] marks the lift-offs in it at the physics step they happen; the
+/// telemetry draws the swings from it. The leg planner itself keeps none of these.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LegPlan {
     /// The reference's CoM velocity now (world frame, m/s).
@@ -26,6 +28,24 @@ pub struct LegPlan {
     pub omega_des: Vector3<f64>,
     /// Touchdown targets of the feet (world, m).
     pub touchdown: [Vector3<f64>; NLEGS],
+    /// Where each foot was at its last scheduled lift-off (world, m): its swing path's start.
+    pub liftoff: [Vector3<f64>; NLEGS],
+    /// Whether each leg was scheduled in stance at the last physics step.
+    pub was_stance: [bool; NLEGS],
+}
+
+impl LegPlan {
+    /// The plan before the first tick: standing still on the feet of `state`, touching down
+    /// where they are.
+    pub fn at_rest(state: &RobotState) -> Self {
+        let feet = std::array::from_fn(|leg| state.feet[leg].position);
+        Self {
+            touchdown: feet,
+            liftoff: feet,
+            was_stance: [true; NLEGS],
+            ..Self::default()
+        }
+    }
 }
 
 /// Per-leg planning state.
@@ -40,9 +60,6 @@ pub struct LegPlanner {
     torque_limits: [[f64; 2]; NJOINTS],
     /// Hip positions in the body frame relative to the CoM (x, y only).
     hip_offsets: [Vector3<f64>; NLEGS],
-    liftoff: [Vector3<f64>; NLEGS],
-    touchdown: [Vector3<f64>; NLEGS],
-    was_stance: [bool; NLEGS],
     contacts: ContactTracker,
     /// A gait change asked for and not yet in force: when, the gait and its start time.
     next_gait: Option<(f64, Gait, f64)>,
@@ -97,7 +114,6 @@ impl LegPlanner {
             let d = state.rotation.transpose() * (state.feet[leg].position - state.com_position);
             Vector3::new(d.x, d.y, 0.0)
         });
-        let feet = std::array::from_fn(|leg| state.feet[leg].position);
         Self {
             gait,
             gait_start,
@@ -107,9 +123,6 @@ impl LegPlanner {
             terrain: Terrain::default(),
             torque_limits,
             hip_offsets,
-            liftoff: feet,
-            touchdown: feet,
-            was_stance: [true; NLEGS],
             contacts: ContactTracker::new(ContactSource::Schedule),
             next_gait: None,
         }
@@ -187,14 +200,6 @@ impl LegPlanner {
         std::array::from_fn(|leg| self.gait.in_stance(leg, t - self.gait_start))
     }
 
-    /// The plan before the first tick: standing still, touching down where the feet are.
-    pub fn initial_plan(&self) -> LegPlan {
-        LegPlan {
-            touchdown: self.touchdown,
-            ..LegPlan::default()
-        }
-    }
-
     /// Each leg's phase in its gait cycle at time `t`, in [0, 1) (stance first, for the
     /// gait's duty).
     pub fn phase(&self, t: f64) -> [f64; NLEGS] {
@@ -225,7 +230,10 @@ impl LegPlanner {
         }
         let end = self.swing_end(leg, plan);
         (0..=samples)
-            .map(|i| self.swing_at(leg, &end, i as f64 / samples as f64).position)
+            .map(|i| {
+                self.swing_at(plan, leg, &end, i as f64 / samples as f64)
+                    .position
+            })
             .collect()
     }
 
@@ -237,24 +245,28 @@ impl LegPlanner {
         end
     }
 
-    /// The swing path's point at progress `s` from the lift-off to `end`.
-    fn swing_at(&self, leg: usize, end: &Vector3<f64>, s: f64) -> super::swing::SwingPoint {
+    /// The swing path's point at progress `s` from `plan`'s lift-off to `end`.
+    fn swing_at(
+        &self,
+        plan: &LegPlan,
+        leg: usize,
+        end: &Vector3<f64>,
+        s: f64,
+    ) -> super::swing::SwingPoint {
         let duration = self.gait.swing_time();
-        swing_point(&self.liftoff[leg], end, self.swing.height, s, duration)
-    }
-
-    /// Lift-off positions of the feet's last swing (world).
-    pub fn liftoff_positions(&self) -> &[Vector3<f64>; NLEGS] {
-        &self.liftoff
+        swing_point(&plan.liftoff[leg], end, self.swing.height, s, duration)
     }
 
     /// The MPC's contact schedule and levers over `n` steps of `delta` from time `t`, for the
-    /// `desired` motion, into `schedule` and `levers` (reused). Also re-plans the touchdown
-    /// targets of the swinging legs.
+    /// `desired` motion, into `schedule` and `levers` (reused), and the legs' plan that
+    /// follows `last`: the touchdown targets of the swinging legs re-planned, the others' and
+    /// the lift-offs kept.
+    #[allow(clippy::too_many_arguments)]
     pub fn horizon(
         &mut self,
         state: &RobotState,
         desired: &Desired,
+        last: &LegPlan,
         t: f64,
         delta: f64,
         schedule: &mut Vec<[bool; NLEGS]>,
@@ -265,10 +277,15 @@ impl LegPlanner {
         let n = x_des.len();
         let tg = t - self.gait_start;
         let body = body_motion(state, desired);
+        let mut plan = LegPlan {
+            velocity_des: srb::block(desired.now, V),
+            omega_des: state.rotation * srb::block(desired.now, srb::OMEGA),
+            ..last.clone()
+        };
         for leg in 0..NLEGS {
             if !self.gait.in_stance(leg, tg) {
                 let ttd = self.gait.time_to_touchdown(leg, tg);
-                self.touchdown[leg] = self.foothold(&body, leg, ttd);
+                plan.touchdown[leg] = self.foothold(&body, leg, ttd);
             }
         }
         self.gait.schedule_into(tg, delta, n, schedule);
@@ -301,14 +318,14 @@ impl LegPlanner {
                     t_mid,
                     now: tg,
                 };
-                self.stage_foothold(state, &body, leg, stage, planted[leg]) - com
+                let foot = match self.stage_foothold(state, &body, leg, stage, planted[leg]) {
+                    Some(foot) => foot,
+                    None => plan.touchdown[leg],
+                };
+                foot - com
             })
         }));
-        LegPlan {
-            velocity_des: srb::block(desired.now, V),
-            omega_des: state.rotation * srb::block(desired.now, srb::OMEGA),
-            touchdown: self.touchdown,
-        }
+        plan
     }
 
     /// The Raibert foothold of `leg` for a touchdown `ttd` from now, on the ground.
@@ -324,9 +341,9 @@ impl LegPlanner {
     }
 
     /// Where `leg`'s foot is during one horizon stage: its touchdown target while it
-    /// swings; its position while it stands on the stance it is planted for (`planted`:
-    /// that stance's start) or before its scheduled stance (an early foot); else its
-    /// Raibert foothold for that stance.
+    /// swings (`None`: the plan's); its position while it stands on the stance it is planted
+    /// for (`planted`: that stance's start) or before its scheduled stance (an early foot);
+    /// else its Raibert foothold for that stance.
     fn stage_foothold(
         &self,
         state: &RobotState,
@@ -334,30 +351,31 @@ impl LegPlanner {
         leg: usize,
         stage: Stage,
         planted: Option<f64>,
-    ) -> Vector3<f64> {
+    ) -> Option<Vector3<f64>> {
         let same = |a: f64, b: f64| a == b || (a - b).abs() < 1e-9;
         if !stage.stance {
-            return self.touchdown[leg];
+            return None;
         }
         if !self.gait.in_stance(leg, stage.t_mid) {
             // An early foot's stages before its scheduled stance.
-            return state.feet[leg].position;
+            return Some(state.feet[leg].position);
         }
         let start = self.gait.stance_start(leg, stage.t_mid);
-        if planted.is_some_and(|s| same(s, start)) {
+        Some(if planted.is_some_and(|s| same(s, start)) {
             state.feet[leg].position
         } else {
             self.foothold(body, leg, (start - stage.now).max(0.0))
-        }
+        })
     }
 
     /// The legs' command for one physics step of length `dt` from time `t` under the last
-    /// tick's `plan`: stance legs exert `forces`, swing legs track their paths.
+    /// tick's `plan`: stance legs exert `forces`, swing legs track their paths; a leg whose
+    /// scheduled stance ended since the last step has its lift-off marked in `plan`.
     pub fn command(
         &mut self,
         state: &RobotState,
         forces: &Forces,
-        plan: &LegPlan,
+        plan: &mut LegPlan,
         t: f64,
         dt: f64,
     ) -> LegCommand {
@@ -372,10 +390,10 @@ impl LegPlanner {
         let swing_time = self.gait.swing_time();
         for leg in 0..NLEGS {
             let foot = &state.feet[leg];
-            if self.was_stance[leg] && !scheduled[leg] {
-                self.liftoff[leg] = foot.position;
+            if plan.was_stance[leg] && !scheduled[leg] {
+                plan.liftoff[leg] = foot.position;
             }
-            self.was_stance[leg] = scheduled[leg];
+            plan.was_stance[leg] = scheduled[leg];
             let tau = if command.stance[leg] {
                 let f = leg_force(forces, leg);
                 command
@@ -398,9 +416,9 @@ impl LegPlanner {
                     .swing_progress(leg, tg)
                     .map_or(1.0, |s| (s + lead).min(1.0));
                 let end = self.swing_end(leg, plan);
-                let target = self.swing_at(leg, &end, s);
+                let target = self.swing_at(plan, leg, &end, s);
                 let s_next = (s + dt / swing_time.max(1e-9)).min(1.0);
-                command.swing_targets[leg] = self.swing_at(leg, &end, s_next).position;
+                command.swing_targets[leg] = self.swing_at(plan, leg, &end, s_next).position;
                 let foot_velocity = match self.swing.foot_velocity {
                     FootVelocity::World => foot.velocity,
                     FootVelocity::Encoders => {
@@ -488,7 +506,16 @@ mod tests {
             now: &x_des,
             horizon: &[x_des; 4],
         };
-        let plan = legs.horizon(&state, &desired, t0, 0.03, &mut schedule, &mut levers);
+        let last = LegPlan::at_rest(&state);
+        let mut plan = legs.horizon(
+            &state,
+            &desired,
+            &last,
+            t0,
+            0.03,
+            &mut schedule,
+            &mut levers,
+        );
         let forces = Forces::zeros();
         let t_end = t0 + gait.swing_time();
         let mut t = t0;
@@ -496,7 +523,9 @@ mod tests {
         let mut path = Vec::new();
         while t + dt < t_end - 1e-9 {
             path = legs.swing_path(swing_leg, &plan, t, 20);
-            last_target = legs.command(&state, &forces, &plan, t, dt).swing_targets[swing_leg];
+            last_target = legs
+                .command(&state, &forces, &mut plan, t, dt)
+                .swing_targets[swing_leg];
             t += dt;
         }
         let end = *path.last().unwrap();

@@ -9,7 +9,7 @@ use crate::control::mpc::{Mpc, MpcError};
 use crate::control::rql::Rql;
 use crate::control::ForcePlanner;
 use crate::estimator::Perception;
-use crate::locomotion::planner::LegPlanner;
+use crate::locomotion::planner::{LegPlan, LegPlanner};
 use crate::locomotion::reference::{Command, Reference};
 use crate::model::params::SrbParams;
 use crate::model::srb::SrbModel;
@@ -105,6 +105,8 @@ pub(super) struct Parts {
     pub(super) planner: Box<dyn ForcePlanner>,
     pub(super) delay: DelayCompensator,
     pub(super) legs: LegPlanner,
+    /// The legs' plan before the first tick.
+    pub(super) leg_plan: LegPlan,
     pub(super) reference: Reference,
     pub(super) rest: Command,
     pub(super) dt: f64,
@@ -165,6 +167,7 @@ impl Parts {
             planner,
             delay,
             legs,
+            leg_plan: LegPlan::at_rest(&state0),
             reference,
             rest,
             dt,

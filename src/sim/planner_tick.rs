@@ -53,6 +53,7 @@ impl Simulation<'_> {
         tick.legs = self.legs.horizon(
             ahead,
             &desired,
+            &tick.legs,
             t,
             self.delta,
             &mut self.contacts,

@@ -35,7 +35,7 @@ impl Simulation<'_> {
         let tick = &self.tick;
         let progress = self.legs.swing_progress(t);
         let swing: [SwingInfo; 4] = std::array::from_fn(|leg| SwingInfo {
-            liftoff: self.legs.liftoff_positions()[leg],
+            liftoff: tick.legs.liftoff[leg],
             touchdown: tick.legs.touchdown[leg],
             progress: progress[leg],
             path: self.legs.swing_path(leg, &tick.legs, t, SWING_SAMPLES),

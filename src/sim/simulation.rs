@@ -183,6 +183,7 @@ impl<'a> Simulation<'a> {
             planner,
             delay,
             legs,
+            leg_plan,
             reference,
             rest,
             dt,
@@ -202,7 +203,6 @@ impl<'a> Simulation<'a> {
             .cloned()
             .collect();
         let metrics = Metrics::new(scenario.duration);
-        let initial_plan = legs.initial_plan();
         Self {
             commands: CommandTimeline::new(draws.jittered(&scenario.commands), rest),
             disturbances: Disturbances::new(pushes),
@@ -230,7 +230,7 @@ impl<'a> Simulation<'a> {
             yaw,
             forces: Forces::zeros(),
             tick: PlannerTick {
-                legs: initial_plan,
+                legs: leg_plan,
                 ..PlannerTick::default()
             },
             has_tick: false,
@@ -414,9 +414,9 @@ impl<'a> Simulation<'a> {
                 if planned {
                     self.planner_tick(t, state, ahead, truth)?;
                 }
-                let command = self
-                    .legs
-                    .command(ahead, &self.forces, &self.tick.legs, t, self.dt);
+                let command =
+                    self.legs
+                        .command(ahead, &self.forces, &mut self.tick.legs, t, self.dt);
                 self.delay.sent(&command.forces);
                 self.metrics
                     .unsupported_force(&command.forces, &command.stance, &sensed, self.dt);
