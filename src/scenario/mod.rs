@@ -28,6 +28,7 @@ use crate::plant::terrain::Terrain;
 pub use error::ScenarioError;
 pub use overrides::parse_literal;
 use overrides::{apply_override, parse_override};
+pub use scaled::keys_of;
 pub use sections::{
     CommandPoint, ControllerConfig, ControllerKind, GaitConfig, OutputConfig, PlantConfig,
     PlantKind, Push, Termination,

@@ -105,7 +105,7 @@ pub(super) fn rule_of(path: &str) -> Option<Rule> {
 
 /// The dotted names of every leaf value in `table` (`controller.f_max`, …; arrays and
 /// arrays of tables count as one leaf each).
-pub(super) fn keys_of(table: &toml::Table) -> BTreeSet<String> {
+pub fn keys_of(table: &toml::Table) -> BTreeSet<String> {
     fn walk(prefix: &str, table: &toml::Table, out: &mut BTreeSet<String>) {
         for (k, v) in table {
             let key = if prefix.is_empty() {

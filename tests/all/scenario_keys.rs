@@ -6,7 +6,7 @@ use std::collections::BTreeSet;
 use std::path::Path;
 
 use quadlab::scenario::keys::{tables, Value, KEYS, SECTIONS};
-use quadlab::scenario::Scenario;
+use quadlab::scenario::{keys_of, Scenario};
 
 const README: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/README.md");
 
@@ -37,29 +37,11 @@ fn the_readme_key_tables_are_the_declarations() {
     }
 }
 
-/// The dotted leaf keys of a TOML table.
-fn leaves(prefix: &str, table: &toml::Table, out: &mut BTreeSet<String>) {
-    for (k, v) in table {
-        let key = if prefix.is_empty() {
-            k.clone()
-        } else {
-            format!("{prefix}.{k}")
-        };
-        match v {
-            toml::Value::Table(t) => leaves(&key, t, out),
-            _ => {
-                out.insert(key);
-            }
-        }
-    }
-}
-
 #[test]
 fn every_key_of_the_declared_sections_is_declared() {
     let s = Scenario::parse("duration = 1.0", Path::new("defaults.toml"), &[]).unwrap();
     let table = toml::Table::try_from(&s).unwrap();
-    let mut keys = BTreeSet::new();
-    leaves("", &table, &mut keys);
+    let keys = keys_of(&table);
     let declared: BTreeSet<&str> = KEYS.iter().map(|k| k.path).collect();
     let sections: BTreeSet<&str> = SECTIONS.iter().map(|(s, _)| *s).collect();
     // Tables of their own (`[[commands]]`, `[[pushes]]`), not top-level keys.
