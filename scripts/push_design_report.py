@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """A design study of scripts/push_design_study.py (studies/contact_threshold.toml,
-studies/push_design.toml) as a results page: per value of its grid key, the flat run's and
+studies/f_max_design.toml, studies/push_design.toml) as a results page: per value of its grid key, the flat run's and
 each condition's completed fraction, mean running cost and stance steps without sensed
 contact, then the completed fraction of the pushes at each of the 8 phases.
 

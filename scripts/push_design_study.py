@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
-"""Writes the design studies of two choices below the MPC, on design seeds 100-109 of the
+"""Writes the design studies of three choices below the MPC, on design seeds 100-109 of the
 0.5 m/s randomised trot (MPC, N = 10): a 0.2 s push at each of 8 phases of the gait in four
 directions (left/right 200 N, forward 300 N, backward 200 N, scaled with the mass; the base's
-random push and command jitter off), its flat run (random push on), 20 and 30 ms of
-compensated delay and 12/15 cm steps.
+random push and command jitter off) and its flat run (random push on); the threshold and
+force-bound studies also 20 and 30 ms of compensated delay and 12/15 cm steps.
 
     scripts/push_design_study.py threshold > studies/contact_threshold.toml
     scripts/push_design_study.py error_gain > studies/push_design.toml
@@ -27,8 +27,8 @@ STUDIES = {
         '"plant.contact_threshold" = [15.0, 10.0, 6.0, 5.0]', True, '"controller.f_max" = 150.0\n'),
     "error_gain": ("push_design", '''# The footholds' extra gain on the velocity error beyond a 0.3 m/s dead band
 # (`footholds.error_gain`, 0 = off, the default) against pushes at every phase.
-# Written by scripts/push_design_study.py. Read the completed fraction per direction and
-# phase (scripts/push_phase_report.py) and the flat run's mean_running_cost.''',
+# At today's defaults (the 200 N force bound). Written by scripts/push_design_study.py; its
+# page is scripts/push_design_report.py's.''',
         '"footholds.error_gain" = [0.0, 0.3, 0.35, 0.4]\n"footholds.error_deadband" = [0.3]',
         False, ""),
     "f_max": ("f_max_design", '''# The planner's normal force bound per foot (`controller.f_max`, scaled with the mass):

@@ -77,7 +77,7 @@ struct Stage {
     now: f64,
 }
 
-/// What the body is asked to do over one planner tick.
+/// What the body is asked to do: now and over the horizon.
 #[derive(Clone, Copy, Debug)]
 pub struct Desired<'a> {
     /// The desired state now (i = 0).

@@ -114,7 +114,7 @@ impl Rule {
             Rule::Damping => "× M/√L",
             Rule::FallTime | Rule::Speed => "× √H",
             Rule::LegTime => "× √L",
-            Rule::JointDamping => "× M·L^1.5",
+            Rule::JointDamping => "× M·L·√L",
             Rule::JointStiffness => "× M·L",
             Rule::Height => "× H",
             Rule::FootRadius => return None,

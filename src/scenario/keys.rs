@@ -1,7 +1,8 @@
 //! Every scenario key of the sections below, declared once: its unit, its doc, and either
 //! its range and the value it is read from (a real number; the default is the default
-//! scenario's, scaled where [`super::scaled`] has a rule for it) or its default as written (a
-//! value its type checks: a name, a flag, a path). [`check`] checks the ranges;
+//! scenario's, scaled where `scaled.rs` has a rule for it) or its default as written (a
+//! value its type checks: a name, a flag, a path; its default is written here by hand). [`check`]
+//! checks the ranges;
 //! [`tables`] writes the key tables of `scenarios/README.md` (a test fails when that file
 //! is stale; `QUADLAB_BLESS=1` rewrites it). The other sections (controller, estimator,
 //! commands, pushes, randomize, terrain, mismatch) keep their tables and checks by their
@@ -41,18 +42,18 @@ pub enum Value {
     },
 }
 
-/// The sections whose keys are declared here: their path prefix and their title in
-/// `scenarios/README.md`.
-pub const SECTIONS: [(&str, &str); 9] = [
-    ("", "Top level"),
-    ("plant", "`[plant]`"),
-    ("gait", "`[gait]`"),
-    ("termination", "`[termination]`"),
-    ("reference", "`[reference]`"),
-    ("footholds", "`[footholds]`"),
-    ("swing", "`[swing]`"),
-    ("leg_dynamics", "`[leg_dynamics]`"),
-    ("output", "`[output]`"),
+/// The sections whose keys are declared here, by path prefix (`""`: the top level; its
+/// marker in `scenarios/README.md` says `top level`).
+pub const SECTIONS: [&str; 9] = [
+    "",
+    "plant",
+    "gait",
+    "termination",
+    "reference",
+    "footholds",
+    "swing",
+    "leg_dynamics",
+    "output",
 ];
 
 /// Every key of [`SECTIONS`], in the order of the docs.
@@ -126,7 +127,7 @@ pub const KEYS: &[Key] = &[
     Key {
         path: "gait.period",
         unit: "s",
-        doc: "cycle period override (> 0)",
+        doc: "cycle period override, [0.05, 10]",
         value: Value::Typed { default: "per gait (trot 0.3)" },
     },
     Key {
@@ -487,12 +488,12 @@ pub fn table(section: &str) -> String {
     out
 }
 
-/// `readme` with the table after each `<!-- keys: SECTION -->` marker (up to the next blank
-/// line or the end) replaced by [`table`] of that section (`top level` for the keys outside
-/// any section).
-pub fn tables(readme: &str) -> String {
+/// `readme` with the table right after each `<!-- keys: SECTION -->` marker (its `|` lines)
+/// replaced by [`table`] of that section (`top level`: the keys outside any section); an
+/// unknown section is an error naming it.
+pub fn tables(readme: &str) -> Result<String, String> {
     let mut out = String::new();
-    let mut lines = readme.split_inclusive('\n');
+    let mut lines = readme.split_inclusive('\n').peekable();
     while let Some(line) = lines.next() {
         out += line;
         let Some(section) = line
@@ -503,10 +504,11 @@ pub fn tables(readme: &str) -> String {
             continue;
         };
         let section = if section == "top level" { "" } else { section };
-        out += &table(section);
-        if let Some(blank) = lines.by_ref().find(|l| l.trim().is_empty()) {
-            out += blank;
+        if !SECTIONS.contains(&section) {
+            return Err(format!("no keys are declared for the section {section:?}"));
         }
+        while lines.next_if(|l| l.starts_with('|')).is_some() {}
+        out += &table(section);
     }
-    out
+    Ok(out)
 }

@@ -93,7 +93,8 @@ pub struct PlannerTick {
     pub x_des_now: State,
     /// The tick's running cost.
     pub running_cost: f64,
-    /// What the tick decided for the legs until the next one.
+    /// The legs' plan: what the tick decided for them until the next one, with the
+    /// lift-offs the leg command has marked since.
     pub legs: LegPlan,
     /// The sample the planner was shown ([`Sample`]; none at the first tick).
     pub sample: Option<Sample>,

@@ -13,7 +13,7 @@ const README: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/README.md")
 #[test]
 fn the_readme_key_tables_are_the_declarations() {
     let text = std::fs::read_to_string(README).unwrap();
-    let generated = tables(&text);
+    let generated = tables(&text).unwrap();
     if std::env::var_os("QUADLAB_BLESS").is_some() {
         std::fs::write(README, &generated).unwrap();
         return;
@@ -22,7 +22,11 @@ fn the_readme_key_tables_are_the_declarations() {
         generated == text,
         "scenarios/README.md's key tables are stale: rerun this test with QUADLAB_BLESS=1"
     );
-    for (section, _) in SECTIONS {
+    assert_eq!(
+        tables("<!-- keys: plnt -->\n").unwrap_err(),
+        "no keys are declared for the section \"plnt\""
+    );
+    for section in SECTIONS {
         assert!(
             text.contains(&format!(
                 "<!-- keys: {} -->",
@@ -43,7 +47,7 @@ fn every_key_of_the_declared_sections_is_declared() {
     let table = toml::Table::try_from(&s).unwrap();
     let keys = keys_of(&table);
     let declared: BTreeSet<&str> = KEYS.iter().map(|k| k.path).collect();
-    let sections: BTreeSet<&str> = SECTIONS.iter().map(|(s, _)| *s).collect();
+    let sections: BTreeSet<&str> = SECTIONS.into_iter().collect();
     // Tables of their own (`[[commands]]`, `[[pushes]]`), not top-level keys.
     let arrays = ["commands", "pushes"];
     for key in keys.iter().filter(|k| !arrays.contains(&k.as_str())) {
@@ -52,7 +56,8 @@ fn every_key_of_the_declared_sections_is_declared() {
             assert!(declared.contains(key.as_str()), "`{key}` is not declared");
         }
     }
-    // And every declared key is one the parser knows.
+    // And every declared key is in one of the sections (the Option-valued keys, which the
+    // defaults leave out, are not checked against the parser).
     for key in &declared {
         let section = key.rsplit_once('.').map_or("", |(s, _)| s);
         assert!(
