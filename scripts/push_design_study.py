@@ -11,11 +11,8 @@ force-bound studies also 20 and 30 ms of compensated delay and 12/15 cm steps.
 """
 import sys
 
-PERIOD = 0.3    # the trot's cycle (s)
-FIRST = 5.1     # the first push: phase 0 of FR's stance, as in studies/push_phase.toml
-PHASES = 8
-DIRECTIONS = [("left", 0.0, 200.0), ("right", 0.0, -200.0),
-              ("forward", 300.0, 0.0), ("backward", -200.0, 0.0)]
+# The pushes of studies/push_phase.toml: the same phases, directions and sizes.
+from push_phase_study import DIRECTIONS, FIRST, PERIOD, PHASES
 
 STUDIES = {
     "threshold": ("contact_threshold", '''# The feet's contact sensor threshold (`plant.contact_threshold`, scaled with the mass):

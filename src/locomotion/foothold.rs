@@ -85,10 +85,13 @@ pub fn raibert(
     let error = body.velocity - body.velocity_des;
     let mut step = v_hip * (stance_time / 2.0) + error * settings.feedback_gain;
     step.z = 0.0;
-    let error = Vector3::new(error.x, error.y, 0.0);
-    let excess = error.norm() - settings.error_deadband;
-    if settings.error_gain > 0.0 && excess > 0.0 {
-        step += error * (settings.error_gain * excess / error.norm());
+    if settings.error_gain > 0.0 {
+        // Off by default: no norm on the hot path then.
+        let error = Vector3::new(error.x, error.y, 0.0);
+        let excess = error.norm() - settings.error_deadband;
+        if excess > 0.0 {
+            step += error * (settings.error_gain * excess / error.norm());
+        }
     }
     if step.norm() > settings.max_reach {
         step *= settings.max_reach / step.norm();
@@ -142,6 +145,28 @@ mod tests {
             0.15,
         );
         assert!(slow.x < p.x, "a lagging body steps shorter");
+    }
+
+    #[test]
+    fn the_error_gain_acts_beyond_its_dead_band_only() {
+        let off = FootholdSettings::default();
+        let on = FootholdSettings {
+            error_gain: 0.3,
+            error_deadband: 0.3,
+            ..off.clone()
+        };
+        let hip = Vector3::new(0.18, -0.13, 0.0);
+        let v_des = Vector3::new(0.5, 0.0, 0.0);
+        // 0.2 m/s of error, inside the dead band: the same foothold to the bit.
+        let small = body(Vector3::new(0.7, 0.0, 0.0), v_des);
+        assert_eq!(
+            raibert(&on, &small, &hip, 0.1, 0.15),
+            raibert(&off, &small, &hip, 0.1, 0.15)
+        );
+        // 0.5 m/s: 0.3 s × (0.5 − 0.3) m/s = 6 cm further along the error.
+        let large = body(Vector3::new(1.0, 0.0, 0.0), v_des);
+        let dx = raibert(&on, &large, &hip, 0.1, 0.15).x - raibert(&off, &large, &hip, 0.1, 0.15).x;
+        assert!((dx - 0.06).abs() < 1e-12, "{dx}");
     }
 
     #[test]
