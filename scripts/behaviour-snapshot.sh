@@ -12,6 +12,7 @@ cases=()
 for s in scenarios/*.toml; do cases+=("$(basename "$s" .toml)|"); done
 # The other controller, the other plant and the latency wrapper.
 cases+=("trot|controller.kind=rql" "trot|plant.kind=rigid_body" "push|mismatch.latency_ticks=5")
+cases+=("trot|estimator.kind=\"kf\"" "trot_randomized|estimator.kind=\"kf\"")
 for c in "${cases[@]}"; do
   scenario="${c%%|*}"; set_arg="${c#*|}"
   name="$scenario${set_arg:+_${set_arg//[^a-z0-9]/-}}"

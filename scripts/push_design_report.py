@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """A design study of scripts/push_design_study.py (studies/contact_threshold.toml,
-studies/f_max_design.toml, studies/push_design.toml) as a results page: per value of its grid key, the flat run's and
+studies/f_max_design.toml, studies/push_design.toml, studies/joint_speed_design.toml) as a results page: per value of its grid key, the flat run's and
 each condition's completed fraction, mean running cost and stance steps without sensed
 contact, then the completed fraction of the pushes at each of the 8 phases.
 
@@ -29,10 +29,13 @@ def main():
     cell = {(r["variant"], r[key]): r for r in rows}
     name = os.path.basename(os.path.normpath(out))
     seeds = max(int(r["n"]) for r in rows)
+    drawn = sorted({int(r["seed"]) for r in csv.DictReader(open(os.path.join(out, "results.csv")))})
+    # A fraction of ten seeds has one decimal; of more, two.
+    fd = 1 if seeds <= 10 else 2
     lines = [f"# Study `{name}`: `{key}` on design seeds", "",
              f"From `studies/{name}.toml` (written by `scripts/push_design_study.py`); rerun "
              f"with `make study-{name}`. The 0.5 m/s randomised trot, plain MPC N = 10, "
-             f"{seeds} design seeds (100–109) per cell; mean ± 95 % CI over seeds.", "",
+             f"{seeds} design seeds ({drawn[0]}–{drawn[-1]}) per cell; mean ± 95 % CI over seeds.", "",
              f"| `{key}` | condition | completed | mean cost / tick | stance without contact |",
              "|---|---|---|---|---|"]
     conditions = [v for v in dict.fromkeys(r["variant"] for r in rows)
@@ -50,8 +53,8 @@ def main():
     for v in values:
         for push, label in PUSHES:
             fr = [num(cell[(f"{push}_p{k}", v)]["completed_fraction"]) for k in range(PHASES)]
-            lines.append(f"| {v} | {label} | " + " | ".join(f"{f:.1f}" for f in fr)
-                         + f" | {min(fr):.1f} | {sum(fr) / len(fr):.2f} |")
+            lines.append(f"| {v} | {label} | " + " | ".join(f"{f:.{fd}f}" for f in fr)
+                         + f" | {min(fr):.{fd}f} | {sum(fr) / len(fr):.{2 if fd == 1 else 3}f} |")
     write_report(out, lines, doc)
 
 

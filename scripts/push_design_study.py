@@ -8,6 +8,7 @@ force-bound studies also 20 and 30 ms of compensated delay and 12/15 cm steps.
     scripts/push_design_study.py threshold > studies/contact_threshold.toml
     scripts/push_design_study.py error_gain > studies/push_design.toml
     scripts/push_design_study.py f_max > studies/f_max_design.toml
+    scripts/push_design_study.py joint_speed > studies/joint_speed_design.toml
 """
 import sys
 
@@ -33,15 +34,23 @@ STUDIES = {
 # its 33.5 N m limit at about 215 N of vertical foot force at the stand pose, so a larger
 # bound plans forces the legs cannot give. Written by scripts/push_design_study.py.''',
         '"controller.f_max" = [150.0, 175.0, 200.0, 225.0]', True, ""),
+    "joint_speed": ("joint_speed_design", '''# The largest joint speed the legs' damping and friction are compensated at
+# (`leg_dynamics.max_joint_speed`, scaled with the leg): none (1000 rad/s, the default
+# before), 30, 21 (the A1's motor speed) and 15 rad/s. On 20 design seeds (100-119): forward
+# pushes fail in one or two seeds of ten, so ten seeds cannot tell the settings apart.
+# Written by scripts/push_design_study.py; its page is scripts/push_design_report.py's.''',
+        '"leg_dynamics.max_joint_speed" = [1000.0, 30.0, 21.0, 15.0]', True, "",
+        list(range(100, 120))),
 }
 
 
 def main():
-    name, comment, grid, extra, pinned = STUDIES[sys.argv[1]]
+    name, comment, grid, extra, pinned, *seeds = STUDIES[sys.argv[1]]
+    seeds = seeds[0] if seeds else list(range(100, 110))
     out = [f'''{comment}
 name = "{name}"
 base = "../scenarios/trot_randomized.toml"
-seeds = [100, 101, 102, 103, 104, 105, 106, 107, 108, 109]
+seeds = {seeds}
 
 [set]
 "controller.kind" = "mpc"

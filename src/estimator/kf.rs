@@ -324,8 +324,28 @@ impl Kf {
             // K = P Hᵀ S⁻¹ (S symmetric): Kᵀ = S⁻¹ H P.
             let kt = chol.solve(&pht.transpose());
             self.x += kt.transpose() * innovation;
-            self.p -= kt.transpose() * pht.transpose();
-            self.p = (self.p + self.p.transpose()) * 0.5;
+            self.correct_covariance(&kt, &pht);
+        }
+    }
+
+    /// `P ← sym(P − K H P)` with `K H P = Ktᵀ (P Hᵀ)ᵀ`, in place: no 18 × 18 temporaries
+    /// (each entry's sum in the order of a matrix product, so the numbers are the same).
+    fn correct_covariance(&mut self, kt: &SMatrix<f64, 7, NS>, pht: &SMatrix<f64, NS, 7>) {
+        for c in 0..NS {
+            for r in 0..NS {
+                let mut khp = kt[(0, r)] * pht[(c, 0)];
+                for k in 1..7 {
+                    khp += kt[(k, r)] * pht[(c, k)];
+                }
+                self.p[(r, c)] -= khp;
+            }
+        }
+        for c in 0..NS {
+            for r in c + 1..NS {
+                let mean = (self.p[(r, c)] + self.p[(c, r)]) * 0.5;
+                self.p[(r, c)] = mean;
+                self.p[(c, r)] = mean;
+            }
         }
     }
 }

@@ -21,6 +21,7 @@
 //! | `footholds.error_gain` | 0 s | × √H |
 //! | `footholds.error_deadband` | 0.3 m/s | × √H (a speed: √(g h)) |
 //! | `leg_dynamics.joint_damping` | 1 N·m·s/rad | × M·L·√L (torque / angular speed) |
+//! | `leg_dynamics.max_joint_speed` | 30 rad/s | × 1/√L (an angular speed of the legs) |
 //! | `footholds.foot_radius` | 0.02 m | the model's foot radius |
 //! | `reference.max_lead`, `reference.max_lateral_lead` | 0.05 m | × L (the leash) |
 //! | `termination.min_height` | 0.12 m | × H |
@@ -94,6 +95,8 @@ pub enum Rule {
     Speed,
     /// × √L (a time of the legs' motion: `kd / kp` scales so).
     LegTime,
+    /// × 1/√L (an angular speed of the legs: the inverse of a leg time).
+    JointSpeed,
     /// × M·L·√L (a joint damping: torque ∝ m g l over angular speed ∝ √(g/l)).
     JointDamping,
     /// × M·L (a joint stiffness: torque ∝ m g l per radian).
@@ -114,6 +117,7 @@ impl Rule {
             Rule::Damping => "× M/√L",
             Rule::FallTime | Rule::Speed => "× √H",
             Rule::LegTime => "× √L",
+            Rule::JointSpeed => "× 1/√L",
             Rule::JointDamping => "× M·L·√L",
             Rule::JointStiffness => "× M·L",
             Rule::Height => "× H",
@@ -132,6 +136,7 @@ impl Rule {
             Rule::FallTime => a1_value * ratios.height.sqrt(),
             Rule::Speed => a1_value * ratios.height.sqrt(),
             Rule::LegTime => a1_value * ratios.length.sqrt(),
+            Rule::JointSpeed => a1_value / ratios.length.sqrt(),
             Rule::JointDamping => a1_value * ratios.mass * ratios.length * ratios.length.sqrt(),
             Rule::JointStiffness => a1_value * ratios.mass * ratios.length,
             Rule::Height => a1_value * ratios.height,
@@ -160,6 +165,7 @@ mod tests {
             (Rule::Damping, 16.0),
             (Rule::FallTime, 0.16),
             (Rule::JointDamping, 1.0),
+            (Rule::JointSpeed, 30.0),
             (Rule::JointStiffness, 80.0),
             (Rule::Height, 0.12),
             (Rule::FootRadius, 0.02),

@@ -407,6 +407,16 @@ pub const KEYS: &[Key] = &[
         },
     },
     Key {
+        path: "leg_dynamics.max_joint_speed",
+        unit: "rad/s",
+        doc: "the joint speeds the damping and friction are compensated at are clamped to this: a swing foot chasing a pushed trunk asks for 40–50 rad/s, whose damping alone would take more torque than the motor has (chosen on design seeds: `docs/results/joint_speed_design.md`)",
+        value: Value::Real {
+            get: |s| s.leg_dynamics.max_joint_speed,
+            bounds: Bounds::new(0.0, 1000.0, End::Open, End::Closed),
+            required: false,
+        },
+    },
+    Key {
         path: "output.rrd",
         unit: "path",
         doc: "write a Rerun recording here (`--rrd` overrides)",

@@ -92,6 +92,11 @@ const KEYS: &[ScaledKey] = &[
         field: |s| &mut s.leg_dynamics.joint_damping,
     },
     ScaledKey {
+        key: "leg_dynamics.max_joint_speed",
+        rule: Rule::JointSpeed,
+        field: |s| &mut s.leg_dynamics.max_joint_speed,
+    },
+    ScaledKey {
         key: "termination.min_height",
         rule: Rule::Height,
         field: |s| &mut s.termination.min_height,

@@ -90,3 +90,27 @@ fn both_pushes_are_survived_from_five_seeds() {
         }
     }
 }
+
+/// A 300 N (60 N·s) forward push throws the trunk to about 4 m/s; the swing feet chasing it
+/// ask for 40–50 rad/s, and with the damping compensated at that speed the legs' torque
+/// went to the damping instead of the step (this seed fell). The damping is compensated at
+/// no more than `leg_dynamics.max_joint_speed`: the robot catches itself, slows back to
+/// the command and walks on.
+#[test]
+fn a_300_n_forward_push_in_stance_is_survived() {
+    let push = "pushes=[{ t = 5.1375, duration = 0.2, force = [300.0, 0.0, 0.0] }]";
+    let set = [
+        "seed=112",
+        "randomize.pushes=[]",
+        "randomize.command={}",
+        push,
+    ];
+    let (_, s, sink) = run_scenario("trot_randomized", &set);
+    assert_completed(&s, "trot_randomized pushed with 300 N forward");
+    assert!(
+        peak(&sink, 6, 5.1, 6.0) > 3.0,
+        "the push throws the trunk forward"
+    );
+    let (vx, _) = mean_velocity(&sink, 10.0, 15.0);
+    assert!((vx - 0.5).abs() < 0.1, "back at the command: vx = {vx}");
+}
