@@ -6,12 +6,13 @@
 - `TerminalCost env`: `quadlab/TerminalCost-v0` stepped with constant weights (a
   `set_terminal` and an observation every tick);
 - `Torque env`: `quadlab/Torque-v0` under a joint PD hold computed in numpy, one env step
-  (and one observation dict) per physics step, against the raw MuJoCo step; and its
-  `reset`, in raw MuJoCo steps.
+  (and one observation dict) per physics step: the time inside `env.step` against the raw
+  MuJoCo step (the policy's numpy is the user's, timed beside it); and its `reset`, in raw
+  MuJoCo steps.
 - `vector`: `gym.make_vec("quadlab/Torque-v0", 8)` (the native vector env) on 1 and 2
-  threads under the same PD hold (batched), per env-step against the raw step, beside
-  gymnasium's `AsyncVectorEnv` over 2 single envs; and `TerminalCost-v0`'s native vector env
-  (2 envs) against `AsyncVectorEnv`, in planner ticks/s.
+  threads under the same PD hold (batched), per env-step inside `env.step` against the raw
+  step, beside gymnasium's `AsyncVectorEnv` over 2 single envs; and `TerminalCost-v0`'s
+  native vector env (2 envs) against `AsyncVectorEnv`, in planner ticks/s.
 
 Each is the fastest of three 10 s trots at N = 10; the raw MuJoCo step comes from
 `quadlab bench` in the same run. Prints steps/s and the ratio to the Rust loop.
@@ -68,15 +69,20 @@ def env_loop():
 
 
 def torque_env(steps=2000):
+    """Seconds per `env.step` (the policy's numpy outside it), and per loop step with it."""
     import gymnasium as gym
     env = gym.make("quadlab/Torque-v0", scenario=SCENARIO, overrides={"duration": steps * 0.002},
                    state_obs_names=("qpos_js", "qvel_js"))
     obs, _ = env.reset(seed=0)
     stand = np.tile([0.0, 0.9, -1.8], 4)
-    start = time.perf_counter()
+    clock, in_step = time.perf_counter, 0.0
+    start = clock()
     for _ in range(steps):
-        obs, *_ = env.step((80.0 * (stand - obs["qpos_js"]) - 3.0 * obs["qvel_js"]).astype(np.float32))
-    return (time.perf_counter() - start) / steps
+        action = (80.0 * (stand - obs["qpos_js"]) - 3.0 * obs["qvel_js"]).astype(np.float32)
+        t = clock()
+        obs, *_ = env.step(action)
+        in_step += clock() - t
+    return in_step / steps, (clock() - start) / steps
 
 
 def torque_reset(resets=50):
@@ -98,19 +104,22 @@ def pd_hold(obs):
 
 
 def vector_torque(num_envs, threads=None, mode="vector_entry_point", steps=1000):
-    """Seconds per env-step of `num_envs` Torque-v0 envs under the PD hold."""
+    """Seconds per env-step of `num_envs` Torque-v0 envs under the PD hold (inside
+    `env.step`: the batched policy's numpy is outside it)."""
     import gymnasium as gym
     kwargs = dict(scenario=SCENARIO, overrides={"duration": 2.0}, state_obs_names=("qpos_js", "qvel_js"))
     if mode == "vector_entry_point":
         kwargs["threads"] = threads
     env = gym.make_vec("quadlab/Torque-v0", num_envs, vectorization_mode=mode, **kwargs)
     obs, _ = env.reset(seed=0)
-    start = time.perf_counter()
+    clock, in_step = time.perf_counter, 0.0
     for _ in range(steps):
-        obs, *_ = env.step(pd_hold(obs))
-    dt = time.perf_counter() - start
+        action = pd_hold(obs)
+        t = clock()
+        obs, *_ = env.step(action)
+        in_step += clock() - t
     env.close()
-    return dt / (steps * num_envs)
+    return in_step / (steps * num_envs)
 
 
 def vector_ticks(mode, num_envs=2, ticks=300):
@@ -136,9 +145,9 @@ def main():
     for name, f in [("rust", rust), ("tick loop", tick_loop), ("TerminalCost env", env_loop)]:
         t = base if f is rust else fastest(f)
         print(f"{name:<18} {STEPS / t:>9.0f} {base / t:>8.3f}")
-    step = min(torque_env() for _ in range(3))
-    print(f"Torque env: {step * 1e6:.1f} µs per env step = {step * 1e6 / float(raw):.2f}× the raw MuJoCo step "
-          f"({1 / step:.0f} steps/s)")
+    step, loop = min(torque_env() for _ in range(3))
+    print(f"Torque env: {step * 1e6:.1f} µs per env.step = {step * 1e6 / float(raw):.2f}× the raw MuJoCo step "
+          f"({1 / step:.0f} steps/s; {loop * 1e6:.1f} µs per loop step with the numpy PD policy)")
     reset = min(torque_reset() for _ in range(3))
     print(f"Torque env reset: {reset * 1e3:.2f} ms = {reset * 1e6 / float(raw):.0f} raw MuJoCo steps")
     one = min(vector_torque(8, threads=1) for _ in range(3))

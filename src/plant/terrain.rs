@@ -15,7 +15,6 @@
 //!   at both ends; a MuJoCo heightfield sampled every `rough_wavelength / 8`, interpolated
 //!   the same way here.
 
-use crate::range::RangeError;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -96,89 +95,6 @@ impl Default for Terrain {
 const WAVES: usize = 24;
 
 impl Terrain {
-    /// Checks ranges: the first value out of its range, as a [`RangeError`].
-    pub fn check(&self) -> Result<(), RangeError> {
-        let rows: [(&'static str, f64, f64, f64, &'static str); 11] = [
-            ("terrain.start", self.start, 0.0, 100.0, "[0, 100] m"),
-            (
-                "terrain.half_width",
-                self.half_width,
-                0.2,
-                10.0,
-                "[0.2, 10] m",
-            ),
-            (
-                "terrain.slope_deg",
-                self.slope_deg,
-                -30.0,
-                30.0,
-                "[-30, 30]°",
-            ),
-            (
-                "terrain.slope_length",
-                self.slope_length,
-                0.1,
-                20.0,
-                "[0.1, 20] m",
-            ),
-            (
-                "terrain.top_length",
-                self.top_length,
-                0.0,
-                20.0,
-                "[0, 20] m",
-            ),
-            (
-                "terrain.steps_height",
-                self.steps_height,
-                -0.2,
-                0.2,
-                "[-0.2, 0.2] m",
-            ),
-            (
-                "terrain.steps_depth",
-                self.steps_depth,
-                0.1,
-                2.0,
-                "[0.1, 2] m",
-            ),
-            (
-                "terrain.steps_count",
-                self.steps_count as f64,
-                1.0,
-                20.0,
-                "1..=20",
-            ),
-            (
-                "terrain.rough_amplitude",
-                self.rough_amplitude,
-                0.0,
-                0.1,
-                "[0, 0.1] m",
-            ),
-            (
-                "terrain.rough_wavelength",
-                self.rough_wavelength,
-                0.1,
-                5.0,
-                "[0.1, 5] m",
-            ),
-            (
-                "terrain.rough_length",
-                self.rough_length,
-                0.5,
-                20.0,
-                "[0.5, 20] m",
-            ),
-        ];
-        for (field, v, lo, hi, range) in rows {
-            if !(v.is_finite() && v >= lo && v <= hi) {
-                return Err(RangeError::new(field, range, v.to_string()));
-            }
-        }
-        Ok(())
-    }
-
     /// Whether it is flat ground.
     pub fn is_flat(&self) -> bool {
         self.kind == TerrainKind::Flat

@@ -5,8 +5,7 @@
 //! checks the ranges;
 //! [`tables`] writes the key tables of `scenarios/README.md` (a test fails when that file
 //! is stale; `QUADLAB_BLESS=1` rewrites it). The other sections (controller, estimator,
-//! commands, pushes, randomize, terrain, mismatch) keep their tables and checks by their
-//! types.
+//! commands, pushes, randomize, mismatch) keep their tables and checks by their types.
 
 use super::scaled::rule_of;
 use super::Scenario;
@@ -35,6 +34,22 @@ pub enum Value {
         /// Whether a scenario must set it.
         required: bool,
     },
+    /// Three real numbers, each inside `bounds`, read by `get`.
+    Real3 {
+        /// The key's value in a scenario.
+        get: fn(&Scenario) -> [f64; 3],
+        /// Each entry's allowed values.
+        bounds: Bounds,
+    },
+    /// A whole number in `min..=max`, read by `get` (its type rejects fractions and NaN).
+    Integer {
+        /// The key's value in a scenario.
+        get: fn(&Scenario) -> u64,
+        /// Its smallest allowed value.
+        min: u64,
+        /// Its largest allowed value.
+        max: u64,
+    },
     /// A value its type checks; the default as the docs give it.
     Typed {
         /// The default, as written.
@@ -44,7 +59,7 @@ pub enum Value {
 
 /// The sections whose keys are declared here, by path prefix (`""`: the top level; its
 /// marker in `scenarios/README.md` says `top level`).
-pub const SECTIONS: [&str; 9] = [
+pub const SECTIONS: [&str; 11] = [
     "",
     "plant",
     "gait",
@@ -53,6 +68,8 @@ pub const SECTIONS: [&str; 9] = [
     "footholds",
     "swing",
     "leg_dynamics",
+    "randomize",
+    "terrain",
     "output",
 ];
 
@@ -417,6 +434,231 @@ pub const KEYS: &[Key] = &[
         },
     },
     Key {
+        path: "randomize.initial.position",
+        unit: "m",
+        doc: "std of the start's CoM shift x, y, z",
+        value: Value::Real3 {
+            get: |s| s.randomize.initial.position,
+            bounds: Bounds::new(0.0, 0.05, End::Closed, End::Closed),
+        },
+    },
+    Key {
+        path: "randomize.initial.yaw",
+        unit: "rad",
+        doc: "std of the start's heading change",
+        value: Value::Real {
+            get: |s| s.randomize.initial.yaw,
+            bounds: Bounds::new(0.0, std::f64::consts::PI, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "randomize.initial.velocity",
+        unit: "m/s",
+        doc: "std of the velocity added to the trunk at the start, world frame",
+        value: Value::Real3 {
+            get: |s| s.randomize.initial.velocity,
+            bounds: Bounds::new(0.0, 1.0, End::Closed, End::Closed),
+        },
+    },
+    Key {
+        path: "randomize.initial.angular_velocity",
+        unit: "rad/s",
+        doc: "std of the body-frame angular velocity added at the start",
+        value: Value::Real3 {
+            get: |s| s.randomize.initial.angular_velocity,
+            bounds: Bounds::new(0.0, 2.0, End::Closed, End::Closed),
+        },
+    },
+    Key {
+        path: "randomize.observation.position",
+        unit: "m",
+        doc: "std of the noise on the CoM position the controller sees, every physics step",
+        value: Value::Real3 {
+            get: |s| s.randomize.observation.position,
+            bounds: Bounds::new(0.0, 0.1, End::Closed, End::Closed),
+        },
+    },
+    Key {
+        path: "randomize.observation.euler",
+        unit: "rad",
+        doc: "same for roll, pitch, yaw",
+        value: Value::Real3 {
+            get: |s| s.randomize.observation.euler,
+            bounds: Bounds::new(0.0, 0.5, End::Closed, End::Closed),
+        },
+    },
+    Key {
+        path: "randomize.observation.velocity",
+        unit: "m/s",
+        doc: "same for the CoM velocity",
+        value: Value::Real3 {
+            get: |s| s.randomize.observation.velocity,
+            bounds: Bounds::new(0.0, 2.0, End::Closed, End::Closed),
+        },
+    },
+    Key {
+        path: "randomize.observation.angular_velocity",
+        unit: "rad/s",
+        doc: "same for ω_B",
+        value: Value::Real3 {
+            get: |s| s.randomize.observation.angular_velocity,
+            bounds: Bounds::new(0.0, 5.0, End::Closed, End::Closed),
+        },
+    },
+    Key {
+        path: "randomize.command.vx",
+        unit: "m/s",
+        doc: "std of one offset per `[[commands]]` entry",
+        value: Value::Real {
+            get: |s| s.randomize.command.vx,
+            bounds: Bounds::new(0.0, 2.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "randomize.command.vy",
+        unit: "m/s",
+        doc: "same across",
+        value: Value::Real {
+            get: |s| s.randomize.command.vy,
+            bounds: Bounds::new(0.0, 2.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "randomize.command.yaw_rate",
+        unit: "rad/s",
+        doc: "same for the yaw rate",
+        value: Value::Real {
+            get: |s| s.randomize.command.yaw_rate,
+            bounds: Bounds::new(0.0, 3.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "terrain.kind",
+        unit: "—",
+        doc: "`flat`, `slope` (ramp up, flat top, ramp down), `steps` (steps up, landing, steps down), `rough` (seeded heightfield)",
+        value: Value::Typed { default: "`\"flat\"`" },
+    },
+    Key {
+        path: "terrain.start",
+        unit: "m",
+        doc: "where the feature starts along x",
+        value: Value::Real {
+            get: |s| s.terrain.start,
+            bounds: Bounds::new(0.0, 100.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "terrain.half_width",
+        unit: "m",
+        doc: "half its width across",
+        value: Value::Real {
+            get: |s| s.terrain.half_width,
+            bounds: Bounds::new(0.2, 10.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "terrain.slope_deg",
+        unit: "°",
+        doc: "ramp angle",
+        value: Value::Real {
+            get: |s| s.terrain.slope_deg,
+            bounds: Bounds::new(-30.0, 30.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "terrain.slope_length",
+        unit: "m",
+        doc: "horizontal length of each ramp",
+        value: Value::Real {
+            get: |s| s.terrain.slope_length,
+            bounds: Bounds::new(0.1, 20.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "terrain.top_length",
+        unit: "m",
+        doc: "flat top (slope) or landing (steps)",
+        value: Value::Real {
+            get: |s| s.terrain.top_length,
+            bounds: Bounds::new(0.0, 20.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "terrain.steps_height",
+        unit: "m",
+        doc: "height of each step",
+        value: Value::Real {
+            get: |s| s.terrain.steps_height,
+            bounds: Bounds::new(-0.2, 0.2, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "terrain.steps_depth",
+        unit: "m",
+        doc: "depth of each step",
+        value: Value::Real {
+            get: |s| s.terrain.steps_depth,
+            bounds: Bounds::new(0.1, 2.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "terrain.steps_count",
+        unit: "—",
+        doc: "steps up (and as many down)",
+        value: Value::Integer {
+            get: |s| s.terrain.steps_count as u64,
+            min: 1,
+            max: 20,
+        },
+    },
+    Key {
+        path: "terrain.rough_amplitude",
+        unit: "m",
+        doc: "amplitude about the mean (ground from 0 to 2 × amplitude)",
+        value: Value::Real {
+            get: |s| s.terrain.rough_amplitude,
+            bounds: Bounds::new(0.0, 0.1, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "terrain.rough_wavelength",
+        unit: "m",
+        doc: "wavelength of the field (sampled every wavelength / 8)",
+        value: Value::Real {
+            get: |s| s.terrain.rough_wavelength,
+            bounds: Bounds::new(0.1, 5.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "terrain.rough_length",
+        unit: "m",
+        doc: "length of the rough patch (faded in and out over one wavelength)",
+        value: Value::Real {
+            get: |s| s.terrain.rough_length,
+            bounds: Bounds::new(0.5, 20.0, End::Closed, End::Closed),
+            required: false,
+        },
+    },
+    Key {
+        path: "terrain.rough_seed",
+        unit: "—",
+        doc: "seed of the field; unset = the scenario's `seed`",
+        value: Value::Typed { default: "unset" },
+    },
+    Key {
         path: "output.rrd",
         unit: "path",
         doc: "write a Rerun recording here (`--rrd` overrides)",
@@ -455,16 +697,39 @@ pub const KEYS: &[Key] = &[
 /// Checks every real key's range: the first out of its range, as a [`RangeError`].
 pub fn check(s: &Scenario) -> Result<(), RangeError> {
     for key in KEYS {
-        if let Value::Real { get, bounds, .. } = &key.value {
-            bounds.check(key.path, key.unit, get(s))?;
+        match &key.value {
+            Value::Real { get, bounds, .. } => bounds.check(key.path, key.unit, get(s))?,
+            Value::Real3 { get, bounds } => {
+                let v = get(s);
+                if !v.iter().all(|x| bounds.contains(*x)) {
+                    let range = match key.unit {
+                        "—" => format!("each in {}", bounds.interval()),
+                        unit => format!("each in {} {unit}", bounds.interval()),
+                    };
+                    return Err(RangeError::new(key.path, range, format!("{v:?}")));
+                }
+            }
+            Value::Integer { get, min, max } => {
+                let v = get(s);
+                if !(*min..=*max).contains(&v) {
+                    return Err(RangeError::new(key.path, format!("{min}..={max}"), v));
+                }
+            }
+            Value::Typed { .. } => {}
         }
     }
     Ok(())
 }
 
-/// The section of `path`: its prefix before the last dot (`""` at the top level).
-fn section_of(path: &str) -> &str {
-    path.rsplit_once('.').map_or("", |(section, _)| section)
+/// The section of `path` and its name there: the longest of [`SECTIONS`] it lies in (`""`:
+/// the top level) and the rest (`randomize.initial.yaw`: `randomize`, `initial.yaw`).
+pub fn section_of(path: &str) -> (&'static str, &str) {
+    SECTIONS
+        .iter()
+        .filter(|s| !s.is_empty())
+        .filter_map(|s| Some((*s, path.strip_prefix(s)?.strip_prefix('.')?)))
+        .max_by_key(|(s, _)| s.len())
+        .unwrap_or(("", path))
 }
 
 /// The key table of `section` (markdown: key, unit, default, meaning).
@@ -472,10 +737,21 @@ pub fn table(section: &str) -> String {
     // Every key but `duration` has a default.
     let defaults: Scenario = toml::from_str("duration = 1.0").expect("the defaults parse");
     let mut out = String::from("| key | unit | default | meaning |\n|---|---|---|---|\n");
-    for key in KEYS.iter().filter(|k| section_of(k.path) == section) {
-        let name = key.path.rsplit('.').next().unwrap_or(key.path);
+    for key in KEYS.iter().filter(|k| section_of(k.path).0 == section) {
+        let name = section_of(key.path).1;
         let (default, meaning) = match &key.value {
             Value::Typed { default } => (default.to_string(), key.doc.to_string()),
+            Value::Real3 { get, bounds } => {
+                let [x, y, z] = get(&defaults);
+                (
+                    format!("`[{x}, {y}, {z}]`"),
+                    format!("{}, each in {}", key.doc, bounds.interval()),
+                )
+            }
+            Value::Integer { get, min, max } => (
+                get(&defaults).to_string(),
+                format!("{}, {min}..={max}", key.doc),
+            ),
             Value::Real {
                 get,
                 bounds,

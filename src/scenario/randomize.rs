@@ -132,71 +132,10 @@ pub struct Randomize {
     pub pushes: Vec<RandomPushes>,
 }
 
-fn std_ok(v: f64) -> bool {
-    v.is_finite() && v >= 0.0
-}
-
 impl Randomize {
-    /// Checks every value: standard deviations finite and ≥ 0 (and small enough to keep the
-    /// robot on its feet), ranges ordered and finite.
+    /// Checks the random pushes' entries (the other keys are declared in `keys.rs`): counts
+    /// in range, ranges ordered and finite.
     pub fn check(&self) -> Result<(), RangeError> {
-        let vec3 = |name: &str, v: &[f64; 3], max: f64, range: &'static str| {
-            if v.iter().all(|s| std_ok(*s) && *s <= max) {
-                Ok(())
-            } else {
-                Err(RangeError::new(name.to_string(), range, format!("{v:?}")))
-            }
-        };
-        let i = &self.initial;
-        vec3("initial.position", &i.position, 0.05, "each in [0, 0.05] m")?;
-        if !(std_ok(i.yaw) && i.yaw <= std::f64::consts::PI) {
-            return Err(RangeError::new(
-                "initial.yaw",
-                "[0, π] rad",
-                i.yaw.to_string(),
-            ));
-        }
-        vec3("initial.velocity", &i.velocity, 1.0, "each in [0, 1] m/s")?;
-        vec3(
-            "initial.angular_velocity",
-            &i.angular_velocity,
-            2.0,
-            "each in [0, 2] rad/s",
-        )?;
-        let o = &self.observation;
-        vec3(
-            "observation.position",
-            &o.position,
-            0.1,
-            "each in [0, 0.1] m",
-        )?;
-        vec3("observation.euler", &o.euler, 0.5, "each in [0, 0.5] rad")?;
-        vec3(
-            "observation.velocity",
-            &o.velocity,
-            2.0,
-            "each in [0, 2] m/s",
-        )?;
-        vec3(
-            "observation.angular_velocity",
-            &o.angular_velocity,
-            5.0,
-            "each in [0, 5] rad/s",
-        )?;
-        let c = &self.command;
-        for (name, v, max) in [
-            ("vx", c.vx, 2.0),
-            ("vy", c.vy, 2.0),
-            ("yaw_rate", c.yaw_rate, 3.0),
-        ] {
-            if !(std_ok(v) && v <= max) {
-                return Err(RangeError::new(
-                    format!("command.{name}"),
-                    "[0, 2] (m/s or rad/s: [0, 3])",
-                    v.to_string(),
-                ));
-            }
-        }
         for (k, p) in self.pushes.iter().enumerate() {
             let ordered = |r: &[f64; 2]| r.iter().all(|v| v.is_finite()) && r[0] <= r[1];
             if !(1..=100).contains(&p.count) {

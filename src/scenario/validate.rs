@@ -56,7 +56,6 @@ impl Scenario {
         self.randomize
             .check()
             .map_err(|e| self.out_of_range(e.under("randomize")))?;
-        self.terrain.check().map_err(|e| self.out_of_range(e))?;
         if self.plant.kind == PlantKind::RigidBody && !self.terrain.is_flat() {
             return Err(ScenarioError::Invalid {
                 path: self.source.clone(),

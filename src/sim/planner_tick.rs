@@ -7,6 +7,7 @@ use crate::control::Sample;
 use crate::locomotion::gait::Gait;
 use crate::locomotion::planner::Desired;
 use crate::locomotion::reference::Command;
+use crate::model::srb::State;
 use crate::plant::RobotState;
 use crate::telemetry::Event;
 
@@ -76,32 +77,8 @@ impl Simulation<'_> {
             },
             &mut tick.plan,
         )?;
-        let plan = &tick.plan;
-        self.forces = plan.forces[0];
-        // The metrics score the exact state with the force applied from it.
-        let x_true = truth.srb_state();
-        let true_cost = self.planner.cost().eval(&x_true, &x_des_now, &self.forces);
-        let fallback = matches!(
-            plan.outcome,
-            Outcome::FallbackShifted | Outcome::FallbackStatic
-        );
-        self.metrics.tick(
-            &x_true,
-            &x_des_now,
-            true_cost,
-            plan.solve_time,
-            plan.qp_iterations,
-        );
-        self.metrics.track(t, &x_true, &target);
-        if fallback {
-            self.sink.event(
-                t,
-                &Event::SolverFallback {
-                    outcome: plan.outcome,
-                    status: plan.status,
-                },
-            );
-        }
+        self.forces = tick.plan.forces[0];
+        let true_cost = self.score(t, truth, &x_des_now, &target);
         self.reference.advance(&target, &x, self.delta);
         let tick = &mut self.tick;
         tick.time = t;
@@ -110,5 +87,34 @@ impl Simulation<'_> {
         tick.sample = sample;
         self.has_tick = true;
         Ok(())
+    }
+
+    /// The metrics of the tick just planned: the exact state scored with the force applied
+    /// from it (returned), its tracking of `target`, and a solver fallback reported.
+    fn score(&mut self, t: f64, truth: &RobotState, x_des_now: &State, target: &Command) -> f64 {
+        let plan = &self.tick.plan;
+        let x_true = truth.srb_state();
+        let true_cost = self.planner.cost().eval(&x_true, x_des_now, &self.forces);
+        self.metrics.tick(
+            &x_true,
+            x_des_now,
+            true_cost,
+            plan.solve_time,
+            plan.qp_iterations,
+        );
+        self.metrics.track(t, &x_true, target);
+        if matches!(
+            plan.outcome,
+            Outcome::FallbackShifted | Outcome::FallbackStatic
+        ) {
+            self.sink.event(
+                t,
+                &Event::SolverFallback {
+                    outcome: plan.outcome,
+                    status: plan.status,
+                },
+            );
+        }
+        true_cost
     }
 }

@@ -35,7 +35,7 @@ fn out_of_range_and_non_finite_values_name_their_key() {
         ("gait.contact=\"sensor\"", "after overrides [\"gait.contact=\\\"sensor\\\"\"]: unknown variant `sensor`, expected `measured` or `schedule`"),
         ("leg_dynamics.friction_velocity=0", "`leg_dynamics.friction_velocity` = 0 is out of range (allowed: (0, 10] rad/s)"),
         ("leg_dynamics.stiffness=1", "unknown field `stiffness`, expected one of `compensate`, `swing`, `friction_velocity`, `joint_damping`, `max_joint_speed`"),
-        ("terrain.slope_deg=45", "`terrain.slope_deg` = 45 is out of range (allowed: [-30, 30]°)"),
+        ("terrain.slope_deg=45", "`terrain.slope_deg` = 45 is out of range (allowed: [-30, 30] °)"),
         ("terrain.kind=\"lava\"", "after overrides [\"terrain.kind=\\\"lava\\\"\"]: unknown variant `lava`, expected one of `flat`, `slope`, `steps`, `rough`"),
         ("controller.critic.w_max_relative=0", "`controller.critic.w_max_relative` = 0 is out of range (allowed: > 0, finite)"),
         ("controller.critic.batch=0", "`controller.critic.batch` = 0 is out of range (allowed: [1, 4096])"),

@@ -5,7 +5,7 @@
 use std::collections::BTreeSet;
 use std::path::Path;
 
-use quadlab::scenario::keys::{tables, Value, KEYS, SECTIONS};
+use quadlab::scenario::keys::{section_of, tables, Value, KEYS, SECTIONS};
 use quadlab::scenario::{keys_of, Scenario};
 
 const README: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/README.md");
@@ -47,23 +47,20 @@ fn every_key_of_the_declared_sections_is_declared() {
     let table = toml::Table::try_from(&s).unwrap();
     let keys = keys_of(&table);
     let declared: BTreeSet<&str> = KEYS.iter().map(|k| k.path).collect();
-    let sections: BTreeSet<&str> = SECTIONS.into_iter().collect();
-    // Tables of their own (`[[commands]]`, `[[pushes]]`), not top-level keys.
-    let arrays = ["commands", "pushes"];
+    // A key is in a declared section when one of them is its prefix, or it is a top-level
+    // key (no dot).
+    let in_sections = |key: &str| !section_of(key).0.is_empty() || !key.contains('.');
+    // Tables of their own (`[[commands]]`, `[[pushes]]`, `[[randomize.pushes]]`), not keys.
+    let arrays = ["commands", "pushes", "randomize.pushes"];
     for key in keys.iter().filter(|k| !arrays.contains(&k.as_str())) {
-        let section = key.rsplit_once('.').map_or("", |(s, _)| s);
-        if sections.contains(section) {
+        if in_sections(key) {
             assert!(declared.contains(key.as_str()), "`{key}` is not declared");
         }
     }
     // And every declared key is in one of the sections (the Option-valued keys, which the
     // defaults leave out, are not checked against the parser).
     for key in &declared {
-        let section = key.rsplit_once('.').map_or("", |(s, _)| s);
-        assert!(
-            sections.contains(section),
-            "`{key}` is outside the sections"
-        );
+        assert!(in_sections(key), "`{key}` is outside the sections");
     }
 }
 
@@ -93,4 +90,26 @@ fn every_real_key_rejects_nan_naming_itself_and_its_range() {
         checked += 1;
     }
     assert!(checked >= 28, "{checked} real keys");
+}
+
+#[test]
+fn every_integer_key_rejects_one_past_its_largest_value_naming_its_range() {
+    let mut checked = 0;
+    for key in KEYS {
+        let Value::Integer { min, max, .. } = &key.value else {
+            continue;
+        };
+        let set = format!("{}={}", key.path, max + 1);
+        let err = Scenario::parse("duration = 1.0", Path::new("s.toml"), &[set])
+            .unwrap_err()
+            .to_string();
+        let expected = format!(
+            "`{}` = {} is out of range (allowed: {min}..={max})",
+            key.path,
+            max + 1
+        );
+        assert!(err.ends_with(&expected), "{}: {err}", key.path);
+        checked += 1;
+    }
+    assert!(checked >= 1, "{checked} integer keys");
 }

@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use super::MpcError;
 use crate::model::srb::NX;
+use crate::range::RangeError;
 
 /// Which friction constraint bounds the tangential forces.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -112,99 +113,136 @@ impl Default for MpcSettings {
     }
 }
 
+/// The first row `(field, in range, range, value)` out of its range, as a [`RangeError`].
+fn first_outside<const N: usize>(rows: [(&str, bool, &str, String); N]) -> Result<(), RangeError> {
+    match rows.into_iter().find(|(_, ok, ..)| !ok) {
+        Some((field, _, range, value)) => Err(RangeError::new(field, range, value)),
+        None => Ok(()),
+    }
+}
+
 impl MpcSettings {
     /// Checks ranges; the error names the field and the allowed range.
     pub fn validate(&self) -> Result<(), MpcError> {
-        let bad = |field: &'static str, range: &'static str, value: String| {
-            Err(MpcError::Setting(crate::range::RangeError::new(
-                field, range, value,
-            )))
-        };
-        if self.horizon == 0 || self.horizon > MAX_HORIZON {
-            return bad("horizon", "1..=200", self.horizon.to_string());
-        }
-        if !(self.delta > 0.0 && self.delta <= 1.0) {
-            return bad("delta", "(0, 1] s", self.delta.to_string());
-        }
-        if !(self.mu > 0.0 && self.mu.is_finite()) {
-            return bad("mu", "> 0", self.mu.to_string());
-        }
-        if !(self.f_max > 0.0 && self.f_max.is_finite()) {
-            return bad("f_max", "> 0 N", self.f_max.to_string());
-        }
-        if !(self.gamma > 0.0 && self.gamma <= 1.0) {
-            return bad("gamma", "(0, 1]", self.gamma.to_string());
-        }
-        if self
-            .state_weights
-            .iter()
-            .any(|w| !(*w >= 0.0 && w.is_finite()))
-        {
-            return bad(
+        self.check_ranges()
+            .and_then(|()| self.check_solver_ranges())
+            .and_then(|()| self.check_solver())
+            .map_err(MpcError::Setting)
+    }
+
+    /// Each setting of the problem inside its range: the first outside it.
+    fn check_ranges(&self) -> Result<(), RangeError> {
+        let finite_non_negative = |w: &[f64]| w.iter().all(|w| *w >= 0.0 && w.is_finite());
+        let rows: [(&str, bool, &str, String); 7] = [
+            (
+                "horizon",
+                (1..=MAX_HORIZON).contains(&self.horizon),
+                "1..=200",
+                self.horizon.to_string(),
+            ),
+            (
+                "delta",
+                self.delta > 0.0 && self.delta <= 1.0,
+                "(0, 1] s",
+                self.delta.to_string(),
+            ),
+            (
+                "mu",
+                self.mu > 0.0 && self.mu.is_finite(),
+                "> 0",
+                self.mu.to_string(),
+            ),
+            (
+                "f_max",
+                self.f_max > 0.0 && self.f_max.is_finite(),
+                "> 0 N",
+                self.f_max.to_string(),
+            ),
+            (
+                "gamma",
+                self.gamma > 0.0 && self.gamma <= 1.0,
+                "(0, 1]",
+                self.gamma.to_string(),
+            ),
+            (
                 "state_weights",
+                finite_non_negative(&self.state_weights),
                 "finite, >= 0",
                 format!("{:?}", self.state_weights),
-            );
-        }
-        if self
-            .force_weights
-            .iter()
-            .any(|w| !(*w >= 0.0 && w.is_finite()))
-        {
-            return bad(
+            ),
+            (
                 "force_weights",
+                finite_non_negative(&self.force_weights),
                 "finite, >= 0",
                 format!("{:?}", self.force_weights),
-            );
-        }
-        if self.sqp_iterations == 0 || self.sqp_iterations > 100 {
-            return bad("sqp_iterations", "1..=100", self.sqp_iterations.to_string());
-        }
-        if !(self.sqp_tolerance > 0.0 && self.sqp_tolerance.is_finite()) {
-            return bad(
+            ),
+        ];
+        first_outside(rows)
+    }
+
+    /// Each setting of the solvers inside its range: the first outside it.
+    fn check_solver_ranges(&self) -> Result<(), RangeError> {
+        let rows: [(&str, bool, &str, String); 6] = [
+            (
+                "sqp_iterations",
+                (1..=100).contains(&self.sqp_iterations),
+                "1..=100",
+                self.sqp_iterations.to_string(),
+            ),
+            (
                 "sqp_tolerance",
+                self.sqp_tolerance > 0.0 && self.sqp_tolerance.is_finite(),
                 "> 0, finite",
                 self.sqp_tolerance.to_string(),
-            );
-        }
-        if self.qp_max_iterations == 0 || self.qp_max_iterations > 10_000 {
-            return bad(
+            ),
+            (
                 "qp_max_iterations",
+                (1..=10_000).contains(&self.qp_max_iterations),
                 "1..=10000",
                 self.qp_max_iterations.to_string(),
-            );
-        }
-        if !(self.qp_tolerance > 0.0 && self.qp_tolerance < 1.0) {
-            return bad("qp_tolerance", "(0, 1)", self.qp_tolerance.to_string());
-        }
+            ),
+            (
+                "qp_tolerance",
+                self.qp_tolerance > 0.0 && self.qp_tolerance < 1.0,
+                "(0, 1)",
+                self.qp_tolerance.to_string(),
+            ),
+            (
+                "qp_barrier_per_step",
+                (0.0..=0.01).contains(&self.qp_barrier_per_step),
+                "[0, 0.01]",
+                self.qp_barrier_per_step.to_string(),
+            ),
+            (
+                "latency_s",
+                self.latency_s >= 0.0 && self.latency_s <= 1.0,
+                "[0, 1] s",
+                self.latency_s.to_string(),
+            ),
+        ];
+        first_outside(rows)
+    }
+
+    /// The barrier and the solver agree with the friction model.
+    fn check_solver(&self) -> Result<(), RangeError> {
         if let Some(tau) = self.qp_barrier {
             if !(0.0..=1.0).contains(&tau) {
-                return bad("qp_barrier", "[0, 1]", tau.to_string());
+                return Err(RangeError::new("qp_barrier", "[0, 1]", tau.to_string()));
             }
             if tau > 0.0 && !self.uses_riccati() {
-                return bad(
+                return Err(RangeError::new(
                     "qp_barrier",
                     "0 unless the Riccati solver plans (friction = \"pyramid\", solver \"auto\" or \"riccati\")",
                     tau.to_string(),
-                );
+                ));
             }
         }
-        if !(0.0..=0.01).contains(&self.qp_barrier_per_step) {
-            return bad(
-                "qp_barrier_per_step",
-                "[0, 0.01]",
-                self.qp_barrier_per_step.to_string(),
-            );
-        }
-        if !(self.latency_s >= 0.0 && self.latency_s <= 1.0) {
-            return bad("latency_s", "[0, 1] s", self.latency_s.to_string());
-        }
         if self.solver == QpMethod::Riccati && self.friction == FrictionModel::Cone {
-            return bad(
+            return Err(RangeError::new(
                 "solver",
                 "\"clarabel\" or \"auto\" with friction = \"cone\" (riccati knows only the pyramid)",
-                "\"riccati\"".into(),
-            );
+                "\"riccati\"",
+            ));
         }
         Ok(())
     }

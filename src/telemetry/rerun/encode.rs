@@ -6,41 +6,29 @@
 //! the end — deterministically: Rerun's encoder builds the footer's Sorbet schema from a
 //! `HashMap`, so its field order changes from process to process. The encoder therefore
 //! writes through a [`Diverter`], which passes the messages on to the file but keeps the
-//! encoder's own footer in memory; that footer is read back, its schema fields sorted by name
-//! (the schema's SHA-256 is defined over the sorted fields, so nothing else changes) and
-//! written where the encoder's would have gone, framed as the encoder frames it (an `End`
-//! message header, the footer, the stream footer with its offset and checksum). The same run
-//! gives the same file, byte for byte.
+//! encoder's own footer in memory; that footer is read back in its transport form (the
+//! chunk index inside stays as encoded), its schema's fields sorted by name (the schema's
+//! SHA-256 is defined over the sorted fields, so nothing else changes) and written where the
+//! encoder's would have gone, framed as the encoder frames it (an `End` message header, the
+//! footer, the stream footer with its offset and checksum). The same run gives the same
+//! file, byte for byte. (Decoding the whole footer into its application form and encoding it
+//! again, as this did before, cost a fifth of a 10 s run's recording overhead.)
 
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use re_log_encoding::{
-    Encodable, Encoder, EncodingOptions, MessageHeader, MessageKind, StreamFooter, ToTransport,
+    Encodable, Encoder, EncodingOptions, MessageHeader, MessageKind, StreamFooter,
 };
-use rerun::external::re_log_types::{LogMsg, StoreKind};
+use rerun::external::arrow::datatypes::Schema as ArrowSchema;
+use rerun::external::re_log_types::LogMsg;
 
-/// Polls a future that never waits (in-memory reads) to completion.
-fn block_on<F: std::future::Future>(future: F) -> F::Output {
-    let mut future = std::pin::pin!(future);
-    let mut cx = std::task::Context::from_waker(std::task::Waker::noop());
-    loop {
-        if let std::task::Poll::Ready(v) = future.as_mut().poll(&mut cx) {
-            return v;
-        }
-    }
-}
-
-/// Bytes kept of the stream's start (its header).
-const HEAD: usize = 64;
-
-/// A writer that passes bytes on to `W`, counts them, keeps the first [`HEAD`], and keeps
-/// what is written while `capture` is set (the encoder's footer) instead of passing it on.
+/// A writer that passes bytes on to `W`, counts them, and keeps what is written while
+/// `capture` is set (the encoder's footer) instead of passing it on.
 struct Diverter<W: Write> {
     out: W,
     written: u64,
-    head: Vec<u8>,
     capture: Arc<AtomicBool>,
     tail_start: u64,
     tail: Vec<u8>,
@@ -48,10 +36,6 @@ struct Diverter<W: Write> {
 
 impl<W: Write> Write for Diverter<W> {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        if self.head.len() < HEAD {
-            let n = (HEAD - self.head.len()).min(buf.len());
-            self.head.extend_from_slice(&buf[..n]);
-        }
         if self.capture.load(Ordering::Relaxed) {
             if self.tail.is_empty() {
                 self.tail_start = self.written;
@@ -112,7 +96,6 @@ impl<W: Write> StreamWriter<W> {
         let diverter = Diverter {
             out,
             written: 0,
-            head: Vec::with_capacity(HEAD),
             capture: capture.clone(),
             tail_start: 0,
             tail: Vec::new(),
@@ -155,54 +138,62 @@ impl<W: Write> StreamWriter<W> {
         encoder.finish().map_err(at("finishing the stream"))?;
         let Diverter {
             mut out,
-            written,
-            head,
             tail_start,
             tail,
             ..
         } = encoder.into_inner().map_err(at("closing the stream"))?;
-        // The stream as the reader sees it, sparsely: its header and the encoder's footer at
-        // their offsets, zeros (untouched, zero-allocated pages) between.
-        let mut image = vec![0u8; written as usize];
-        image[..head.len()].copy_from_slice(&head);
-        let start = tail_start as usize;
-        image[start..start + tail.len()].copy_from_slice(&tail);
-        let mut footer = block_on(re_log_encoding::read_rrd_footer(&bytes::Bytes::from(image)))
-            .map_err(at("reading the footer"))?
-            .ok_or_else(|| at("reading the footer")("the encoder wrote no footer"))?;
-        sort_schemas(&mut footer);
-        let bytes = framed(&footer, tail_start)?;
+        let bytes = sorted_footer(&tail, tail_start)?;
         out.write_all(&bytes).map_err(at("writing the footer"))?;
         out.flush().map_err(at("flushing"))?;
         Ok(out)
     }
 }
 
-/// Keeps the recording's manifest only (with two, the footer's order of manifests would come
-/// from a HashMap again; the blueprint is small and read in full anyway) and sorts its
-/// schema's fields by name.
-fn sort_schemas(footer: &mut re_log_encoding::RrdFooter) {
-    footer
-        .manifests
-        .retain(|store, _| store.kind() == StoreKind::Recording);
-    for manifest in footer.manifests.values_mut() {
-        let schema = &manifest.sorbet_schema;
+/// The encoder's footer `tail` (its `End` message, the footer, the stream footer), written at
+/// byte `start` of the stream, with its manifests sorted: the recording's manifest only (with
+/// two, the footer's order of manifests would come from a HashMap again; the blueprint is
+/// small and read in full anyway), its schema's fields by name. Done on the footer's
+/// transport form, so the manifest's chunk index stays as encoded: only the schema is
+/// decoded and re-encoded.
+fn sorted_footer(tail: &[u8], start: u64) -> Result<Vec<u8>, StreamError> {
+    use re_log_encoding::Decodable as _;
+    use re_protos::external::prost::Message as _;
+    let (head, rest) = tail
+        .split_at_checked(MessageHeader::ENCODED_SIZE_BYTES)
+        .ok_or_else(|| at("reading the footer")("the encoder wrote no footer"))?;
+    let header = MessageHeader::from_rrd_bytes(head).map_err(at("reading the footer"))?;
+    let payload = rest
+        .get(..header.len as usize)
+        .filter(|_| header.kind == MessageKind::End)
+        .ok_or_else(|| at("reading the footer")("the encoder wrote no footer"))?;
+    let mut footer = re_protos::log_msg::v1alpha1::RrdFooter::decode(payload)
+        .map_err(at("reading the footer"))?;
+    footer.manifests.retain(|m| {
+        m.store_id.as_ref().map(|id| id.kind)
+            == Some(re_protos::common::v1alpha1::StoreKind::Recording as i32)
+    });
+    for manifest in &mut footer.manifests {
+        let Some(schema) = &manifest.sorbet_schema else {
+            continue;
+        };
+        let schema = ArrowSchema::try_from(schema).map_err(at("reading the footer"))?;
         let mut fields: Vec<_> = schema.fields().iter().cloned().collect();
         fields.sort_by(|a, b| a.name().cmp(b.name()));
-        manifest.sorbet_schema = rerun::external::arrow::datatypes::Schema::new_with_metadata(
-            fields,
-            schema.metadata().clone(),
-        );
+        let sorted = ArrowSchema::new_with_metadata(fields, schema.metadata().clone());
+        manifest.sorbet_schema = Some((&sorted).try_into().map_err(at("encoding the footer"))?);
     }
+    framed(&footer, start)
 }
 
 /// `footer` framed as the encoder frames its own at byte `start` of the stream: the `End`
 /// message's header, the footer, then the stream footer with the footer's checksum and its
 /// offset from the start of the file (past the `End` message's own header).
-fn framed(footer: &re_log_encoding::RrdFooter, start: u64) -> Result<Vec<u8>, StreamError> {
-    let transport = footer.to_transport(()).map_err(at("encoding the footer"))?;
+fn framed(
+    footer: &re_protos::log_msg::v1alpha1::RrdFooter,
+    start: u64,
+) -> Result<Vec<u8>, StreamError> {
     let mut payload = Vec::new();
-    transport
+    footer
         .to_rrd_bytes(&mut payload)
         .map_err(at("encoding the footer"))?;
     let mut bytes = Vec::with_capacity(
@@ -226,6 +217,17 @@ fn framed(footer: &re_log_encoding::RrdFooter, start: u64) -> Result<Vec<u8>, St
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Polls a future that never waits (in-memory reads) to completion.
+    fn block_on<F: std::future::Future>(future: F) -> F::Output {
+        let mut future = std::pin::pin!(future);
+        let mut cx = std::task::Context::from_waker(std::task::Waker::noop());
+        loop {
+            if let std::task::Poll::Ready(v) = future.as_mut().poll(&mut cx) {
+                return v;
+            }
+        }
+    }
     use std::cell::RefCell;
     use std::rc::Rc;
 
