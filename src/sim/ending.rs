@@ -9,7 +9,7 @@ use crate::telemetry::Event;
 impl Simulation<'_> {
     /// Ends the run with `status`, reporting `event` to the sink.
     pub(super) fn end(&mut self, status: Status, event: Event) -> Progress {
-        self.sink.event(self.sim_time, &event);
+        self.report.sink.event(self.clock.sim_time, &event);
         self.ended = Some((status, Some(event.to_string())));
         Progress::Ended(status)
     }
@@ -19,10 +19,10 @@ impl Simulation<'_> {
     pub fn finish(mut self) -> Result<Summary, RunError> {
         match self.summarise() {
             Ok(summary) => {
-                self.sink.finish()?;
+                self.report.sink.finish()?;
                 Ok(summary)
             }
-            Err(e) => Err(abandon(&mut *self.sink, e)),
+            Err(e) => Err(abandon(&mut *self.report.sink, e)),
         }
     }
 
@@ -35,10 +35,10 @@ impl Simulation<'_> {
 
     fn summarise(&mut self) -> Result<Summary, RunError> {
         let (status, reason) = self.ended.take().unwrap_or_else(|| {
-            if self.k < self.steps {
+            if self.clock.k < self.clock.steps {
                 let reason = format!(
                     "finished at {:.3} s, before the scenario's end",
-                    self.sim_time
+                    self.clock.sim_time
                 );
                 (Status::Interrupted, Some(reason))
             } else {
@@ -46,9 +46,9 @@ impl Simulation<'_> {
             }
         });
         let summary = self.summary_with(status, reason);
-        self.planner.finish()?;
-        self.sink.event(
-            self.sim_time,
+        self.control.planner.finish()?;
+        self.report.sink.event(
+            self.clock.sim_time,
             &Event::End {
                 status: summary.status,
                 sim_time: summary.sim_time_s,
@@ -59,20 +59,21 @@ impl Simulation<'_> {
     }
 
     fn summary_with(&self, status: Status, reason: Option<String>) -> Summary {
-        let randomized = !self.draws.is_nominal() || self.scenario.randomize.observation.is_on();
-        self.metrics.summary(RunEnd {
+        let randomized =
+            !self.drivers.draws.is_nominal() || self.scenario.randomize.observation.is_on();
+        self.report.metrics.summary(RunEnd {
             status,
             reason,
-            sim_time: self.sim_time,
-            wall_time: self.wall.elapsed().as_secs_f64(),
+            sim_time: self.clock.sim_time,
+            wall_time: self.report.wall.elapsed().as_secs_f64(),
             planner: PlannerStats {
-                fallbacks: self.planner.fallbacks(),
-                riccati_fallbacks: self.planner.riccati_fallbacks(),
-                critic: self.planner.critic().map(|c| c.into()),
+                fallbacks: self.control.planner.fallbacks(),
+                riccati_fallbacks: self.control.planner.riccati_fallbacks(),
+                critic: self.control.planner.critic().map(|c| c.into()),
             },
-            estimator: self.perception.accuracy().summary(),
+            estimator: self.seen.perception.accuracy().summary(),
             mismatch: self.scenario.mismatch.clone(),
-            randomization: randomized.then(|| self.draws.clone()),
+            randomization: randomized.then(|| self.drivers.draws.clone()),
         })
     }
 }

@@ -16,6 +16,7 @@ mod planner_tick;
 pub mod random;
 pub mod record;
 mod report;
+mod roles;
 mod run;
 pub mod simulation;
 mod sink_slot;

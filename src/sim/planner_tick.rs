@@ -1,7 +1,10 @@
-//! The force planner's tick, every δ of a [`Simulation`]: command timeline → reference →
-//! contact schedule and levers → sample → plan → metrics.
+//! The force planner's tick, every δ of a [`Simulation`](super::Simulation): command
+//! timeline → reference → contact schedule and levers → sample → plan → metrics. A stage of
+//! the controller's: it reads the clock and what the controller saw, follows the drivers'
+//! command timeline and reports to the metrics and the sink.
 
-use super::simulation::{RunError, Simulation};
+use super::roles::{Clock, Control, Drivers, Reporting};
+use super::simulation::RunError;
 use crate::control::mpc::{MpcInput, Outcome};
 use crate::control::Sample;
 use crate::locomotion::gait::Gait;
@@ -11,42 +14,56 @@ use crate::model::srb::State;
 use crate::plant::RobotState;
 use crate::telemetry::Event;
 
-impl Simulation<'_> {
-    /// The command timeline at `t`: its command (kept for [`Simulation::command`]), and any
+/// The robot three ways at a tick: as the controller sees it now, as it predicts it for
+/// when the command acts (`seen` itself without a delay), and as it is (for the metrics).
+pub(super) struct Robots<'r> {
+    pub(super) seen: &'r RobotState,
+    pub(super) ahead: &'r RobotState,
+    pub(super) truth: &'r RobotState,
+}
+
+impl Control {
+    /// The command timeline at `t`: its command (kept as the drivers' target), and any
     /// change reported (and a gait change made).
-    pub(super) fn follow_commands(&mut self, t: f64) -> Result<Command, RunError> {
-        let (target, changed) = self.commands.at(t);
+    pub(super) fn follow_commands(
+        &mut self,
+        drivers: &mut Drivers,
+        report: &mut Reporting<'_>,
+        t: f64,
+    ) -> Result<Command, RunError> {
+        let (target, changed) = drivers.commands.at(t);
         if let Some(e) = changed {
-            self.sink.event(t, &e);
-            if let Some(name) = self.commands.gait() {
+            report.sink.event(t, &e);
+            if let Some(name) = drivers.commands.gait() {
                 let at = self.legs.change_gait(t, Gait::built_in(name)?);
                 let name = name.to_string();
-                self.sink.event(t, &Event::Gait { name, at });
+                report.sink.event(t, &Event::Gait { name, at });
             }
         }
-        self.target = target;
+        drivers.target = target;
         Ok(target)
     }
 
     /// The force planner's tick: command timeline → reference → contact schedule and
-    /// levers → plan → learn → metrics. `state` is what the controller sees at `t`, `ahead`
-    /// the robot it predicts for when the command acts (`state` itself without a delay).
+    /// levers → plan → learn → metrics, for the [`Robots`] at `t`.
     pub(super) fn planner_tick(
         &mut self,
+        clock: &Clock,
+        drivers: &mut Drivers,
+        report: &mut Reporting<'_>,
         t: f64,
-        state: &RobotState,
-        ahead: &RobotState,
-        truth: &RobotState,
+        robot: Robots<'_>,
     ) -> Result<(), RunError> {
-        let target = self.follow_commands(t)?;
-        let x = state.srb_state();
+        let Robots { seen, ahead, truth } = robot;
+        let target = self.follow_commands(drivers, report, t)?;
+        let x = seen.srb_state();
         let x_des_now = self.reference.current();
         // `forces` holds a planned command once a tick has completed.
         let commanded = self.has_tick;
         self.has_tick = false;
         let tick = &mut self.tick;
         self.reference
-            .horizon_into(self.delta, self.horizon, &mut tick.x_des);
+            .horizon_into(clock.delta, clock.horizon, &mut tick.x_des);
         let desired = Desired {
             now: &x_des_now,
             horizon: &tick.x_des,
@@ -56,7 +73,7 @@ impl Simulation<'_> {
             &desired,
             &tick.legs,
             t,
-            self.delta,
+            clock.delta,
             &mut self.contacts,
             &mut self.levers,
         );
@@ -78,8 +95,8 @@ impl Simulation<'_> {
             &mut tick.plan,
         )?;
         self.forces = tick.plan.forces[0];
-        let true_cost = self.score(t, truth, &x_des_now, &target);
-        self.reference.advance(&target, &x, self.delta);
+        let true_cost = self.score(report, t, truth, &x_des_now, &target);
+        self.reference.advance(&target, &x, clock.delta);
         let tick = &mut self.tick;
         tick.time = t;
         tick.x_des_now = x_des_now;
@@ -91,23 +108,30 @@ impl Simulation<'_> {
 
     /// The metrics of the tick just planned: the exact state scored with the force applied
     /// from it (returned), its tracking of `target`, and a solver fallback reported.
-    fn score(&mut self, t: f64, truth: &RobotState, x_des_now: &State, target: &Command) -> f64 {
+    fn score(
+        &self,
+        report: &mut Reporting<'_>,
+        t: f64,
+        truth: &RobotState,
+        x_des_now: &State,
+        target: &Command,
+    ) -> f64 {
         let plan = &self.tick.plan;
         let x_true = truth.srb_state();
         let true_cost = self.planner.cost().eval(&x_true, x_des_now, &self.forces);
-        self.metrics.tick(
+        report.metrics.tick(
             &x_true,
             x_des_now,
             true_cost,
             plan.solve_time,
             plan.qp_iterations,
         );
-        self.metrics.track(t, &x_true, target);
+        report.metrics.track(t, &x_true, target);
         if matches!(
             plan.outcome,
             Outcome::FallbackShifted | Outcome::FallbackStatic
         ) {
-            self.sink.event(
+            report.sink.event(
                 t,
                 &Event::SolverFallback {
                     outcome: plan.outcome,

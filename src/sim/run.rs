@@ -32,7 +32,7 @@ pub fn run_with_progress(
     let mut sim = Simulation::start(parts, options, SinkSlot::Borrowed(sink));
     match sim.run_to_end(progress) {
         Ok(_) => sim.finish(),
-        Err(e) => Err(abandon(&mut *sim.sink, e)),
+        Err(e) => Err(abandon(&mut *sim.report.sink, e)),
     }
 }
 

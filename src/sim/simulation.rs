@@ -34,21 +34,19 @@ use super::disturbance::Disturbances;
 pub use super::error::RunError;
 use super::lookahead;
 use super::metrics::{Metrics, Status};
-use super::random::{observed, Draw, Draws, Observer};
+use super::planner_tick::Robots;
+use super::random::{observed, Draw, Observer};
+use super::roles::{Clock, Control, Drivers, Reporting, Seen};
 use super::sink_slot::SinkSlot;
 use super::stop::StopToken;
 use super::termination::FallCheck;
 use super::timeline::CommandTimeline;
 use crate::control::critic::NZ;
-use crate::control::delay::DelayCompensator;
 use crate::control::mpc::{MpcOutput, Terminal};
-use crate::control::{ForcePlanner, Sample};
-use crate::estimator::Perception;
+use crate::control::Sample;
 use crate::locomotion::planner::{LegPlan, LegPlanner};
-use crate::locomotion::reference::Command;
-use crate::locomotion::reference::Reference;
 use crate::model::rotation::unwrap_near;
-use crate::model::srb::{Forces, Levers, State};
+use crate::model::srb::{Forces, State};
 use crate::plant::latency::Delayed;
 use crate::plant::{JointTorques, LegCommand, Plant, PlantError, RobotState, StartPose};
 use crate::scenario::{PlantKind, Scenario};
@@ -104,52 +102,16 @@ pub struct PlannerTick {
 pub struct Simulation<'a> {
     pub(super) scenario: Scenario,
     pub(super) plant: Delayed<Box<dyn Plant>>,
-    /// The controller's view of the robot: estimator and nominal model.
-    pub(super) perception: Perception,
-    /// The sensors' noise.
-    pub(super) sensor_noise: Draw,
-    pub(super) planner: Box<dyn ForcePlanner>,
-    pub(super) delay: DelayCompensator,
-    pub(super) legs: LegPlanner,
-    pub(super) reference: Reference,
-    pub(super) commands: CommandTimeline,
-    pub(super) disturbances: Disturbances,
-    pub(super) observer: Observer,
-    pub(super) draws: Draws,
+    pub(super) clock: Clock,
+    pub(super) control: Control,
+    pub(super) drivers: Drivers,
+    pub(super) seen: Seen,
+    pub(super) report: Reporting<'a>,
     pub(super) fall: FallCheck,
-    pub(super) metrics: Metrics,
-    pub(super) sink: SinkSlot<'a>,
     pub(super) stop: StopToken,
-    pub(super) dt: f64,
-    pub(super) delta: f64,
-    pub(super) horizon: usize,
-    /// Physics steps per planner tick.
-    pub(super) every: usize,
-    pub(super) steps: usize,
-    pub(super) k: usize,
-    pub(super) sim_time: f64,
+    /// The truth's yaw, unwrapped step to step.
     pub(super) yaw: f64,
-    pub(super) forces: Forces,
-    /// The latest tick (valid once `has_tick`); its vectors are reused tick after tick.
-    pub(super) tick: PlannerTick,
-    pub(super) has_tick: bool,
-    /// The contact schedule and levers of the tick (reused).
-    pub(super) contacts: Vec<[bool; 4]>,
-    pub(super) levers: Vec<Levers>,
-    pub(super) frame_period: Option<f64>,
-    /// Whether the sink wants tick records.
-    pub(super) ticks_wanted: bool,
-    pub(super) next_frame: f64,
     pub(super) ended: Option<(Status, Option<String>)>,
-    /// What the controller saw at the latest step (estimate, nominal model, noise).
-    pub(super) estimate: RobotState,
-    /// The step `estimate` was made at.
-    pub(super) perceived: Option<usize>,
-    /// Whether the latest step's torques came from outside ([`Simulation::step_torques`]).
-    pub(super) external: bool,
-    /// The command timeline's command at the latest tick.
-    pub(super) target: Command,
-    pub(super) wall: Instant,
 }
 
 impl<'a> Simulation<'a> {
@@ -203,61 +165,70 @@ impl<'a> Simulation<'a> {
             .chain(&draws.pushes)
             .cloned()
             .collect();
-        let metrics = Metrics::new(scenario.duration);
         Self {
-            commands: CommandTimeline::new(draws.jittered(&scenario.commands), rest),
-            disturbances: Disturbances::new(pushes),
-            observer: Observer::new(scenario.seed, &scenario.randomize.observation),
-            sensor_noise: Draw::sensors(scenario.seed),
-            draws,
+            clock: Clock {
+                dt,
+                delta,
+                horizon,
+                every,
+                steps: (scenario.duration / dt).round() as usize,
+                k: 0,
+                sim_time: 0.0,
+            },
+            control: Control {
+                planner,
+                delay,
+                legs,
+                reference,
+                forces: Forces::zeros(),
+                tick: PlannerTick {
+                    legs: leg_plan,
+                    ..PlannerTick::default()
+                },
+                has_tick: false,
+                contacts: Vec::new(),
+                levers: Vec::new(),
+            },
+            drivers: Drivers {
+                commands: CommandTimeline::new(draws.jittered(&scenario.commands), rest),
+                disturbances: Disturbances::new(pushes),
+                observer: Observer::new(scenario.seed, &scenario.randomize.observation),
+                sensor_noise: Draw::sensors(scenario.seed),
+                draws,
+                target: rest,
+            },
+            seen: Seen {
+                perception,
+                estimate: plant_state,
+                perceived: None,
+                external: false,
+            },
+            report: Reporting {
+                metrics: Metrics::new(scenario.duration),
+                sink,
+                frame_period,
+                ticks_wanted,
+                next_frame: 0.0,
+                wall: Instant::now(),
+            },
             fall: FallCheck::new(&scenario.termination),
-            steps: (scenario.duration / dt).round() as usize,
+            stop: options.stop.clone(),
             scenario,
             plant,
-            perception,
-            planner,
-            delay,
-            legs,
-            reference,
-            metrics,
-            sink,
-            stop: options.stop.clone(),
-            dt,
-            delta,
-            horizon,
-            every,
-            k: 0,
-            sim_time: 0.0,
             yaw,
-            forces: Forces::zeros(),
-            tick: PlannerTick {
-                legs: leg_plan,
-                ..PlannerTick::default()
-            },
-            has_tick: false,
-            contacts: Vec::new(),
-            levers: Vec::new(),
-            frame_period,
-            ticks_wanted,
-            next_frame: 0.0,
             ended: None,
-            estimate: plant_state,
-            perceived: None,
-            external: false,
-            target: rest,
-            wall: Instant::now(),
         }
     }
 
     /// Physics steps through the next planner tick: `true` when one ran, `false` once the
     /// run has ended (duration reached, a fall, divergence).
     pub fn tick(&mut self) -> Result<bool, RunError> {
-        let last = self.has_tick.then_some(self.tick.time);
+        let last = self.control.has_tick.then_some(self.control.tick.time);
         loop {
             if !self.step()?.running() {
                 return Ok(false);
             }
-            if self.has_tick && Some(self.tick.time) != last {
+            if self.control.has_tick && Some(self.control.tick.time) != last {
                 return Ok(true);
             }
         }
@@ -281,7 +252,7 @@ impl<'a> Simulation<'a> {
                 g: SVector::from_fn(|i, _| g[i]),
             }
         };
-        self.planner.set_terminal(terminal)
+        self.control.planner.set_terminal(terminal)
     }
 
     /// One physics step (and, every δ, one planner tick).
@@ -309,10 +280,10 @@ impl<'a> Simulation<'a> {
         if let Some((status, _)) = &self.ended {
             return Ok(Progress::Ended(*status));
         }
-        let t = self.k as f64 * self.dt;
-        self.sim_time = t;
+        let t = self.clock.k as f64 * self.clock.dt;
+        self.clock.sim_time = t;
         let truth = self.truth();
-        if self.k >= self.steps {
+        if self.clock.k >= self.clock.steps {
             // The last state is drawn and judged like every other.
             self.telemetry_frame(t);
             if let Some(fell) = self.fall.check(t, &truth) {
@@ -321,21 +292,22 @@ impl<'a> Simulation<'a> {
             self.ended = Some((Status::Completed, None));
             return Ok(Progress::Ended(Status::Completed));
         }
-        if torques.is_some() != self.external {
-            self.external = torques.is_some();
-            let external = self.external;
-            self.sink.event(t, &Event::Driver { external });
+        if torques.is_some() != self.seen.external {
+            self.seen.external = torques.is_some();
+            let external = self.seen.external;
+            self.report.sink.event(t, &Event::Driver { external });
         }
-        if self.perceived != Some(self.k) {
+        if self.seen.perceived != Some(self.clock.k) {
             self.perceive(t, &truth, torques.is_some())?;
         }
-        let view = std::mem::take(&mut self.estimate);
-        let progress = self.act(t, &truth, &view, torques);
-        self.estimate = view;
-        if torques.is_some() && matches!(progress, Ok(Progress::Running)) && self.k < self.steps {
+        let progress = self.act(t, &truth, torques);
+        if torques.is_some()
+            && matches!(progress, Ok(Progress::Running))
+            && self.clock.k < self.clock.steps
+        {
             // Whoever sent the torques chooses the next ones from the state they led to.
             let truth = self.truth();
-            self.perceive(self.sim_time, &truth, true)?;
+            self.perceive(self.clock.sim_time, &truth, true)?;
         }
         progress
     }
@@ -357,21 +329,22 @@ impl<'a> Simulation<'a> {
         truth: &RobotState,
         torque_driven: bool,
     ) -> Result<(), RunError> {
-        let noise = &mut self.sensor_noise;
+        let noise = &mut self.drivers.sensor_noise;
         let stance = if torque_driven {
             [Some(0.5); 4]
         } else {
-            self.legs.stance_progress(t)
+            self.control.legs.stance_progress(t)
         };
         let view = self
+            .seen
             .perception
             .perceive(&self.plant, truth, &stance, &mut || noise.normal())?;
-        match self.observer.noise() {
-            Some(n) => self.estimate = observed(view, &n),
-            None => self.estimate.clone_from(view),
+        match self.drivers.observer.noise() {
+            Some(n) => self.seen.estimate = observed(view, &n),
+            None => self.seen.estimate.clone_from(view),
         }
-        self.perception.score(&self.estimate, truth);
-        self.perceived = Some(self.k);
+        self.seen.perception.score(&self.seen.estimate, truth);
+        self.seen.perceived = Some(self.clock.k);
         Ok(())
     }
 
@@ -381,7 +354,6 @@ impl<'a> Simulation<'a> {
         &mut self,
         t: f64,
         truth: &RobotState,
-        state: &RobotState,
         torques: Option<&JointTorques>,
     ) -> Result<Progress, RunError> {
         self.telemetry_frame(t);
@@ -391,15 +363,17 @@ impl<'a> Simulation<'a> {
         if let Some(fell) = self.fall.check(t, truth) {
             return Ok(self.end(Status::Fell, fell));
         }
-        if let Some(e) = self.disturbances.apply(t, &mut self.plant) {
-            self.sink.event(t, &e);
+        if let Some(e) = self.drivers.disturbances.apply(t, &mut self.plant) {
+            self.report.sink.event(t, &e);
         }
-        let planned = self.k.is_multiple_of(self.every);
+        let planned = self.clock.k.is_multiple_of(self.clock.every);
+        let state = &self.seen.estimate;
         let sensed = state.feet.each_ref().map(|f| f.contact);
         let command = match torques {
             Some(torques) => {
                 if planned {
-                    self.follow_commands(t)?;
+                    self.control
+                        .follow_commands(&mut self.drivers, &mut self.report, t)?;
                 }
                 LegCommand {
                     torques: *torques,
@@ -409,31 +383,59 @@ impl<'a> Simulation<'a> {
             }
             None => {
                 // Under a known delay the controller acts on the robot its command will meet.
-                let lead = self.delay.latency();
-                let predicted = (lead > 0.0).then(|| self.ahead(state, lead));
+                let lead = self.control.delay.latency();
+                let predicted = (lead > 0.0).then(|| self.control.ahead(state, lead));
                 let ahead = predicted.as_ref().unwrap_or(state);
                 if planned {
-                    self.planner_tick(t, state, ahead, truth)?;
+                    let robot = Robots {
+                        seen: state,
+                        ahead,
+                        truth,
+                    };
+                    self.control.planner_tick(
+                        &self.clock,
+                        &mut self.drivers,
+                        &mut self.report,
+                        t,
+                        robot,
+                    )?;
                 }
-                let command =
-                    self.legs
-                        .command(ahead, &self.forces, &mut self.tick.legs, t, self.dt);
-                self.delay.sent(&command.forces);
-                self.metrics
-                    .unsupported_force(&command.forces, &command.stance, &sensed, self.dt);
+                let command = self.control.legs.command(
+                    ahead,
+                    &self.control.forces,
+                    &mut self.control.tick.legs,
+                    t,
+                    self.clock.dt,
+                );
+                self.control.delay.sent(&command.forces);
+                self.report.metrics.unsupported_force(
+                    &command.forces,
+                    &command.stance,
+                    &sensed,
+                    self.clock.dt,
+                );
                 if planned {
-                    self.metrics.contacts(&self.legs.stance(t), &sensed);
+                    self.report
+                        .metrics
+                        .contacts(&self.control.legs.stance(t), &sensed);
                 }
-                if planned && self.ticks_wanted {
-                    self.telemetry_tick(t, truth, state, &command.stance, &command.torques);
+                if planned && self.report.ticks_wanted {
+                    self.report.telemetry_tick(
+                        &self.control,
+                        t,
+                        truth,
+                        state,
+                        &command.stance,
+                        &command.torques,
+                    );
                 }
                 command
             }
         };
         match self.plant.step(&command) {
             Ok(()) => {
-                self.k += 1;
-                self.sim_time = t + self.dt;
+                self.clock.k += 1;
+                self.clock.sim_time = t + self.clock.dt;
                 Ok(Progress::Running)
             }
             Err(PlantError::Diverged {
@@ -452,15 +454,6 @@ impl<'a> Simulation<'a> {
         }
     }
 
-    /// The robot `lead` s ahead of `state` ([`lookahead::ahead`]), for when the command sent
-    /// now acts.
-    fn ahead(&self, state: &RobotState, lead: f64) -> RobotState {
-        let com = state.com_position;
-        let levers = state.feet.each_ref().map(|f| f.position - com);
-        let x = self.delay.predict(&state.srb_state(), &levers);
-        lookahead::ahead(state, &x, lead, |x, y| self.legs.rest_height(x, y))
-    }
-
     /// Steps until the run ends, calling `progress` with the simulation time after every
     /// planner tick.
     pub fn run_to_end(&mut self, progress: &mut dyn FnMut(f64)) -> Result<Status, RunError> {
@@ -468,8 +461,8 @@ impl<'a> Simulation<'a> {
             if let Progress::Ended(status) = self.step()? {
                 return Ok(status);
             }
-            if self.k.is_multiple_of(self.every) {
-                progress(self.sim_time);
+            if self.clock.k.is_multiple_of(self.clock.every) {
+                progress(self.clock.sim_time);
             }
         }
     }
@@ -512,4 +505,15 @@ fn announce(
         },
     );
     (frame_period, ticks_wanted)
+}
+
+impl Control {
+    /// The robot `lead` s ahead of `state` ([`lookahead::ahead`]), for when the command sent
+    /// now acts.
+    fn ahead(&self, state: &RobotState, lead: f64) -> RobotState {
+        let com = state.com_position;
+        let levers = state.feet.each_ref().map(|f| f.position - com);
+        let x = self.delay.predict(&state.srb_state(), &levers);
+        lookahead::ahead(state, &x, lead, |x, y| self.legs.rest_height(x, y))
+    }
 }

@@ -17,34 +17,34 @@ impl Simulation<'_> {
     /// What the controller saw at the latest step: its estimate completed by its nominal
     /// model, with any observation noise (the initial state before the first step).
     pub fn estimate(&self) -> &RobotState {
-        &self.estimate
+        &self.seen.estimate
     }
 
     /// The command timeline's command (heading frame) as of the latest planner tick.
     pub fn command(&self) -> Command {
-        self.target
+        self.drivers.target
     }
 
     /// Each leg's phase in its gait cycle, in [0, 1) (stance while below the duty), at the
     /// latest step's instant: the controller's clock, as [`Simulation::estimate`].
     pub fn gait_phase(&self) -> [f64; NLEGS] {
-        let k = self.perceived.unwrap_or(0);
-        self.legs.phase(k as f64 * self.dt)
+        let k = self.seen.perceived.unwrap_or(0);
+        self.control.legs.phase(k as f64 * self.clock.dt)
     }
 
     /// The motor ranges of the controller's model, `[min, max]` per joint (N·m).
     pub fn torque_limits(&self) -> &[[f64; 2]; NJOINTS] {
-        self.legs.torque_limits()
+        self.control.legs.torque_limits()
     }
 
     /// Physics timestep (s).
     pub fn timestep(&self) -> f64 {
-        self.dt
+        self.clock.dt
     }
 
     /// Simulation time (s).
     pub fn time(&self) -> f64 {
-        self.sim_time
+        self.clock.sim_time
     }
 
     /// The scenario's duration (s).
@@ -59,21 +59,21 @@ impl Simulation<'_> {
 
     /// The contact schedule the latest plan was made with, one entry per horizon step.
     pub fn contact_schedule(&self) -> &[[bool; 4]] {
-        &self.contacts
+        &self.control.contacts
     }
 
     /// The force planner's latest tick.
     pub fn plan(&self) -> Option<&PlannerTick> {
-        self.has_tick.then_some(&self.tick)
+        self.control.has_tick.then_some(&self.control.tick)
     }
 
     /// The critic's state, for planners that have one.
     pub fn critic(&self) -> Option<CriticReport> {
-        self.planner.critic()
+        self.control.planner.critic()
     }
 
     /// The metrics so far.
     pub fn metrics(&self) -> &Metrics {
-        &self.metrics
+        &self.report.metrics
     }
 }
