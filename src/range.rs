@@ -41,7 +41,8 @@ pub enum End {
     Open,
 }
 
-/// The allowed values of a real key: an interval of finite numbers.
+/// The allowed values of a real key: an interval of finite numbers (`hi` infinite: no upper
+/// end).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bounds {
     lo: f64,
@@ -74,7 +75,7 @@ impl Bounds {
         v.is_finite() && above && below
     }
 
-    /// The interval as written: `(0, 100]`, `[0, π]`.
+    /// The interval as written: `(0, 100]`, `[0, π]`; `> 0` when it has no upper end.
     pub fn interval(&self) -> String {
         let number = |x: f64| {
             if x == std::f64::consts::PI {
@@ -83,6 +84,11 @@ impl Bounds {
                 x.to_string()
             }
         };
+        if self.hi == f64::INFINITY {
+            // Any finite number above `lo`.
+            let above = if self.lo_end == End::Open { '>' } else { '≥' };
+            return format!("{above} {}", number(self.lo));
+        }
         let open = if self.lo_end == End::Open { '(' } else { '[' };
         let close = if self.hi_end == End::Open { ')' } else { ']' };
         format!("{open}{}, {}{close}", number(self.lo), number(self.hi))

@@ -4,11 +4,14 @@
 //! value its type checks: a name, a flag, a path; its default is written here by hand). [`check`]
 //! checks the ranges;
 //! [`tables`] writes the key tables of `scenarios/README.md` (a test fails when that file
-//! is stale; `QUADLAB_BLESS=1` rewrites it). The other sections (controller, estimator,
-//! commands, pushes, randomize, mismatch) keep their tables and checks by their types.
+//! is stale; `QUADLAB_BLESS=1` rewrites it). The other sections (the critic, estimator,
+//! commands, pushes, mismatch) keep their tables and checks by their types. The
+//! controller's ranges are the MPC's own ([`crate::control::mpc::ranges`]), which its
+//! settings check for callers outside a scenario too.
 
 use super::scaled::rule_of;
 use super::Scenario;
+use crate::control::mpc::ranges as mpc;
 use crate::range::{Bounds, End, RangeError};
 
 /// One scenario key.
@@ -59,8 +62,9 @@ pub enum Value {
 
 /// The sections whose keys are declared here, by path prefix (`""`: the top level; its
 /// marker in `scenarios/README.md` says `top level`).
-pub const SECTIONS: [&str; 11] = [
+pub const SECTIONS: [&str; 12] = [
     "",
+    "controller",
     "plant",
     "gait",
     "termination",
@@ -134,6 +138,152 @@ pub const KEYS: &[Key] = &[
         unit: "—",
         doc: "the MJCF keyframe the robot starts from; unset: `stand`, else the model's only or first keyframe (the start event names it)",
         value: Value::Typed { default: "unset" },
+    },
+    Key {
+        path: "controller.kind",
+        unit: "—",
+        doc: "`\"mpc\"` (Algorithm 1) or `\"rql\"` (Algorithm 2)",
+        value: Value::Typed { default: "`\"mpc\"`" },
+    },
+    Key {
+        path: "controller.horizon",
+        unit: "steps",
+        doc: "N (for RQL: N − 1 running steps + the Q step)",
+        value: Value::Integer {
+            get: |s| s.controller.mpc.horizon as u64,
+            min: mpc::HORIZON.0,
+            max: mpc::HORIZON.1,
+        },
+    },
+    Key {
+        path: "controller.delta",
+        unit: "s",
+        doc: "prediction step δ = planner period; a whole multiple of the MJCF timestep",
+        value: Value::Real {
+            get: |s| s.controller.mpc.delta,
+            bounds: mpc::DELTA,
+            required: false,
+        },
+    },
+    Key {
+        path: "controller.mu",
+        unit: "—",
+        doc: "friction coefficient of the planner's pyramid/cone",
+        value: Value::Real {
+            get: |s| s.controller.mpc.mu,
+            bounds: mpc::MU,
+            required: false,
+        },
+    },
+    Key {
+        path: "controller.f_max",
+        unit: "N",
+        doc: "normal force bound per foot (the paper's code used 150)",
+        value: Value::Real {
+            get: |s| s.controller.mpc.f_max,
+            bounds: mpc::F_MAX,
+            required: false,
+        },
+    },
+    Key {
+        path: "controller.gamma",
+        unit: "—",
+        doc: "discount of the running costs",
+        value: Value::Real {
+            get: |s| s.controller.mpc.gamma,
+            bounds: mpc::GAMMA,
+            required: false,
+        },
+    },
+    Key {
+        path: "controller.friction",
+        unit: "—",
+        doc: "`\"pyramid\"` or `\"cone\"` (second-order cone)",
+        value: Value::Typed { default: "`\"pyramid\"`" },
+    },
+    Key {
+        path: "controller.state_weights",
+        unit: "—",
+        doc: "diag(P_x) in state order x, y, z, roll, pitch, yaw, vx, vy, vz, ωx, ωy, ωz (≥ 0)",
+        value: Value::Typed { default: "`[100, 100, 500, 25, 25, 50, 1, 1, 2, 0.5, 0.5, 1]`" },
+    },
+    Key {
+        path: "controller.force_weights",
+        unit: "—",
+        doc: "diag(P_u) per foot (f_x, f_y, f_z), against u_des = (0, 0, m g / 4) (≥ 0)",
+        value: Value::Typed { default: "`[1e-6, 1e-6, 1e-6]`" },
+    },
+    Key {
+        path: "controller.sqp_iterations",
+        unit: "—",
+        doc: "SQP iterations per tick (1 = real-time iteration)",
+        value: Value::Integer {
+            get: |s| s.controller.mpc.sqp_iterations as u64,
+            min: mpc::SQP_ITERATIONS.0,
+            max: mpc::SQP_ITERATIONS.1,
+        },
+    },
+    Key {
+        path: "controller.sqp_tolerance",
+        unit: "—",
+        doc: "stop SQP when the largest step entry is below this",
+        value: Value::Real {
+            get: |s| s.controller.mpc.sqp_tolerance,
+            bounds: mpc::SQP_TOLERANCE,
+            required: false,
+        },
+    },
+    Key {
+        path: "controller.qp_max_iterations",
+        unit: "—",
+        doc: "interior-point iteration limit per QP (both solvers)",
+        value: Value::Integer {
+            get: |s| s.controller.mpc.qp_max_iterations as u64,
+            min: mpc::QP_MAX_ITERATIONS.0,
+            max: mpc::QP_MAX_ITERATIONS.1,
+        },
+    },
+    Key {
+        path: "controller.qp_tolerance",
+        unit: "—",
+        doc: "QP gap/feasibility tolerance (both solvers)",
+        value: Value::Real {
+            get: |s| s.controller.mpc.qp_tolerance,
+            bounds: mpc::QP_TOLERANCE,
+            required: false,
+        },
+    },
+    Key {
+        path: "controller.qp_barrier",
+        unit: "—",
+        doc: "log-barrier weight τ on the force constraints, [0, 1]: the Riccati solver ends on its central path at τ (the minimiser of the cost − τ Σ log slack); `0` = the exact QP; unset = `qp_barrier_per_step × horizon` where the Riccati solver plans, 0 where Clarabel does; τ > 0 needs the Riccati solver (`friction = \"pyramid\"`)",
+        value: Value::Typed { default: "unset" },
+    },
+    Key {
+        path: "controller.qp_barrier_per_step",
+        unit: "—",
+        doc: "the default barrier's weight per horizon step c (τ = c N: 5e-3 at N = 10); chosen on the design seeds (`studies/qp_barrier_scaled.toml`)",
+        value: Value::Real {
+            get: |s| s.controller.mpc.qp_barrier_per_step,
+            bounds: mpc::QP_BARRIER_PER_STEP,
+            required: false,
+        },
+    },
+    Key {
+        path: "controller.solver",
+        unit: "—",
+        doc: "QP solver: `\"riccati\"` (structure-exploiting interior point, pyramid only), `\"clarabel\"` (sparse), `\"auto\"` = Riccati with the pyramid, Clarabel with the cone; a tick Riccati does not solve goes to Clarabel",
+        value: Value::Typed { default: "`\"auto\"`" },
+    },
+    Key {
+        path: "controller.latency_s",
+        unit: "s",
+        doc: "the actuation delay the controller compensates: the force planner plans from the state its SRB model predicts that far ahead under the forces already sent, and the leg stack acts on that prediction (joints and airborne feet rolled forward at their speeds)",
+        value: Value::Real {
+            get: |s| s.controller.mpc.latency_s,
+            bounds: mpc::LATENCY_S,
+            required: false,
+        },
     },
     Key {
         path: "gait.name",
@@ -721,15 +871,30 @@ pub fn check(s: &Scenario) -> Result<(), RangeError> {
     Ok(())
 }
 
-/// The section of `path` and its name there: the longest of [`SECTIONS`] it lies in (`""`:
-/// the top level) and the rest (`randomize.initial.yaw`: `randomize`, `initial.yaw`).
+/// Sections inside declared ones whose keys are not declared here (their types check them,
+/// their tables are written by hand).
+pub const UNDECLARED: [&str; 1] = ["controller.critic"];
+
+/// The section of `path` and its name there: the longest of [`SECTIONS`] and [`UNDECLARED`]
+/// it lies in (`""`: the top level) and the rest (`randomize.initial.yaw`: `randomize`,
+/// `initial.yaw`).
 pub fn section_of(path: &str) -> (&'static str, &str) {
     SECTIONS
         .iter()
+        .chain(&UNDECLARED)
         .filter(|s| !s.is_empty())
         .filter_map(|s| Some((*s, path.strip_prefix(s)?.strip_prefix('.')?)))
         .max_by_key(|(s, _)| s.len())
         .unwrap_or(("", path))
+}
+
+/// `x` as the docs write it: `5e-4` below 0.001, else as Rust prints it (`0.03`, `200`).
+fn short(x: f64) -> String {
+    if x != 0.0 && x.abs() < 1e-3 {
+        format!("{x:e}")
+    } else {
+        x.to_string()
+    }
 }
 
 /// The key table of `section` (markdown: key, unit, default, meaning).
@@ -757,7 +922,7 @@ pub fn table(section: &str) -> String {
                 bounds,
                 required,
             } => {
-                let value = get(&defaults);
+                let value = short(get(&defaults));
                 let default = match (required, rule_of(key.path)) {
                     (true, _) => "required".to_string(),
                     (false, None) => value.to_string(),

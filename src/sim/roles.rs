@@ -13,10 +13,12 @@ use super::timeline::CommandTimeline;
 use crate::control::delay::DelayCompensator;
 use crate::control::ForcePlanner;
 use crate::estimator::Perception;
+use crate::locomotion::planner::LegPlan;
 use crate::locomotion::planner::LegPlanner;
 use crate::locomotion::reference::{Command, Reference};
 use crate::model::srb::{Forces, Levers};
 use crate::plant::RobotState;
+use crate::scenario::Scenario;
 
 /// The steps: physics at `dt`, the planner every `every` of them (δ).
 pub(super) struct Clock {
@@ -89,4 +91,97 @@ pub(super) struct Reporting<'a> {
     pub(super) ticks_wanted: bool,
     pub(super) next_frame: f64,
     pub(super) wall: Instant,
+}
+
+impl Clock {
+    /// At step 0 of a run of `duration` s.
+    pub(super) fn new(dt: f64, delta: f64, horizon: usize, every: usize, duration: f64) -> Self {
+        Self {
+            dt,
+            delta,
+            horizon,
+            every,
+            steps: (duration / dt).round() as usize,
+            k: 0,
+            sim_time: 0.0,
+        }
+    }
+}
+
+impl Control {
+    /// Before its first tick: no force command, the legs at `leg_plan`.
+    pub(super) fn new(
+        planner: Box<dyn ForcePlanner>,
+        delay: DelayCompensator,
+        legs: LegPlanner,
+        reference: Reference,
+        leg_plan: LegPlan,
+    ) -> Self {
+        Self {
+            planner,
+            delay,
+            legs,
+            reference,
+            forces: Forces::zeros(),
+            tick: PlannerTick {
+                legs: leg_plan,
+                ..PlannerTick::default()
+            },
+            has_tick: false,
+            contacts: Vec::new(),
+            levers: Vec::new(),
+        }
+    }
+}
+
+impl Drivers {
+    /// `scenario`'s commands (jittered by `draws`) and pushes (its own and the drawn ones),
+    /// its observation and sensor noise; `rest` the command before the first.
+    pub(super) fn new(scenario: &Scenario, draws: Draws, rest: Command) -> Self {
+        let pushes = scenario
+            .pushes
+            .iter()
+            .chain(&draws.pushes)
+            .cloned()
+            .collect();
+        Self {
+            commands: CommandTimeline::new(draws.jittered(&scenario.commands), rest),
+            disturbances: Disturbances::new(pushes),
+            observer: Observer::new(scenario.seed, &scenario.randomize.observation),
+            sensor_noise: Draw::sensors(scenario.seed),
+            draws,
+            target: rest,
+        }
+    }
+}
+
+impl Seen {
+    /// Nothing perceived yet; `start` (the plant's start state) until the first step.
+    pub(super) fn new(perception: Perception, start: RobotState) -> Self {
+        Self {
+            perception,
+            estimate: start,
+            perceived: None,
+            external: false,
+        }
+    }
+}
+
+impl<'a> Reporting<'a> {
+    /// Metrics for a run of `duration` s; frames at `frame_period` from t = 0.
+    pub(super) fn new(
+        sink: SinkSlot<'a>,
+        frame_period: Option<f64>,
+        ticks_wanted: bool,
+        duration: f64,
+    ) -> Self {
+        Self {
+            metrics: Metrics::new(duration),
+            sink,
+            frame_period,
+            ticks_wanted,
+            next_frame: 0.0,
+            wall: Instant::now(),
+        }
+    }
 }

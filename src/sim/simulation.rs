@@ -25,28 +25,25 @@
 //! ```
 
 use std::path::PathBuf;
-use std::time::Instant;
 
 use nalgebra::{SMatrix, SVector};
 
 use super::build::Parts;
-use super::disturbance::Disturbances;
 pub use super::error::RunError;
 use super::lookahead;
-use super::metrics::{Metrics, Status};
+use super::metrics::Status;
 use super::planner_tick::Robots;
-use super::random::{observed, Draw, Observer};
+use super::random::observed;
 use super::roles::{Clock, Control, Drivers, Reporting, Seen};
 use super::sink_slot::SinkSlot;
 use super::stop::StopToken;
 use super::termination::FallCheck;
-use super::timeline::CommandTimeline;
 use crate::control::critic::NZ;
 use crate::control::mpc::{MpcOutput, Terminal};
 use crate::control::Sample;
 use crate::locomotion::planner::{LegPlan, LegPlanner};
 use crate::model::rotation::unwrap_near;
-use crate::model::srb::{Forces, State};
+use crate::model::srb::State;
 use crate::plant::latency::Delayed;
 use crate::plant::{JointTorques, LegCommand, Plant, PlantError, RobotState, StartPose};
 use crate::scenario::{PlantKind, Scenario};
@@ -152,70 +149,19 @@ impl<'a> Simulation<'a> {
             dt,
             every,
         } = parts;
-        let (delta, horizon) = (
-            scenario.controller.mpc.delta,
-            scenario.controller.mpc.horizon,
-        );
         let (frame_period, ticks_wanted) = announce(&mut sink, &scenario, &plant, &legs, start);
-        let yaw = plant.state().euler.z;
-        let plant_state = plant.state().clone();
-        let pushes = scenario
-            .pushes
-            .iter()
-            .chain(&draws.pushes)
-            .cloned()
-            .collect();
+        let mpc = &scenario.controller.mpc;
         Self {
-            clock: Clock {
-                dt,
-                delta,
-                horizon,
-                every,
-                steps: (scenario.duration / dt).round() as usize,
-                k: 0,
-                sim_time: 0.0,
-            },
-            control: Control {
-                planner,
-                delay,
-                legs,
-                reference,
-                forces: Forces::zeros(),
-                tick: PlannerTick {
-                    legs: leg_plan,
-                    ..PlannerTick::default()
-                },
-                has_tick: false,
-                contacts: Vec::new(),
-                levers: Vec::new(),
-            },
-            drivers: Drivers {
-                commands: CommandTimeline::new(draws.jittered(&scenario.commands), rest),
-                disturbances: Disturbances::new(pushes),
-                observer: Observer::new(scenario.seed, &scenario.randomize.observation),
-                sensor_noise: Draw::sensors(scenario.seed),
-                draws,
-                target: rest,
-            },
-            seen: Seen {
-                perception,
-                estimate: plant_state,
-                perceived: None,
-                external: false,
-            },
-            report: Reporting {
-                metrics: Metrics::new(scenario.duration),
-                sink,
-                frame_period,
-                ticks_wanted,
-                next_frame: 0.0,
-                wall: Instant::now(),
-            },
+            clock: Clock::new(dt, mpc.delta, mpc.horizon, every, scenario.duration),
+            control: Control::new(planner, delay, legs, reference, leg_plan),
+            drivers: Drivers::new(&scenario, draws, rest),
+            seen: Seen::new(perception, plant.state().clone()),
+            report: Reporting::new(sink, frame_period, ticks_wanted, scenario.duration),
             fall: FallCheck::new(&scenario.termination),
             stop: options.stop.clone(),
+            yaw: plant.state().euler.z,
             scenario,
             plant,
-            yaw,
             ended: None,
         }
     }
@@ -367,8 +313,6 @@ impl<'a> Simulation<'a> {
             self.report.sink.event(t, &e);
         }
         let planned = self.clock.k.is_multiple_of(self.clock.every);
-        let state = &self.seen.estimate;
-        let sensed = state.feet.each_ref().map(|f| f.contact);
         let command = match torques {
             Some(torques) => {
                 if planned {
@@ -377,60 +321,11 @@ impl<'a> Simulation<'a> {
                 }
                 LegCommand {
                     torques: *torques,
-                    stance: sensed,
+                    stance: self.seen.estimate.feet.each_ref().map(|f| f.contact),
                     ..LegCommand::default()
                 }
             }
-            None => {
-                // Under a known delay the controller acts on the robot its command will meet.
-                let lead = self.control.delay.latency();
-                let predicted = (lead > 0.0).then(|| self.control.ahead(state, lead));
-                let ahead = predicted.as_ref().unwrap_or(state);
-                if planned {
-                    let robot = Robots {
-                        seen: state,
-                        ahead,
-                        truth,
-                    };
-                    self.control.planner_tick(
-                        &self.clock,
-                        &mut self.drivers,
-                        &mut self.report,
-                        t,
-                        robot,
-                    )?;
-                }
-                let command = self.control.legs.command(
-                    ahead,
-                    &self.control.forces,
-                    &mut self.control.tick.legs,
-                    t,
-                    self.clock.dt,
-                );
-                self.control.delay.sent(&command.forces);
-                self.report.metrics.unsupported_force(
-                    &command.forces,
-                    &command.stance,
-                    &sensed,
-                    self.clock.dt,
-                );
-                if planned {
-                    self.report
-                        .metrics
-                        .contacts(&self.control.legs.stance(t), &sensed);
-                }
-                if planned && self.report.ticks_wanted {
-                    self.report.telemetry_tick(
-                        &self.control,
-                        t,
-                        truth,
-                        state,
-                        &command.stance,
-                        &command.torques,
-                    );
-                }
-                command
-            }
+            None => self.controller_command(t, truth, planned)?,
         };
         match self.plant.step(&command) {
             Ok(()) => {
@@ -452,6 +347,66 @@ impl<'a> Simulation<'a> {
             )),
             Err(e) => Err(e.into()),
         }
+    }
+
+    /// The controller's leg command at step `t` (its planner ticking when `planned`), from
+    /// what it saw, with its metrics and the tick record.
+    fn controller_command(
+        &mut self,
+        t: f64,
+        truth: &RobotState,
+        planned: bool,
+    ) -> Result<LegCommand, RunError> {
+        let state = &self.seen.estimate;
+        let sensed = state.feet.each_ref().map(|f| f.contact);
+        // Under a known delay the controller acts on the robot its command will meet.
+        let lead = self.control.delay.latency();
+        let predicted = (lead > 0.0).then(|| self.control.ahead(state, lead));
+        let ahead = predicted.as_ref().unwrap_or(state);
+        if planned {
+            let robot = Robots {
+                seen: state,
+                ahead,
+                truth,
+            };
+            self.control.planner_tick(
+                &self.clock,
+                &mut self.drivers,
+                &mut self.report,
+                t,
+                robot,
+            )?;
+        }
+        let command = self.control.legs.command(
+            ahead,
+            &self.control.forces,
+            &mut self.control.tick.legs,
+            t,
+            self.clock.dt,
+        );
+        self.control.delay.sent(&command.forces);
+        self.report.metrics.unsupported_force(
+            &command.forces,
+            &command.stance,
+            &sensed,
+            self.clock.dt,
+        );
+        if planned {
+            self.report
+                .metrics
+                .contacts(&self.control.legs.stance(t), &sensed);
+        }
+        if planned && self.report.ticks_wanted {
+            self.report.telemetry_tick(
+                &self.control,
+                t,
+                truth,
+                state,
+                &command.stance,
+                &command.torques,
+            );
+        }
+        Ok(command)
     }
 
     /// Steps until the run ends, calling `progress` with the simulation time after every

@@ -40,7 +40,7 @@ fn out_of_range_and_non_finite_values_name_their_key() {
         ("controller.critic.w_max_relative=0", "`controller.critic.w_max_relative` = 0 is out of range (allowed: > 0, finite)"),
         ("controller.critic.batch=0", "`controller.critic.batch` = 0 is out of range (allowed: [1, 4096])"),
         ("controller.critic.model=\"cnn\"", "controller.critic: unknown variant `cnn`, expected one of `diagonal`, `full`, `mlp`"),
-        ("controller.sqp_tolerance=nan", "`controller.sqp_tolerance` = NaN is out of range (allowed: > 0, finite)"),
+        ("controller.sqp_tolerance=nan", "`controller.sqp_tolerance` = NaN is out of range (allowed: > 0)"),
         ("commands=[{t = 0.0, vx = inf}]", "`commands[0].vx` = inf is out of range (allowed: [-5, 5] m/s)"),
         ("commands=[{t = 0.0, yaw_rate = nan}]", "`commands[0].yaw_rate` = NaN is out of range (allowed: [-5, 5] rad/s)"),
         ("pushes=[{t = 1.0, duration = 0.2, force = [nan, 0.0, 0.0]}]", "`pushes[0].force` = [NaN, 0.0, 0.0] is out of range (allowed: each finite, within ±10000 N)"),

@@ -47,9 +47,12 @@ fn every_key_of_the_declared_sections_is_declared() {
     let table = toml::Table::try_from(&s).unwrap();
     let keys = keys_of(&table);
     let declared: BTreeSet<&str> = KEYS.iter().map(|k| k.path).collect();
-    // A key is in a declared section when one of them is its prefix, or it is a top-level
-    // key (no dot).
-    let in_sections = |key: &str| !section_of(key).0.is_empty() || !key.contains('.');
+    // A key is in a declared section when one of them is its longest prefix (not an
+    // undeclared subsection), or it is a top-level key (no dot).
+    let in_sections = |key: &str| match section_of(key).0 {
+        "" => !key.contains('.'),
+        section => SECTIONS.contains(&section),
+    };
     // Tables of their own (`[[commands]]`, `[[pushes]]`, `[[randomize.pushes]]`), not keys.
     let arrays = ["commands", "pushes", "randomize.pushes"];
     for key in keys.iter().filter(|k| !arrays.contains(&k.as_str())) {

@@ -43,7 +43,7 @@ use self::assembly::{project_force, Layout};
 use self::cache::*;
 pub use self::io::*;
 pub use self::rollout::*;
-pub use self::settings::{FrictionModel, MpcSettings, QpMethod, MAX_HORIZON};
+pub use self::settings::{ranges, FrictionModel, MpcSettings, QpMethod, MAX_HORIZON};
 use self::stages::ForceOwners;
 pub use self::terminal::*;
 use super::cost::RunningCost;

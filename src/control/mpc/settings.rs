@@ -20,6 +20,34 @@ pub enum FrictionModel {
 /// The longest horizon accepted.
 pub const MAX_HORIZON: usize = 200;
 
+/// The ranges of the scalar settings, declared once: [`MpcSettings::validate`] checks them
+/// and the scenario's key declarations (`scenario::keys`) print them.
+pub mod ranges {
+    use crate::range::{Bounds, End};
+    /// `delta` (s).
+    pub const DELTA: Bounds = Bounds::new(0.0, 1.0, End::Open, End::Closed);
+    /// `mu`.
+    pub const MU: Bounds = Bounds::new(0.0, f64::INFINITY, End::Open, End::Open);
+    /// `f_max` (N).
+    pub const F_MAX: Bounds = Bounds::new(0.0, f64::INFINITY, End::Open, End::Open);
+    /// `gamma`.
+    pub const GAMMA: Bounds = Bounds::new(0.0, 1.0, End::Open, End::Closed);
+    /// `sqp_tolerance`.
+    pub const SQP_TOLERANCE: Bounds = Bounds::new(0.0, f64::INFINITY, End::Open, End::Open);
+    /// `qp_tolerance`.
+    pub const QP_TOLERANCE: Bounds = Bounds::new(0.0, 1.0, End::Open, End::Open);
+    /// `qp_barrier_per_step`.
+    pub const QP_BARRIER_PER_STEP: Bounds = Bounds::new(0.0, 0.01, End::Closed, End::Closed);
+    /// `latency_s` (s).
+    pub const LATENCY_S: Bounds = Bounds::new(0.0, 1.0, End::Closed, End::Closed);
+    /// `horizon`: `1..=MAX_HORIZON` steps.
+    pub const HORIZON: (u64, u64) = (1, super::MAX_HORIZON as u64);
+    /// `sqp_iterations`.
+    pub const SQP_ITERATIONS: (u64, u64) = (1, 100);
+    /// `qp_max_iterations`.
+    pub const QP_MAX_ITERATIONS: (u64, u64) = (1, 10_000);
+}
+
 /// Which solver solves each SQP iteration's QP (the same QP either way).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -113,114 +141,58 @@ impl Default for MpcSettings {
     }
 }
 
-/// The first row `(field, in range, range, value)` out of its range, as a [`RangeError`].
-fn first_outside<const N: usize>(rows: [(&str, bool, &str, String); N]) -> Result<(), RangeError> {
-    match rows.into_iter().find(|(_, ok, ..)| !ok) {
-        Some((field, _, range, value)) => Err(RangeError::new(field, range, value)),
-        None => Ok(()),
-    }
-}
-
 impl MpcSettings {
     /// Checks ranges; the error names the field and the allowed range.
     pub fn validate(&self) -> Result<(), MpcError> {
         self.check_ranges()
-            .and_then(|()| self.check_solver_ranges())
             .and_then(|()| self.check_solver())
             .map_err(MpcError::Setting)
     }
 
-    /// Each setting of the problem inside its range: the first outside it.
+    /// Each scalar setting inside its declared range ([`ranges`]) and the weights finite and
+    /// non-negative: the first outside.
     fn check_ranges(&self) -> Result<(), RangeError> {
-        let finite_non_negative = |w: &[f64]| w.iter().all(|w| *w >= 0.0 && w.is_finite());
-        let rows: [(&str, bool, &str, String); 7] = [
-            (
-                "horizon",
-                (1..=MAX_HORIZON).contains(&self.horizon),
-                "1..=200",
-                self.horizon.to_string(),
-            ),
-            (
-                "delta",
-                self.delta > 0.0 && self.delta <= 1.0,
-                "(0, 1] s",
-                self.delta.to_string(),
-            ),
-            (
-                "mu",
-                self.mu > 0.0 && self.mu.is_finite(),
-                "> 0",
-                self.mu.to_string(),
-            ),
-            (
-                "f_max",
-                self.f_max > 0.0 && self.f_max.is_finite(),
-                "> 0 N",
-                self.f_max.to_string(),
-            ),
-            (
-                "gamma",
-                self.gamma > 0.0 && self.gamma <= 1.0,
-                "(0, 1]",
-                self.gamma.to_string(),
-            ),
-            (
-                "state_weights",
-                finite_non_negative(&self.state_weights),
-                "finite, >= 0",
-                format!("{:?}", self.state_weights),
-            ),
-            (
-                "force_weights",
-                finite_non_negative(&self.force_weights),
-                "finite, >= 0",
-                format!("{:?}", self.force_weights),
-            ),
-        ];
-        first_outside(rows)
-    }
-
-    /// Each setting of the solvers inside its range: the first outside it.
-    fn check_solver_ranges(&self) -> Result<(), RangeError> {
-        let rows: [(&str, bool, &str, String); 6] = [
-            (
-                "sqp_iterations",
-                (1..=100).contains(&self.sqp_iterations),
-                "1..=100",
-                self.sqp_iterations.to_string(),
-            ),
-            (
-                "sqp_tolerance",
-                self.sqp_tolerance > 0.0 && self.sqp_tolerance.is_finite(),
-                "> 0, finite",
-                self.sqp_tolerance.to_string(),
-            ),
+        use ranges::*;
+        for (field, (min, max), v) in [
+            ("horizon", HORIZON, self.horizon as u64),
+            ("sqp_iterations", SQP_ITERATIONS, self.sqp_iterations as u64),
             (
                 "qp_max_iterations",
-                (1..=10_000).contains(&self.qp_max_iterations),
-                "1..=10000",
-                self.qp_max_iterations.to_string(),
+                QP_MAX_ITERATIONS,
+                self.qp_max_iterations as u64,
             ),
-            (
-                "qp_tolerance",
-                self.qp_tolerance > 0.0 && self.qp_tolerance < 1.0,
-                "(0, 1)",
-                self.qp_tolerance.to_string(),
-            ),
+        ] {
+            if !(min..=max).contains(&v) {
+                return Err(RangeError::new(field, format!("{min}..={max}"), v));
+            }
+        }
+        for (field, bounds, unit, v) in [
+            ("delta", DELTA, "s", self.delta),
+            ("mu", MU, "—", self.mu),
+            ("f_max", F_MAX, "N", self.f_max),
+            ("gamma", GAMMA, "—", self.gamma),
+            ("sqp_tolerance", SQP_TOLERANCE, "—", self.sqp_tolerance),
+            ("qp_tolerance", QP_TOLERANCE, "—", self.qp_tolerance),
             (
                 "qp_barrier_per_step",
-                (0.0..=0.01).contains(&self.qp_barrier_per_step),
-                "[0, 0.01]",
-                self.qp_barrier_per_step.to_string(),
+                QP_BARRIER_PER_STEP,
+                "—",
+                self.qp_barrier_per_step,
             ),
-            (
-                "latency_s",
-                self.latency_s >= 0.0 && self.latency_s <= 1.0,
-                "[0, 1] s",
-                self.latency_s.to_string(),
-            ),
-        ];
-        first_outside(rows)
+            ("latency_s", LATENCY_S, "s", self.latency_s),
+        ] {
+            bounds.check(field, unit, v)?;
+        }
+        let finite_non_negative = |w: &[f64]| w.iter().all(|w| *w >= 0.0 && w.is_finite());
+        if !finite_non_negative(&self.state_weights) {
+            let v = format!("{:?}", self.state_weights);
+            return Err(RangeError::new("state_weights", "finite, >= 0", v));
+        }
+        if !finite_non_negative(&self.force_weights) {
+            let v = format!("{:?}", self.force_weights);
+            return Err(RangeError::new("force_weights", "finite, >= 0", v));
+        }
+        Ok(())
     }
 
     /// The barrier and the solver agree with the friction model.
