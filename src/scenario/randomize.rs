@@ -133,7 +133,7 @@ pub struct Randomize {
 }
 
 impl Randomize {
-    /// Checks the random pushes' entries (the other keys are declared in `keys.rs`): counts
+    /// Checks the random pushes' entries (the other keys are declared in `keys/run.rs`): counts
     /// in range, ranges ordered and finite.
     pub fn check(&self) -> Result<(), RangeError> {
         for (k, p) in self.pushes.iter().enumerate() {

@@ -5,7 +5,7 @@
 use std::collections::BTreeSet;
 use std::path::Path;
 
-use quadlab::scenario::keys::{section_of, tables, Value, KEYS, SECTIONS};
+use quadlab::scenario::keys::{all, section_of, tables, Value, SECTIONS};
 use quadlab::scenario::{keys_of, Scenario};
 
 const README: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/README.md");
@@ -46,7 +46,7 @@ fn every_key_of_the_declared_sections_is_declared() {
     let s = Scenario::parse("duration = 1.0", Path::new("defaults.toml"), &[]).unwrap();
     let table = toml::Table::try_from(&s).unwrap();
     let keys = keys_of(&table);
-    let declared: BTreeSet<&str> = KEYS.iter().map(|k| k.path).collect();
+    let declared: BTreeSet<&str> = all().map(|k| k.path).collect();
     // A key is in a declared section when one of them is its longest prefix (not an
     // undeclared subsection), or it is a top-level key (no dot).
     let in_sections = |key: &str| match section_of(key).0 {
@@ -70,7 +70,7 @@ fn every_key_of_the_declared_sections_is_declared() {
 #[test]
 fn every_real_key_rejects_nan_naming_itself_and_its_range() {
     let mut checked = 0;
-    for key in KEYS {
+    for key in all() {
         let Value::Real { bounds, .. } = &key.value else {
             continue;
         };
@@ -98,7 +98,7 @@ fn every_real_key_rejects_nan_naming_itself_and_its_range() {
 #[test]
 fn every_integer_key_rejects_one_past_its_largest_value_naming_its_range() {
     let mut checked = 0;
-    for key in KEYS {
+    for key in all() {
         let Value::Integer { min, max, .. } = &key.value else {
             continue;
         };
