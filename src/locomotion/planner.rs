@@ -77,6 +77,16 @@ struct Stage {
     now: f64,
 }
 
+/// The MPC's contact schedule and foot levers over the horizon, one entry per stage
+/// (reused tick after tick).
+#[derive(Clone, Debug, Default)]
+pub struct Schedule {
+    /// Which feet stand at each stage.
+    pub contacts: Vec<[bool; NLEGS]>,
+    /// Each foot's lever from the CoM at each stage (m, world).
+    pub levers: Vec<Levers>,
+}
+
 /// What the body is asked to do: now and over the horizon.
 #[derive(Clone, Copy, Debug)]
 pub struct Desired<'a> {
@@ -134,8 +144,12 @@ impl LegPlanner {
         self
     }
 
-    /// Reconciles the schedule at `t` with the feet's sensors in `state`.
-    fn sense(&mut self, state: &RobotState, t: f64) -> [LegContact; NLEGS] {
+    /// The legs' first stage of a physics step at `t`: a pending gait change put in force
+    /// once its time has come, and the schedule reconciled with the feet's sensors in
+    /// `state`. [`LegPlanner::horizon`] and [`LegPlanner::command`] of the same step act on
+    /// what it returns; they change nothing in the planner.
+    pub fn sense(&mut self, state: &RobotState, t: f64) -> [LegContact; NLEGS] {
+        self.advance_gait(t);
         let sensed = std::array::from_fn(|leg| state.feet[leg].contact);
         self.contacts
             .update(self.stance(t), self.swing_progress(t), sensed)
@@ -258,21 +272,22 @@ impl LegPlanner {
     }
 
     /// The MPC's contact schedule and levers over `n` steps of `delta` from time `t`, for the
-    /// `desired` motion, into `schedule` and `levers` (reused), and the legs' plan that
-    /// follows `last`: the touchdown targets of the swinging legs re-planned, the others' and
-    /// the lift-offs kept.
-    #[allow(clippy::too_many_arguments)]
+    /// `desired` motion and the step's sensed `legs` ([`LegPlanner::sense`]), into `out`
+    /// (reused), and the legs' plan that follows `last`: the touchdown targets of the
+    /// swinging legs re-planned, the others' and the lift-offs kept.
     pub fn horizon(
-        &mut self,
+        &self,
         state: &RobotState,
         desired: &Desired,
         last: &LegPlan,
-        t: f64,
-        delta: f64,
-        schedule: &mut Vec<[bool; NLEGS]>,
-        levers: &mut Vec<Levers>,
+        legs: &[LegContact; NLEGS],
+        (t, delta): (f64, f64),
+        out: &mut Schedule,
     ) -> LegPlan {
-        self.advance_gait(t);
+        let Schedule {
+            contacts: schedule,
+            levers,
+        } = out;
         let x_des = desired.horizon;
         let n = x_des.len();
         let tg = t - self.gait_start;
@@ -291,7 +306,6 @@ impl LegPlanner {
         self.gait.schedule_into(tg, delta, n, schedule);
         // An early foot is a stance foot until the schedule's next stance begins (which it
         // then continues).
-        let legs = self.sense(state, t);
         for leg in (0..NLEGS).filter(|&leg| legs[leg] == LegContact::Early) {
             for stage in schedule.iter_mut().take_while(|c| !c[leg]) {
                 stage[leg] = true;
@@ -369,20 +383,19 @@ impl LegPlanner {
     }
 
     /// The legs' command for one physics step of length `dt` from time `t` under the last
-    /// tick's `plan`: stance legs exert `forces`, swing legs track their paths; a leg whose
-    /// scheduled stance ended since the last step has its lift-off marked in `plan`.
+    /// tick's `plan` and the step's sensed `legs` ([`LegPlanner::sense`]): stance legs exert
+    /// `forces`, swing legs track their paths; a leg whose scheduled stance ended since the
+    /// last step has its lift-off marked in `plan`.
     pub fn command(
-        &mut self,
+        &self,
         state: &RobotState,
+        legs: &[LegContact; NLEGS],
         forces: &Forces,
         plan: &mut LegPlan,
-        t: f64,
-        dt: f64,
+        (t, dt): (f64, f64),
     ) -> LegCommand {
-        self.advance_gait(t);
         let tg = t - self.gait_start;
         let scheduled = self.stance(t);
-        let legs = self.sense(state, t);
         let mut command = LegCommand {
             stance: legs.map(LegContact::bears_load),
             ..LegCommand::default()
@@ -501,21 +514,14 @@ mod tests {
             .map(|k| k as f64 * dt)
             .find(|&t| gait.swing_progress(swing_leg, t).is_some_and(|s| s < 0.05))
             .unwrap();
-        let (mut schedule, mut levers) = (Vec::new(), Vec::new());
+        let mut schedule = Schedule::default();
         let desired = Desired {
             now: &x_des,
             horizon: &[x_des; 4],
         };
         let last = LegPlan::at_rest(&state);
-        let mut plan = legs.horizon(
-            &state,
-            &desired,
-            &last,
-            t0,
-            0.03,
-            &mut schedule,
-            &mut levers,
-        );
+        let sensed = legs.sense(&state, t0);
+        let mut plan = legs.horizon(&state, &desired, &last, &sensed, (t0, 0.03), &mut schedule);
         let forces = Forces::zeros();
         let t_end = t0 + gait.swing_time();
         let mut t = t0;
@@ -523,8 +529,9 @@ mod tests {
         let mut path = Vec::new();
         while t + dt < t_end - 1e-9 {
             path = legs.swing_path(swing_leg, &plan, t, 20);
+            let sensed = legs.sense(&state, t);
             last_target = legs
-                .command(&state, &forces, &mut plan, t, dt)
+                .command(&state, &sensed, &forces, &mut plan, (t, dt))
                 .swing_targets[swing_leg];
             t += dt;
         }

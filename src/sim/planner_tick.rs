@@ -7,10 +7,12 @@ use super::roles::{Clock, Control, Drivers, Reporting};
 use super::simulation::RunError;
 use crate::control::mpc::{MpcInput, Outcome};
 use crate::control::Sample;
+use crate::locomotion::contact::LegContact;
 use crate::locomotion::gait::Gait;
 use crate::locomotion::planner::Desired;
 use crate::locomotion::reference::Command;
 use crate::model::srb::State;
+use crate::model::srb::NLEGS;
 use crate::plant::RobotState;
 use crate::telemetry::Event;
 
@@ -45,7 +47,8 @@ impl Control {
     }
 
     /// The force planner's tick: command timeline → reference → contact schedule and
-    /// levers → plan → learn → metrics, for the [`Robots`] at `t`.
+    /// levers → plan → learn → metrics, for the [`Robots`] at `t`; returns the legs' sensed
+    /// contact, for the step's leg command.
     pub(super) fn planner_tick(
         &mut self,
         clock: &Clock,
@@ -53,7 +56,7 @@ impl Control {
         report: &mut Reporting<'_>,
         t: f64,
         robot: Robots<'_>,
-    ) -> Result<(), RunError> {
+    ) -> Result<[LegContact; NLEGS], RunError> {
         let Robots { seen, ahead, truth } = robot;
         let target = self.follow_commands(drivers, report, t)?;
         let x = seen.srb_state();
@@ -68,14 +71,15 @@ impl Control {
             now: &x_des_now,
             horizon: &tick.x_des,
         };
+        // The legs sense after the command timeline (a gait change it makes at `t` holds now).
+        let sensed = self.legs.sense(ahead, t);
         tick.legs = self.legs.horizon(
             ahead,
             &desired,
             &tick.legs,
-            t,
-            clock.delta,
-            &mut self.contacts,
-            &mut self.levers,
+            &sensed,
+            (t, clock.delta),
+            &mut self.schedule,
         );
         // The tick's sample pairs this state with the command that led to it.
         let sample =
@@ -89,8 +93,8 @@ impl Control {
             &MpcInput {
                 x0: &x0,
                 x_des: &tick.x_des,
-                levers: &self.levers,
-                contacts: &self.contacts,
+                levers: &self.schedule.levers,
+                contacts: &self.schedule.contacts,
             },
             &mut tick.plan,
         )?;
@@ -103,7 +107,7 @@ impl Control {
         tick.running_cost = true_cost;
         tick.sample = sample;
         self.has_tick = true;
-        Ok(())
+        Ok(sensed)
     }
 
     /// The metrics of the tick just planned: the exact state scored with the force applied

@@ -13,10 +13,10 @@ use super::timeline::CommandTimeline;
 use crate::control::delay::DelayCompensator;
 use crate::control::ForcePlanner;
 use crate::estimator::Perception;
-use crate::locomotion::planner::LegPlan;
 use crate::locomotion::planner::LegPlanner;
+use crate::locomotion::planner::{LegPlan, Schedule};
 use crate::locomotion::reference::{Command, Reference};
-use crate::model::srb::{Forces, Levers};
+use crate::model::srb::Forces;
 use crate::plant::RobotState;
 use crate::scenario::Scenario;
 
@@ -51,8 +51,7 @@ pub(super) struct Control {
     pub(super) tick: PlannerTick,
     pub(super) has_tick: bool,
     /// The contact schedule and levers of the tick (reused).
-    pub(super) contacts: Vec<[bool; 4]>,
-    pub(super) levers: Vec<Levers>,
+    pub(super) schedule: Schedule,
 }
 
 /// What drives the run besides the controller: the command timeline, the pushes, the
@@ -128,8 +127,7 @@ impl Control {
                 ..PlannerTick::default()
             },
             has_tick: false,
-            contacts: Vec::new(),
-            levers: Vec::new(),
+            schedule: Schedule::default(),
         }
     }
 }

@@ -363,26 +363,23 @@ impl<'a> Simulation<'a> {
         let lead = self.control.delay.latency();
         let predicted = (lead > 0.0).then(|| self.control.ahead(state, lead));
         let ahead = predicted.as_ref().unwrap_or(state);
-        if planned {
+        let legs = if planned {
             let robot = Robots {
                 seen: state,
                 ahead,
                 truth,
             };
-            self.control.planner_tick(
-                &self.clock,
-                &mut self.drivers,
-                &mut self.report,
-                t,
-                robot,
-            )?;
-        }
+            self.control
+                .planner_tick(&self.clock, &mut self.drivers, &mut self.report, t, robot)?
+        } else {
+            self.control.legs.sense(ahead, t)
+        };
         let command = self.control.legs.command(
             ahead,
+            &legs,
             &self.control.forces,
             &mut self.control.tick.legs,
-            t,
-            self.clock.dt,
+            (t, self.clock.dt),
         );
         self.control.delay.sent(&command.forces);
         self.report.metrics.unsupported_force(

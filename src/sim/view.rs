@@ -59,7 +59,7 @@ impl Simulation<'_> {
 
     /// The contact schedule the latest plan was made with, one entry per horizon step.
     pub fn contact_schedule(&self) -> &[[bool; 4]] {
-        &self.control.contacts
+        &self.control.schedule.contacts
     }
 
     /// The force planner's latest tick.
