@@ -23,7 +23,10 @@ PROMPT_S = 5.0
 def interrupt_after(code: str, wait_s: float, tmp_path):
     """Runs `code` in a fresh interpreter, sends it SIGINT after `wait_s` and returns the
     seconds it took to exit after the signal, its return code and its stderr."""
-    proc = subprocess.Popen([sys.executable, "-c", code], stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    # SIGINT back to its default in the child: a shell runs background jobs with it ignored,
+    # and an interpreter that starts with it ignored never raises KeyboardInterrupt.
+    proc = subprocess.Popen([sys.executable, "-c", code], stderr=subprocess.PIPE, text=True, cwd=tmp_path,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     time.sleep(wait_s)
     assert proc.poll() is None, f"ended before the signal: {proc.stderr.read()}"
     proc.send_signal(signal.SIGINT)
@@ -59,11 +62,17 @@ def test_ctrl_c_stops_a_study_which_then_resumes(tmp_path):
 
 def test_ctrl_c_inside_a_long_step_leaves_the_simulation_usable():
     sim = quadlab.Simulation("stand", {"duration": 600.0})
-    # A real SIGINT, from outside (the step holds the GIL, so no Python thread could send it).
-    killer = subprocess.Popen(["sh", "-c", f"sleep 0.5; kill -INT {os.getpid()}"])
-    with pytest.raises(KeyboardInterrupt):
-        sim.step(10**8)
-    killer.wait()
+    # A real SIGINT, from outside (the step holds the GIL, so no Python thread could send it),
+    # with Python's own handler in place even when this process was started with SIGINT
+    # ignored (a background job).
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        killer = subprocess.Popen(["sh", "-c", f"sleep 0.5; kill -INT {os.getpid()}"])
+        with pytest.raises(KeyboardInterrupt):
+            sim.step(10**8)
+        killer.wait()
+    finally:
+        signal.signal(signal.SIGINT, previous)
     stopped = sim.time
     assert 0.0 < stopped < 600.0 and sim.status is None
     assert sim.step(10)
