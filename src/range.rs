@@ -99,11 +99,15 @@ impl Bounds {
         if self.contains(v) {
             return Ok(());
         }
-        let range = match unit {
+        Err(RangeError::new(field, self.in_unit(unit), v))
+    }
+
+    /// The interval with its unit, as errors print it (`(0, 1] s`; `—`: none).
+    pub fn in_unit(&self, unit: &str) -> String {
+        match unit {
             "—" | "" => self.interval(),
             unit => format!("{} {unit}", self.interval()),
-        };
-        Err(RangeError::new(field, range, v))
+        }
     }
 }
 

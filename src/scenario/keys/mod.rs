@@ -93,10 +93,7 @@ pub fn check(s: &Scenario) -> Result<(), RangeError> {
             Value::Real3 { get, bounds } => {
                 let v = get(s);
                 if !v.iter().all(|x| bounds.contains(*x)) {
-                    let range = match key.unit {
-                        "—" => format!("each in {}", bounds.interval()),
-                        unit => format!("each in {} {unit}", bounds.interval()),
-                    };
+                    let range = format!("each in {}", bounds.in_unit(key.unit));
                     return Err(RangeError::new(key.path, range, format!("{v:?}")));
                 }
             }
